@@ -1,0 +1,43 @@
+//! The `lolnmpc` command: inspect models, generate trajectories, run the
+//! simulator and the paper's experiments.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use lolnmpc::cli;
+
+/// lolnmpc: LoL-NMPC toolchain for agile quadrotor flight.
+#[derive(Parser)]
+#[command(version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Inspect the generated models (`model list`, `model eval <name>`).
+    Model(cli::model::ModelArgs),
+    /// Generate, convert and plot reference trajectories.
+    Traj(cli::traj::TrajArgs),
+    /// Body-rate step response of the plant versus each model's prediction.
+    StepResponse(cli::step_response::StepResponseArgs),
+    /// Time the controller tick on closed-loop data; prints JSON.
+    BenchTick(cli::bench_tick::BenchTickArgs),
+}
+
+fn main() -> ExitCode {
+    let result = match Cli::parse().command {
+        Command::Model(args) => cli::model::run(args),
+        Command::Traj(args) => cli::traj::run(args),
+        Command::StepResponse(args) => cli::step_response::run(args),
+        Command::BenchTick(args) => cli::bench_tick::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("lolnmpc: {error}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,9 @@
+//! The subcommands of the `lolnmpc` binary, one file each.
+
+pub mod bench_tick;
+pub mod model;
+pub mod step_response;
+pub mod traj;
+
+/// An error a subcommand reports to the user (printed as one line, exit code 2).
+pub type CliError = Box<dyn std::error::Error + Send + Sync>;

@@ -1,0 +1,1 @@
+//! experiment (work in progress).

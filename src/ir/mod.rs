@@ -1,0 +1,1 @@
+//! ir (work in progress).

@@ -1,0 +1,137 @@
+//! Generated models: one module per `generated/<model>.ir.json`, rendered by
+//! `build.rs` into `OUT_DIR`, plus the [`Model`] trait the runtime is generic over.
+//!
+//! Every function works on flat `f64` slices. Matrices are dense and
+//! column-major (nalgebra's layout): entry `(i, j)` of an `r x c` matrix is at
+//! `j * r + i`. A slice of the wrong length is misuse and returns
+//! [`DimensionError`]; nothing is read or written then.
+
+mod dimension_error;
+mod layout;
+
+pub use dimension_error::DimensionError;
+pub use layout::{Bound, StateGroup};
+
+/// Length of the flat full-state reference consumed by [`Model::reference`]:
+/// `p(3), q(4, w first), v(3), w(3), f(4)` (rotor thrusts, N, declared rotor order).
+pub const NREF: usize = 17;
+
+/// Length of the measurement vector consumed by [`Model::state_from_measurement`]:
+/// `p(3), q(4), v(3), w(3), f_esc(4)` (rotor thrusts estimated from ESC RPM, N),
+/// `i_rate(3)` (the low-level rate controller's integrator, normalised torque).
+pub const NMEAS: usize = 20;
+
+/// Length of the low-level command produced by [`Model::command`]:
+/// `collective thrust (N), body rates w_c (3, rad/s)`.
+pub const NCMD: usize = 4;
+
+/// Number of rotors of every model (the declared quad-x geometry).
+pub const NROTORS: usize = 4;
+
+/// A model generated from its IR: dimensions, names, defaults and the
+/// allocation-free functions the controller evaluates each tick.
+pub trait Model: Send + Sync + 'static {
+    /// The model's name (`standard`, `lol`, ...).
+    const NAME: &'static str;
+    /// State dimension.
+    const NX: usize;
+    /// Input dimension.
+    const NU: usize;
+    /// Parameter dimension.
+    const NP: usize;
+    /// Stage residual dimension.
+    const NY: usize;
+    /// Terminal residual dimension.
+    const NYE: usize;
+    /// Number of general path constraints `h(x, u)`.
+    const NH: usize;
+    /// State names, in state order.
+    const STATE_NAMES: &'static [&'static str];
+    /// State units.
+    const STATE_UNITS: &'static [&'static str];
+    /// Named contiguous state groups (`p`, `q`, `v`, `w`, `z`, `r`, ...).
+    const STATE_GROUPS: &'static [StateGroup];
+    /// Input names.
+    const INPUT_NAMES: &'static [&'static str];
+    /// Input units.
+    const INPUT_UNITS: &'static [&'static str];
+    /// Parameter names.
+    const PARAM_NAMES: &'static [&'static str];
+    /// Parameter units.
+    const PARAM_UNITS: &'static [&'static str];
+    /// Parameter defaults (the paper's NMPC configuration).
+    const PARAM_DEFAULTS: &'static [f64];
+    /// Stage residual component names.
+    const RESIDUAL_NAMES: &'static [&'static str];
+    /// Default stage weights, one per stage residual component.
+    const RESIDUAL_WEIGHTS: &'static [f64];
+    /// Terminal residual component names.
+    const TERMINAL_RESIDUAL_NAMES: &'static [&'static str];
+    /// Default terminal weights, one per terminal residual component.
+    const TERMINAL_WEIGHTS: &'static [f64];
+    /// Default input bounds, one per input.
+    const INPUT_BOUNDS: &'static [Bound];
+    /// Default state bounds (index into the state, bound).
+    const STATE_BOUNDS: &'static [(usize, Bound)];
+    /// Default bounds of the path constraints, one per row of `h`.
+    const CONSTRAINT_BOUNDS: &'static [Bound];
+    /// Longest RK4 substep the model declares stable over its whole input range (s).
+    const MAX_SUBSTEP: f64;
+
+    /// Continuous dynamics `xdot = f(x, u, p)`.
+    fn dynamics(x: &[f64], u: &[f64], p: &[f64], xdot: &mut [f64]) -> Result<(), DimensionError>;
+    /// One explicit RK4 step of length `dt`.
+    fn step(x: &[f64], u: &[f64], p: &[f64], dt: f64, x_next: &mut [f64]) -> Result<(), DimensionError>;
+    /// One RK4 step and its sensitivities `a = dx+/dx` (NX x NX), `b = dx+/du` (NX x NU).
+    #[allow(clippy::too_many_arguments)]
+    fn step_sens(
+        x: &[f64],
+        u: &[f64],
+        p: &[f64],
+        dt: f64,
+        x_next: &mut [f64],
+        a: &mut [f64],
+        b: &mut [f64],
+    ) -> Result<(), DimensionError>;
+    /// Stage residual `y(x, u; xref, uref)` (NY); the cost is `sum w_i y_i^2`.
+    fn residual(x: &[f64], u: &[f64], p: &[f64], xref: &[f64], uref: &[f64], y: &mut [f64]) -> Result<(), DimensionError>;
+    /// Stage residual and its Jacobians `jx` (NY x NX), `ju` (NY x NU).
+    #[allow(clippy::too_many_arguments)]
+    fn residual_jac(
+        x: &[f64],
+        u: &[f64],
+        p: &[f64],
+        xref: &[f64],
+        uref: &[f64],
+        y: &mut [f64],
+        jx: &mut [f64],
+        ju: &mut [f64],
+    ) -> Result<(), DimensionError>;
+    /// Terminal residual `y_e(x; xref)` (NYE).
+    fn terminal_residual(x: &[f64], p: &[f64], xref: &[f64], y: &mut [f64]) -> Result<(), DimensionError>;
+    /// Terminal residual and its Jacobian `jx` (NYE x NX).
+    fn terminal_residual_jac(x: &[f64], p: &[f64], xref: &[f64], y: &mut [f64], jx: &mut [f64]) -> Result<(), DimensionError>;
+    /// Path constraints `h(x, u)` (NH), bounded by [`Model::CONSTRAINT_BOUNDS`].
+    fn constraints(x: &[f64], u: &[f64], p: &[f64], h: &mut [f64]) -> Result<(), DimensionError>;
+    /// Path constraints and their Jacobians `jx` (NH x NX), `ju` (NH x NU).
+    #[allow(clippy::too_many_arguments)]
+    fn constraints_jac(
+        x: &[f64],
+        u: &[f64],
+        p: &[f64],
+        h: &mut [f64],
+        jx: &mut [f64],
+        ju: &mut [f64],
+    ) -> Result<(), DimensionError>;
+    /// The low-level command (see [`NCMD`]) from the first planned input `u0`,
+    /// the current state `x0` and the predicted state at node 1, `x1`.
+    fn command(x0: &[f64], u0: &[f64], x1: &[f64], p: &[f64], cmd: &mut [f64]) -> Result<(), DimensionError>;
+    /// Predicted rotor thrusts (N, [`NROTORS`]) at `(x, u)`.
+    fn rotor_thrusts(x: &[f64], u: &[f64], p: &[f64], f: &mut [f64]) -> Result<(), DimensionError>;
+    /// Stage reference `(xref, uref)` from a flat full-state reference (see [`NREF`]).
+    fn reference(r: &[f64], p: &[f64], xref: &mut [f64], uref: &mut [f64]) -> Result<(), DimensionError>;
+    /// Model state from a measurement vector (see [`NMEAS`]).
+    fn state_from_measurement(meas: &[f64], p: &[f64], x: &mut [f64]) -> Result<(), DimensionError>;
+}
+
+include!(concat!(env!("OUT_DIR"), "/models.rs"));

@@ -1,0 +1,1 @@
+//! qp (work in progress).

@@ -1,0 +1,1 @@
+//! traj (work in progress).
