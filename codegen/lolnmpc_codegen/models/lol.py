@@ -1,0 +1,142 @@
+"""The LoL-NMPC model: rigid body + state-space PI rate controller + PX4 mixer +
+first-order normalised rotor speed (the paper's section "Proposed LoL-NMPC
+Methodology")."""
+
+import casadi as ca
+
+from ..geometry import px4_mixer
+from ..model import Bound, Model, ResidualTerm
+from ..symbols import ROTORS, SCALAR, XYZ, Group, Layout, Parameter, Parameters
+from .common import (
+    F_MAX,
+    F_MIN,
+    MEASUREMENT,
+    REFERENCE,
+    RATE_LIMITS,
+    RIGID_BODY_GROUPS,
+    RIGID_BODY_PARAMETERS,
+    ROTOR_THRUST_WEIGHT,
+    rate_bounds,
+    rigid_body_derivative,
+    rigid_body_measurement,
+    rigid_body_reference,
+    tracking_residual,
+    vector_residual,
+)
+
+LOL_PARAMETERS = (
+    Parameter("kp_x", "1/(rad/s)", 0.060, "model rate P gain, roll"),
+    Parameter("kp_y", "1/(rad/s)", 0.060, "model rate P gain, pitch"),
+    Parameter("kp_z", "1/(rad/s)", 0.14, "model rate P gain, yaw"),
+    Parameter("ki_x", "1/rad", 0.0044, "model rate I gain, roll"),
+    Parameter("ki_y", "1/rad", 0.0044, "model rate I gain, pitch"),
+    Parameter("ki_z", "1/rad", 0.03, "model rate I gain, yaw"),
+    Parameter("k_mot", "s", 0.05, "first-order rotor speed time constant"),
+    Parameter("f_max", "N", F_MAX, "model thrust per rotor at normalised speed 1"),
+)
+
+INTEGRAL_BOUND = 1.0
+"""Bound on the modelled PID integral z (rad), per axis."""
+
+INTEGRAL_WEIGHT = 0.02
+COLLECTIVE_WEIGHT = 0.2
+RATE_COMMAND_WEIGHT = 12.0
+
+MAX_SUBSTEP = 0.04
+"""One RK4 step on 0.08 s makes the rate/motor loop grow above ~18 N collective;
+two (0.04 s) keep it stable up to 53.4 N (codegen/tests/test_stability.py)."""
+
+
+def lol_model():
+    """State p, q, v, w, z (3), r (4) = 20; input [t_c, w_c(3)].
+
+    The PI rate controller works on e = w_c - w with z_dot = e and normalised
+    torque tau_c = kp e + ki z; PX4's mixer G maps [t_c, tau_c] to the rotor
+    speed commands r_c (normalised speed == throttle, no clipping in the
+    model: the mixer rows are constrained instead); r_dot = (r_c - r) / k_mot
+    and f = f_max r (.) r.
+
+    The path constraints h = r_c = G [t_c; kp (w_c - w) + ki z] include the
+    ki z term (what the low-level controller really computes; the paper's
+    C matrix omits it), bounded by [sqrt(f_min / f_max), 1].
+    """
+    states = Layout(
+        "x",
+        RIGID_BODY_GROUPS + (Group("z", XYZ, "rad"), Group("r", ROTORS, "1")),
+    )
+    inputs = Layout("u", (Group("t_c", SCALAR, "1"), Group("w_c", XYZ, "rad/s")))
+    params = Parameters(RIGID_BODY_PARAMETERS + LOL_PARAMETERS)
+    x, u, p = states.symbol, inputs.symbol, params
+    xref = ca.SX.sym("xref", states.size)
+    uref = ca.SX.sym("uref", inputs.size)
+    x1 = ca.SX.sym("x1", states.size)
+    r = REFERENCE.symbol
+    meas = MEASUREMENT.symbol
+
+    f_max = p["f_max"]
+    kp = p.vector("kp_x", "kp_y", "kp_z")
+    ki = p.vector("ki_x", "ki_y", "ki_z")
+    t_c, w_c = inputs["t_c"], inputs["w_c"]
+    rate_error = w_c - states["w"]
+    torque_command = kp * rate_error + ki * states["z"]
+    rotor_command = px4_mixer() @ ca.vertcat(t_c, torque_command)
+    speed = states["r"]
+    thrusts = f_max * speed * speed
+    xdot = ca.vertcat(
+        rigid_body_derivative(states, p, thrusts),
+        rate_error,
+        (rotor_command - speed) / p["k_mot"],
+    )
+
+    def thrusts_of(vector):
+        rotor_speed = states.of(vector, "r")
+        return f_max * rotor_speed * rotor_speed
+
+    def collective_of(throttle):
+        return 4 * f_max * throttle * throttle
+
+    state_terms = tracking_residual(states, x, xref)
+    state_terms += vector_residual("z", states["z"] - states.of(xref, "z"), INTEGRAL_WEIGHT, XYZ)
+    state_terms += vector_residual("f", thrusts - thrusts_of(xref), ROTOR_THRUST_WEIGHT)
+    input_terms = [
+        ResidualTerm("collective", collective_of(t_c) - collective_of(inputs.of(uref, "t_c")), COLLECTIVE_WEIGHT)
+    ]
+    input_terms += vector_residual("w_c", w_c - inputs.of(uref, "w_c"), RATE_COMMAND_WEIGHT, XYZ)
+
+    reference_thrusts = ca.fmax(REFERENCE.of(r, "f"), 0)
+    reference_speeds = ca.sqrt(reference_thrusts / f_max)
+    reference_throttle = ca.sqrt(ca.sum1(reference_thrusts) / (4 * f_max))
+
+    state_bounds = rate_bounds(states)
+    for axis in XYZ:
+        state_bounds[f"z_{axis}"] = Bound(-INTEGRAL_BOUND, INTEGRAL_BOUND)
+    min_speed = (F_MIN / F_MAX) ** 0.5
+    return Model(
+        name="lol",
+        description="LoL-NMPC: rigid body + PI rate controller + PX4 mixer + first-order rotor speed (20 states, 4 inputs)",
+        states=states,
+        inputs=inputs,
+        params=params,
+        xdot=xdot,
+        xref=xref,
+        uref=uref,
+        residual=state_terms + input_terms,
+        terminal_residual=state_terms,
+        constraints=rotor_command,
+        constraint_bounds=[Bound(min_speed, 1.0)] * 4,
+        input_bounds=[Bound(min_speed, (53.4 / (4 * F_MAX)) ** 0.5)] + [Bound(-l, l) for l in RATE_LIMITS],
+        state_bounds=state_bounds,
+        x1=x1,
+        command=ca.vertcat(collective_of(t_c), w_c),
+        rotor_thrusts=thrusts,
+        reference=r,
+        reference_state=rigid_body_reference(states, r, ca.vertcat(ca.DM.zeros(3), reference_speeds)),
+        reference_input=ca.vertcat(reference_throttle, REFERENCE.of(r, "w")),
+        measurement=meas,
+        state_from_measurement=ca.vertcat(
+            rigid_body_measurement(meas),
+            MEASUREMENT.of(meas, "i_rate") / ki,
+            ca.sqrt(ca.fmax(MEASUREMENT.of(meas, "f_esc"), 0) / f_max),
+        ),
+        max_substep=MAX_SUBSTEP,
+    )
