@@ -42,9 +42,11 @@ INTEGRAL_WEIGHT = 0.02
 COLLECTIVE_WEIGHT = 0.2
 RATE_COMMAND_WEIGHT = 12.0
 
-MAX_SUBSTEP = 0.04
-"""One RK4 step on 0.08 s makes the rate/motor loop grow above ~18 N collective;
-two (0.04 s) keep it stable up to 53.4 N (codegen/tests/test_stability.py)."""
+MAX_SUBSTEP = 0.02
+"""One RK4 step on 0.08 s makes the rate/motor loop grow above ~18 N collective
+(x4.4 per interval at 53.4 N); 0.04 s substeps are stable but miss up to 11 % of
+a hard rate reversal's increment; 0.02 s substeps are stable and within 1 %
+over 2 - 53.4 N (codegen/tests/test_stability.py)."""
 
 
 def lol_model():

@@ -23,8 +23,10 @@ from .common import (
 
 MOTOR_FORCE_PARAMETERS = (Parameter("k_mot_f", "s", 0.05, "first-order rotor thrust time constant"),)
 
-MAX_SUBSTEP = 0.08
-"""The thrust pole (-1/k_mot_f = -20/s) is inside RK4's stability region at 0.08 s."""
+MAX_SUBSTEP = 0.04
+"""The motor pole (-1/k = -20/s) is stable under RK4 even at 0.08 s, but one
+0.08 s step misses 8 % of a manoeuvre's increment; 0.04 s substeps stay within
+1 % (codegen/tests/test_stability.py)."""
 
 
 def motor_force_model():

@@ -26,8 +26,10 @@ MOTOR_SPEED_PARAMETERS = (
     Parameter("f_max", "N", F_MAX, "thrust at normalised rotor speed 1 (c_f of f = c_f Omega^2)"),
 )
 
-MAX_SUBSTEP = 0.08
-"""The motor pole (-1/k_mot = -20/s) is inside RK4's stability region at 0.08 s."""
+MAX_SUBSTEP = 0.04
+"""The motor pole (-1/k = -20/s) is stable under RK4 even at 0.08 s, but one
+0.08 s step misses 8 % of a manoeuvre's increment; 0.04 s substeps stay within
+1 % (codegen/tests/test_stability.py)."""
 
 
 def motor_speed_model():
