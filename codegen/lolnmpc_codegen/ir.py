@@ -14,12 +14,24 @@ SCHEMA_VERSION = 1
 
 PACKAGE_DIR = Path(__file__).resolve().parent
 
+NOT_IR_SOURCES = ("cpc", "qp_reference.py")
+"""Parts of the package the model IR does not depend on (trajectory and QP tools)."""
+
+
+def ir_sources():
+    """The codegen sources the IR is made from, sorted."""
+    return sorted(
+        path
+        for path in PACKAGE_DIR.rglob("*.py")
+        if path.relative_to(PACKAGE_DIR).parts[0] not in NOT_IR_SOURCES
+    ) + [PACKAGE_DIR.parent / "pyproject.toml"]
+
 
 def source_hash():
-    """sha256 over the codegen sources: sorted relative paths and their contents."""
+    """sha256 over the IR's codegen sources: sorted relative paths and their contents."""
     digest = hashlib.sha256()
     root = PACKAGE_DIR.parent
-    files = sorted(PACKAGE_DIR.rglob("*.py")) + [root / "pyproject.toml"]
+    files = ir_sources()
     for path in files:
         digest.update(path.relative_to(root).as_posix().encode())
         digest.update(b"\0")
