@@ -1,0 +1,74 @@
+//! Errors of the simulator: bad configuration files and misuse of the facade.
+
+use std::fmt;
+
+/// A vehicle configuration that could not be read, parsed or accepted.
+///
+/// The message always names the file, and the key when one is at fault.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigError {
+    message: String,
+}
+
+impl ConfigError {
+    /// A key whose value is out of range: `key`, what was found, what was expected.
+    pub(crate) fn invalid(key: &str, found: impl fmt::Display, expected: &str) -> Self {
+        Self { message: format!("{key} = {found}: expected {expected}") }
+    }
+
+    /// Prefixes the message with the file it came from.
+    pub(crate) fn in_file(self, source: &str) -> Self {
+        Self { message: format!("{source}: {}", self.message) }
+    }
+
+    /// The file could not be read.
+    pub(crate) fn io(source: &str, error: &std::io::Error) -> Self {
+        Self { message: format!("{source}: cannot read the vehicle file: {error}") }
+    }
+
+    /// The file is not valid TOML, or a key is unknown, missing or of the wrong type.
+    pub(crate) fn parse(source: &str, error: &toml::de::Error) -> Self {
+        Self { message: format!("{source}: {}", error.to_string().trim_end()) }
+    }
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+/// Misuse of the [`Simulator`](super::Simulator): a command or time step it cannot accept.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SimError {
+    /// The collective throttle is not finite or outside [0, 1].
+    Throttle(f64),
+    /// A body-rate command component is not finite (axis index, value).
+    BodyRate(usize, f64),
+    /// The time step is not positive and finite, or not a whole number of physics steps.
+    TimeStep {
+        /// The requested step (s).
+        dt: f64,
+        /// The physics step (s).
+        physics_dt: f64,
+    },
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimError::Throttle(t) => write!(f, "throttle command {t}: expected a finite value in [0, 1]"),
+            SimError::BodyRate(axis, w) => {
+                write!(f, "body-rate command {w} on axis {axis}: expected a finite rate (rad/s)")
+            }
+            SimError::TimeStep { dt, physics_dt } => write!(
+                f,
+                "time step {dt} s: expected a positive whole multiple of the physics step {physics_dt} s"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SimError {}

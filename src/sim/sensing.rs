@@ -1,0 +1,113 @@
+//! What a high-level controller measures: state samples at a fixed rate,
+//! aged by a latency and perturbed by Gaussian noise, rotor thrusts from
+//! sample-and-hold ESC RPM telemetry, and PX4's rate integrator. The result
+//! is the flat measurement vector of [`crate::models::NMEAS`]:
+//! `p(3), q(4, w first), v(3), w(3), f_esc(4) (N), i_rate(3) (FLU)`.
+
+use std::collections::VecDeque;
+
+use nalgebra::{UnitQuaternion, Vector3, Vector4};
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+
+use super::config::{SensingConfig, VehicleConfig};
+use super::propulsion::Propulsion;
+use super::schedule::{to_ns, Schedule};
+use super::state::VehicleState;
+use crate::models::NMEAS;
+
+/// The true quantities the sensors look at, at one physics step.
+#[derive(Debug, Clone, Copy)]
+struct Snapshot {
+    state: VehicleState,
+    integrator_flu: Vector3<f64>,
+}
+
+/// The sensors and their latest published measurement.
+#[derive(Debug, Clone)]
+pub(crate) struct Sensing {
+    config: SensingConfig,
+    propulsion: Propulsion,
+    history: VecDeque<Snapshot>,
+    latency_steps: usize,
+    state_schedule: Schedule,
+    rpm_schedule: Schedule,
+    held_speed: Vector4<f64>,
+    measurement: [f64; NMEAS],
+    measured_at_ns: u64,
+    physics_dt_ns: u64,
+}
+
+impl Sensing {
+    /// Sensors of a vehicle stepped every `physics_dt_ns`.
+    pub(crate) fn new(config: &VehicleConfig, physics_dt_ns: u64) -> Self {
+        let latency_steps = (to_ns(config.sensing.latency_s) as f64 / physics_dt_ns as f64).round() as usize;
+        Self {
+            config: config.sensing.clone(),
+            propulsion: Propulsion::new(&config.propulsion),
+            history: VecDeque::with_capacity(latency_steps + 1),
+            latency_steps,
+            state_schedule: Schedule::at_rate(config.sensing.state_rate_hz),
+            rpm_schedule: Schedule::at_rate(config.sensing.rpm_telemetry_rate_hz),
+            held_speed: Vector4::zeros(),
+            measurement: [0.0; NMEAS],
+            measured_at_ns: 0,
+            physics_dt_ns,
+        }
+    }
+
+    /// Records the true state after a physics step at `now_ns` and publishes
+    /// the samples that are due.
+    pub(crate) fn record(&mut self, now_ns: u64, state: &VehicleState, integrator_flu: Vector3<f64>, rng: &mut ChaCha8Rng) {
+        if self.history.len() > self.latency_steps {
+            self.history.pop_front();
+        }
+        self.history.push_back(Snapshot { state: *state, integrator_flu });
+        if self.rpm_schedule.due(now_ns) {
+            let sigma = self.config.rotor_speed_noise;
+            self.held_speed = state.rotor_speed.map(|w| w + sigma * gaussian(rng));
+        }
+        if self.state_schedule.due(now_ns) {
+            // Until the history is as long as the latency, the oldest snapshot stands in.
+            let aged = self.history[0];
+            let age_ns = (self.history.len() as u64 - 1) * self.physics_dt_ns;
+            self.measured_at_ns = now_ns - age_ns;
+            self.publish(&aged, rng);
+        }
+    }
+
+    fn publish(&mut self, snapshot: &Snapshot, rng: &mut ChaCha8Rng) {
+        let c = &self.config;
+        let state = &snapshot.state;
+        let mut noise = |sigma: f64| Vector3::from_fn(|_, _| sigma * gaussian(rng));
+        let position = state.position + noise(c.position_noise_m);
+        let tilt = UnitQuaternion::from_scaled_axis(noise(c.attitude_noise_rad));
+        let attitude = (state.attitude * tilt).into_inner();
+        let velocity = state.velocity + noise(c.velocity_noise_m_s);
+        let rate = state.body_rate + noise(c.rate_noise_rad_s);
+        let thrust = self.held_speed.map(|w| self.propulsion.thrust(w));
+        let m = &mut self.measurement;
+        m[0..3].copy_from_slice(position.as_slice());
+        m[3..7].copy_from_slice(&[attitude.w, attitude.i, attitude.j, attitude.k]);
+        m[7..10].copy_from_slice(velocity.as_slice());
+        m[10..13].copy_from_slice(rate.as_slice());
+        m[13..17].copy_from_slice(thrust.as_slice());
+        m[17..20].copy_from_slice(snapshot.integrator_flu.as_slice());
+    }
+
+    /// The latest published measurement.
+    pub(crate) fn measurement(&self) -> &[f64; NMEAS] {
+        &self.measurement
+    }
+
+    /// The physics time the latest measurement shows (ns): its publication time minus the latency.
+    pub(crate) fn measured_at_ns(&self) -> u64 {
+        self.measured_at_ns
+    }
+}
+
+/// One standard normal sample.
+fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
+    rng.sample(StandardNormal)
+}

@@ -1,0 +1,150 @@
+//! The closed-loop plant an experiment drives: vehicle physics and PX4's
+//! rate loop in lockstep, plus the sensors.
+
+use nalgebra::{Vector3, Vector4};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::config::VehicleConfig;
+use super::error::{ConfigError, SimError};
+use super::low_level::LowLevelController;
+use super::propulsion::Propulsion;
+use super::schedule::{to_ns, NS_PER_S};
+use super::sensing::Sensing;
+use super::state::VehicleState;
+use super::vehicle::Vehicle;
+use crate::models::NMEAS;
+
+/// Plant plus low-level controller plus sensors, advanced in fixed physics steps.
+///
+/// Each physics step first runs PX4's rate loop when it is due (every
+/// `physics_rate / rate_loop` steps, starting at step 0) on the current true
+/// body rate, then integrates the vehicle one RK4 step with the resulting
+/// rotor-speed references held, then lets the sensors sample. The same
+/// configuration, seed, initial state and commands give the same flight, bit for bit.
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    vehicle: Vehicle,
+    propulsion: Propulsion,
+    low_level: LowLevelController,
+    sensing: Sensing,
+    rng: ChaCha8Rng,
+    state: VehicleState,
+    throttle: f64,
+    rates_flu: Vector3<f64>,
+    speed_reference: Vector4<f64>,
+    steps: u64,
+    steps_per_rate_loop: u64,
+    physics_dt_ns: u64,
+}
+
+impl Simulator {
+    /// A simulator of `config` starting at `initial`, its noise drawn from `seed`.
+    ///
+    /// The command starts as the vehicle's hover throttle with zero body rates.
+    pub fn new(config: &VehicleConfig, seed: u64, initial: VehicleState) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let physics_dt_ns = to_ns(config.physics_dt());
+        let steps_per_rate_loop = (config.simulation.physics_rate_hz / config.px4.rate_loop_hz).round() as u64;
+        let mut simulator = Self {
+            vehicle: Vehicle::new(config),
+            propulsion: Propulsion::new(&config.propulsion),
+            low_level: LowLevelController::new(config, initial.body_rate),
+            sensing: Sensing::new(config, physics_dt_ns),
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            state: initial,
+            throttle: VehicleState::hover_throttle(config),
+            rates_flu: Vector3::zeros(),
+            speed_reference: initial.rotor_speed,
+            steps: 0,
+            steps_per_rate_loop,
+            physics_dt_ns,
+        };
+        simulator.sensing.record(0, &initial, Vector3::zeros(), &mut simulator.rng);
+        Ok(simulator)
+    }
+
+    /// The offboard command PX4 receives: collective throttle in [0, 1] and
+    /// body rates (FLU, rad/s). It takes effect at the next rate-loop iteration.
+    pub fn set_command(&mut self, throttle: f64, body_rates: [f64; 3]) -> Result<(), SimError> {
+        if !(throttle.is_finite() && (0.0..=1.0).contains(&throttle)) {
+            return Err(SimError::Throttle(throttle));
+        }
+        if let Some(axis) = body_rates.iter().position(|w| !w.is_finite()) {
+            return Err(SimError::BodyRate(axis, body_rates[axis]));
+        }
+        self.throttle = throttle;
+        self.rates_flu = Vector3::from(body_rates);
+        Ok(())
+    }
+
+    /// Runs physics and rate loop until the time has advanced by `dt` (s), a
+    /// positive whole number of physics steps.
+    pub fn advance(&mut self, dt: f64) -> Result<(), SimError> {
+        let physics_dt = self.physics_dt_ns as f64 / NS_PER_S;
+        let steps = dt / physics_dt;
+        if !(steps.is_finite() && steps >= 0.5 && (steps - steps.round()).abs() < 1e-6) {
+            return Err(SimError::TimeStep { dt, physics_dt });
+        }
+        for _ in 0..steps.round() as u64 {
+            self.physics_step(physics_dt);
+        }
+        Ok(())
+    }
+
+    fn physics_step(&mut self, physics_dt: f64) {
+        if self.steps % self.steps_per_rate_loop == 0 {
+            let outputs = self.low_level.update(self.state.body_rate, self.rates_flu, self.throttle);
+            self.speed_reference = Vector4::from(outputs.map(|u| self.propulsion.speed_reference(u)));
+        }
+        self.vehicle.step(&mut self.state, &self.speed_reference, physics_dt);
+        self.steps += 1;
+        let now_ns = self.steps * self.physics_dt_ns;
+        self.sensing.record(now_ns, &self.state, self.low_level.integrator_flu(), &mut self.rng);
+    }
+
+    /// The latest published measurement (see [`crate::models::NMEAS`]).
+    pub fn measurement(&self) -> &[f64; NMEAS] {
+        self.sensing.measurement()
+    }
+
+    /// The time the latest measurement shows (s): when it was sampled, before its latency.
+    pub fn measurement_time(&self) -> f64 {
+        self.sensing.measured_at_ns() as f64 / NS_PER_S
+    }
+
+    /// The true plant state now.
+    pub fn true_state(&self) -> &VehicleState {
+        &self.state
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        (self.steps * self.physics_dt_ns) as f64 / NS_PER_S
+    }
+
+    /// True normalised rotor speeds (PX4 motor order).
+    pub fn rotor_speeds(&self) -> Vector4<f64> {
+        self.state.rotor_speed
+    }
+
+    /// True rotor thrusts (N, PX4 motor order).
+    pub fn rotor_thrusts(&self) -> Vector4<f64> {
+        self.vehicle.rotor_thrusts(&self.state.rotor_speed)
+    }
+
+    /// The mixer's latest motor outputs in [0, 1] (PX4 motor order).
+    pub fn motor_outputs(&self) -> [f64; 4] {
+        self.low_level.outputs()
+    }
+
+    /// PX4's rate integrator now (FLU, normalised torque).
+    pub fn rate_integrator(&self) -> Vector3<f64> {
+        self.low_level.integrator_flu()
+    }
+
+    /// The command in force: collective throttle and body rates (FLU, rad/s).
+    pub fn command(&self) -> (f64, [f64; 3]) {
+        (self.throttle, self.rates_flu.into())
+    }
+}
