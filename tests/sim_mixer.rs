@@ -1,0 +1,130 @@
+//! PX4 1.13 MultirotorMixer, quad_x: hand-computed cases for each airmode,
+//! saturation at both ends, the half-gain second pass, the yaw headroom,
+//! THR_MDL_FAC and the saturation flags.
+#![cfg(feature = "sim")]
+
+use lolnmpc::sim::{Airmode, Mixer, Saturation, VehicleConfig};
+
+/// Hand arithmetic below is carried to 5 decimals.
+const TOL: f64 = 1e-4;
+
+/// The paper vehicle's mixer with the given airmode.
+fn mixer(airmode: Airmode) -> Mixer {
+    let mut config = VehicleConfig::paper();
+    config.px4.mc_airmode = airmode;
+    Mixer::new(&config)
+}
+
+fn assert_outputs(found: [f64; 4], expected: [f64; 4]) {
+    for (f, e) in found.iter().zip(expected) {
+        assert!((f - e).abs() < TOL, "outputs {found:?}, expected {expected:?}");
+    }
+}
+
+const NONE: Saturation = Saturation { positive: [false; 3], negative: [false; 3] };
+
+#[test]
+fn unsaturated_mix_is_the_table_in_every_airmode() {
+    // roll 0.1, pitch 0.05, yaw 0.02, thrust 0.5 through the rows
+    // m1 (-h, h, 1), m2 (h, -h, 1), m3 (h, h, -1), m4 (-h, -h, -1), h = 0.70711.
+    for airmode in [Airmode::Disabled, Airmode::RollPitch, Airmode::RollPitchYaw] {
+        let (out, sat) = mixer(airmode).mix([0.1, 0.05, 0.02], 0.5);
+        assert_outputs(out, [0.48464, 0.55536, 0.58607, 0.37393]);
+        assert_eq!(sat, NONE);
+    }
+}
+
+#[test]
+fn airmode_2_shifts_thrust_down_at_the_top() {
+    // thrust 0.9, roll 0.3: m2, m3 at 1.11213 -> thrust shifted by -0.11213.
+    let (out, sat) = mixer(Airmode::RollPitchYaw).mix([0.3, 0.0, 0.0], 0.9);
+    assert_outputs(out, [0.57574, 1.0, 1.0, 0.57574]);
+    assert_eq!(sat, NONE);
+}
+
+#[test]
+fn low_end_each_airmode() {
+    // thrust 0.1, roll 0.3: raw (-0.11213, 0.31213, 0.31213, -0.11213).
+    // Disabled: thrust may not rise; roll is cut by 0.15858 -> (0, 0.2, 0.2, 0).
+    let (out, sat) = mixer(Airmode::Disabled).mix([0.3, 0.0, 0.0], 0.1);
+    assert_outputs(out, [0.0, 0.2, 0.2, 0.0]);
+    // m1 (-h, h, 1) and m4 (-h, -h, -1) at the lower limit.
+    assert_eq!(sat, Saturation { positive: [true, true, true], negative: [false, true, true] });
+    // Roll/pitch airmodes raise the thrust by 0.11213 and keep the roll.
+    let (out, sat) = mixer(Airmode::RollPitch).mix([0.3, 0.0, 0.0], 0.1);
+    assert_outputs(out, [0.0, 0.42426, 0.42426, 0.0]);
+    assert_eq!(sat, Saturation { positive: [false, false, true], negative: [false, false, true] });
+    let (out, sat) = mixer(Airmode::RollPitchYaw).mix([0.3, 0.0, 0.0], 0.1);
+    assert_outputs(out, [0.0, 0.42426, 0.42426, 0.0]);
+    assert_eq!(sat, NONE);
+}
+
+#[test]
+fn airmode_2_sacrifices_yaw_first() {
+    // thrust 0.5, roll 0.5, yaw 0.5: raw (0.64645, 1.35355, 0.35355, -0.35355);
+    // the thrust shift cancels (k_min + k_max = 0), the yaw shift is -0.35355.
+    let (out, sat) = mixer(Airmode::RollPitchYaw).mix([0.5, 0.0, 0.5], 0.5);
+    assert_outputs(out, [0.29289, 1.0, 0.70711, 0.0]);
+    assert_eq!(sat, NONE);
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let roll = h * (-out[0] + out[1] + out[2] - out[3]) / 2.0;
+    let yaw = (out[0] + out[1] - out[2] - out[3]) / 4.0;
+    assert!((roll - 0.5).abs() < TOL, "roll kept: {roll}");
+    assert!((yaw - 0.14645).abs() < TOL, "yaw reduced: {yaw}");
+}
+
+#[test]
+fn yaw_headroom_above_full_thrust() {
+    // thrust 0.9, yaw 0.3: (1.2, 1.2, 0.6, 0.6).
+    // Airmode 2 lowers the thrust and keeps the yaw.
+    let (out, _) = mixer(Airmode::RollPitchYaw).mix([0.0, 0.0, 0.3], 0.9);
+    assert_outputs(out, [1.0, 1.0, 0.4, 0.4]);
+    // Airmodes 0 and 1: yaw cut to the 1.15 headroom (-0.05), then thrust reduced (-0.15).
+    for airmode in [Airmode::Disabled, Airmode::RollPitch] {
+        let (out, sat) = mixer(airmode).mix([0.0, 0.0, 0.3], 0.9);
+        assert_outputs(out, [1.0, 1.0, 0.5, 0.5]);
+        assert_eq!(sat, NONE);
+    }
+}
+
+#[test]
+fn half_gain_second_pass_equilibrates() {
+    // Disabled, thrust 0.5, roll 0.2, pitch 1.0: raw (1.06569, -0.06569, 1.34853, -0.34853).
+    // Roll pass: k1 = -0.4 flips the imbalance, k2 = 0.5 * 0.4 = 0.2 levels it (roll -> 0);
+    // pitch pass: k1 = -0.29289 -> (1, 0, 1, 0). Without the half pass it would end at
+    // (1, 0, 0.71716, 0.28284).
+    let (out, sat) = mixer(Airmode::Disabled).mix([0.2, 1.0, 0.0], 0.5);
+    assert_outputs(out, [1.0, 0.0, 1.0, 0.0]);
+    // m2 (h, -h, 1) and m4 (-h, -h, -1) at the lower limit.
+    assert_eq!(sat, Saturation { positive: [true, true, true], negative: [true, false, true] });
+}
+
+#[test]
+fn saturation_at_both_ends_airmode_2() {
+    // thrust 0.9, roll 1.0: raw (0.19289, 1.60711, 1.60711, 0.19289); thrust k1 = -0.60711,
+    // k2 = 0.5 * 0.41421 -> (-0.20711, 1.20711, 1.20711, -0.20711), clipped to [0, 1].
+    let (out, sat) = mixer(Airmode::RollPitchYaw).mix([1.0, 0.0, 0.0], 0.9);
+    assert_outputs(out, [0.0, 1.0, 1.0, 0.0]);
+    assert_eq!(sat, NONE);
+}
+
+#[test]
+fn inputs_are_clamped_as_px4_does() {
+    // Torques beyond +-1 and thrust beyond [0, 1] are constrained before mixing.
+    let m = mixer(Airmode::RollPitchYaw);
+    assert_eq!(m.mix([3.0, 0.0, 0.0], 2.0), m.mix([1.0, 0.0, 0.0], 1.0));
+    let (out, _) = m.mix([0.0; 3], -0.5);
+    assert_eq!(out, [0.0; 4]);
+}
+
+#[test]
+fn thrust_model_factor_inverts_the_quadratic() {
+    // THR_MDL_FAC a: the output pwm solves (1 - a) pwm + a pwm^2 = u.
+    let mut config = VehicleConfig::paper();
+    config.px4.thr_mdl_fac = 0.3;
+    let (out, _) = Mixer::new(&config).mix([0.0; 3], 0.5);
+    for pwm in out {
+        assert!((0.7 * pwm + 0.3 * pwm * pwm - 0.5).abs() < 1e-12);
+        assert!((pwm - 0.57338).abs() < TOL);
+    }
+}
