@@ -1,0 +1,107 @@
+//! Sensing: measurement layout (models::NMEAS), latency, RPM telemetry
+//! sample-and-hold, noise statistics.
+#![cfg(feature = "sim")]
+
+use lolnmpc::models::NMEAS;
+use lolnmpc::sim::{Simulator, VehicleConfig, VehicleState};
+use nalgebra::Vector3;
+
+/// A manoeuvring flight of the given configuration (roll and yaw rates, more throttle).
+fn manoeuvring(config: &VehicleConfig) -> Simulator {
+    let initial = VehicleState::hover(config, Vector3::new(0.0, 0.0, 5.0), 0.0);
+    let mut sim = Simulator::new(config, 9, initial).unwrap();
+    sim.set_command(VehicleState::hover_throttle(config) + 0.1, [1.0, 0.0, 0.5]).unwrap();
+    sim
+}
+
+/// The true state as the first 13 measurement entries: p, q (w first), v, w.
+fn truth_vector(sim: &Simulator) -> [f64; 13] {
+    let s = sim.true_state();
+    let q = s.attitude.quaternion();
+    let mut x = [0.0; 13];
+    x[0..3].copy_from_slice(s.position.as_slice());
+    x[3..7].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+    x[7..10].copy_from_slice(s.velocity.as_slice());
+    x[10..13].copy_from_slice(s.body_rate.as_slice());
+    x
+}
+
+#[test]
+fn noise_free_measurement_is_the_true_state() {
+    let config = VehicleConfig::paper();
+    let mut sim = manoeuvring(&config);
+    sim.advance(0.5).unwrap();
+    let meas = sim.measurement();
+    assert_eq!(meas.len(), NMEAS);
+    let truth = truth_vector(&sim);
+    for i in 0..13 {
+        assert!((meas[i] - truth[i]).abs() < 1e-12, "entry {i}: {} vs {}", meas[i], truth[i]);
+    }
+    for axis in 0..3 {
+        assert_eq!(meas[17 + axis], sim.rate_integrator()[axis]);
+    }
+    assert!(sim.rate_integrator().norm() > 0.0, "the integrator is exercised");
+}
+
+#[test]
+fn latency_shows_the_state_of_the_past() {
+    let mut config = VehicleConfig::paper();
+    config.sensing.latency_s = 0.03;
+    let mut delayed = manoeuvring(&config);
+    let mut reference = manoeuvring(&VehicleConfig::paper());
+    reference.advance(0.47).unwrap();
+    let past = truth_vector(&reference);
+    delayed.advance(0.5).unwrap();
+    assert!((delayed.measurement_time() - 0.47).abs() < 1e-12);
+    for i in 0..13 {
+        assert!((delayed.measurement()[i] - past[i]).abs() < 1e-12, "entry {i}");
+    }
+}
+
+#[test]
+fn rotor_thrusts_are_held_between_telemetry_samples() {
+    // 65 Hz telemetry: samples at k * 15.384615 ms, rounded up to the 1 ms physics clock.
+    let config = VehicleConfig::paper();
+    let mut sim = manoeuvring(&config);
+    let mut changes = Vec::new();
+    let mut last = sim.measurement()[13..17].to_vec();
+    for k in 1..=100 {
+        sim.advance(0.01).unwrap();
+        let now = sim.measurement()[13..17].to_vec();
+        if now != last {
+            changes.push(k);
+        }
+        last = now;
+    }
+    // Over 1 s of 100 Hz publication about 65 samples see a new telemetry value, and no
+    // three consecutive ones all do (three telemetry samples span 30.8 ms > 30 ms).
+    assert!((60..=66).contains(&changes.len()), "{} changes", changes.len());
+    assert!(changes.windows(3).all(|w| w[2] - w[0] >= 3), "{changes:?}");
+    // The held value is the thrust law at the held speed (within its rotor thrust range).
+    let f = &sim.measurement()[13..17];
+    assert!(f.iter().all(|&fi| fi > 0.0 && fi < 20.21));
+}
+
+#[test]
+fn noise_has_the_configured_spread() {
+    let mut config = VehicleConfig::paper();
+    config.sensing.position_noise_m = 0.02;
+    config.sensing.velocity_noise_m_s = 0.05;
+    let initial = VehicleState::hover(&config, Vector3::zeros(), 0.0);
+    let mut sim = Simulator::new(&config, 5, initial).unwrap();
+    let (mut sp, mut sv, mut n) = (0.0, 0.0, 0.0);
+    for _ in 0..2000 {
+        sim.advance(0.01).unwrap();
+        let meas = sim.measurement();
+        let truth = truth_vector(&sim);
+        for axis in 0..3 {
+            sp += (meas[axis] - truth[axis]).powi(2);
+            sv += (meas[7 + axis] - truth[7 + axis]).powi(2);
+        }
+        n += 3.0;
+    }
+    let (std_p, std_v) = ((sp / n).sqrt(), (sv / n).sqrt());
+    // 6000 samples: the sample standard deviation is within ~2 % (1 sigma) of the truth.
+    assert!((std_p - 0.02).abs() < 0.1 * 0.02, "position noise std {std_p}");
+    assert!((std_v - 0.05).abs() < 0.1 * 0.05, "velocity noise std {std_v}");
+}
