@@ -7,10 +7,14 @@
 //! [`DimensionError`]; nothing is read or written then.
 
 mod dimension_error;
+mod fixed_size;
 mod layout;
+mod visitor;
 
 pub use dimension_error::DimensionError;
+use fixed_size::{fixed, fixed_mut};
 pub use layout::{Bound, StateGroup};
+pub use visitor::ModelVisitor;
 
 /// Length of the flat full-state reference consumed by [`Model::reference`]:
 /// `p(3), q(4, w first), v(3), w(3), f(4)` (rotor thrusts, N, declared rotor order).
