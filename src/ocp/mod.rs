@@ -1,1 +1,21 @@
-//! ocp (work in progress).
+//! The optimal control problem of one controller: time grid, resolved
+//! configuration, the per-tick linearisation and its assembly into a QP
+//! (full condensing, partial condensing or sparse).
+
+mod assemble;
+mod condense;
+mod config;
+pub(crate) mod dense;
+mod formulation;
+mod grid;
+mod layout;
+mod linearise;
+mod stage_data;
+
+pub use assemble::QpAssembler;
+pub use config::OcpConfig;
+pub use formulation::QpFormulation;
+pub use grid::TimeGrid;
+pub use layout::{Block, QpLayout};
+pub use linearise::{linearise, LineariseWork};
+pub use stage_data::OcpData;

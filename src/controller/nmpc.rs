@@ -1,0 +1,103 @@
+//! The controller: every buffer is allocated here, once.
+
+use std::marker::PhantomData;
+
+use crate::models::{Model, NCMD};
+use crate::ocp::{LineariseWork, OcpConfig, OcpData, QpAssembler};
+use crate::qp::{ClarabelBackend, QpBackend, QpProblem};
+
+use super::plan::Plan;
+use super::resolve::{hover_command, resolve};
+use super::{NmpcError, NmpcSettings, TickStats};
+
+/// A real-time-iteration NMPC for model `M`, solving one QP per tick with backend `B`.
+pub struct Nmpc<M: Model, B: QpBackend = ClarabelBackend> {
+    pub(crate) cfg: OcpConfig,
+    pub(crate) data: OcpData,
+    pub(crate) lin_work: LineariseWork,
+    pub(crate) assembler: QpAssembler,
+    pub(crate) qp: QpProblem,
+    pub(crate) backend: B,
+    /// The current plan.
+    pub(crate) plan: Plan,
+    /// The previous plan shifted to now (the initial guess and fallback 1).
+    pub(crate) guess: Plan,
+    pub(crate) xref: Vec<f64>,
+    pub(crate) uref: Vec<f64>,
+    pub(crate) dx: Vec<f64>,
+    pub(crate) du: Vec<f64>,
+    pub(crate) safe_command: [f64; NCMD],
+    pub(crate) stats: TickStats,
+    pub(crate) model: PhantomData<M>,
+}
+
+impl<M: Model, B: QpBackend> Nmpc<M, B> {
+    /// A controller for `settings`; names are resolved against `M` here, and the
+    /// QP structure and the solver are set up.
+    pub fn new(settings: &NmpcSettings) -> Result<Self, NmpcError> {
+        let cfg = resolve::<M>(settings)?;
+        let safe_command = hover_command::<M>(&cfg.params)?;
+        let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
+        let assembler = QpAssembler::new(&cfg);
+        let qp = assembler.problem();
+        let backend = B::new(&qp, &settings.solver).map_err(NmpcError::Solver)?;
+        Ok(Self {
+            data: OcpData::new(&cfg),
+            lin_work: LineariseWork::new(&cfg),
+            assembler,
+            qp,
+            backend,
+            plan: Plan::new(n, nx, nu),
+            guess: Plan::new(n, nx, nu),
+            xref: vec![0.0; (n + 1) * nx],
+            uref: vec![0.0; (n + 1) * nu],
+            dx: vec![0.0; (n + 1) * nx],
+            du: vec![0.0; n * nu],
+            safe_command,
+            stats: TickStats::default(),
+            model: PhantomData,
+            cfg,
+        })
+    }
+
+    /// The resolved OCP configuration.
+    pub fn config(&self) -> &OcpConfig {
+        &self.cfg
+    }
+
+    /// Planned states, `(N+1) x NX` (node 0 is the last measurement).
+    pub fn planned_states(&self) -> &[f64] {
+        &self.plan.xs
+    }
+
+    /// Planned inputs, `N x NU`.
+    pub fn planned_inputs(&self) -> &[f64] {
+        &self.plan.us
+    }
+
+    /// Whether a plan is held (false before the first successful tick and after a
+    /// safe-command fallback or [`Nmpc::reset`]).
+    pub fn has_plan(&self) -> bool {
+        self.plan.valid
+    }
+
+    /// Counters over all ticks so far.
+    pub fn stats(&self) -> &TickStats {
+        &self.stats
+    }
+
+    /// The command sent when no plan can be used: `[mass * gravity, 0, 0, 0]`.
+    pub fn safe_command(&self) -> [f64; NCMD] {
+        self.safe_command
+    }
+
+    /// The QP handed to the solver at the last tick (for inspection and tests).
+    pub fn last_qp(&self) -> &QpProblem {
+        &self.qp
+    }
+
+    /// Drops the plan: the next tick starts from the measurement and the reference inputs.
+    pub fn reset(&mut self) {
+        self.plan.valid = false;
+    }
+}

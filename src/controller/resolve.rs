@@ -1,0 +1,109 @@
+//! Settings resolved against a model: every name looked up, every default filled.
+
+use crate::models::{Bound, Model};
+use crate::ocp::{OcpConfig, TimeGrid};
+
+use super::settings::{NmpcSettings, Substeps};
+use super::NmpcError;
+
+/// The OCP configuration of `settings` for model `M`.
+pub(crate) fn resolve<M: Model>(settings: &NmpcSettings) -> Result<OcpConfig, NmpcError> {
+    let grid: TimeGrid = settings.grid.clone();
+    let n = grid.len();
+    let substeps = match &settings.substeps {
+        // A tiny slack keeps 0.08 / 0.04 at 2 despite rounding.
+        Substeps::Auto => grid.intervals().iter().map(|dt| ((dt / M::MAX_SUBSTEP) * (1.0 - 1e-12)).ceil().max(1.0) as usize).collect(),
+        Substeps::Uniform(c) => vec![*c; n],
+        Substeps::PerInterval(c) => c.clone(),
+    };
+    let stage_weights = overrides("stage_weight", M::RESIDUAL_NAMES, M::RESIDUAL_WEIGHTS, &settings.stage_weights)?;
+    let terminal_weights =
+        overrides("terminal_weight", M::TERMINAL_RESIDUAL_NAMES, M::TERMINAL_WEIGHTS, &settings.terminal_weights)?;
+    let input_bounds = overrides("input_bound", M::INPUT_NAMES, M::INPUT_BOUNDS, &settings.input_bounds)?;
+    let params = overrides("param", M::PARAM_NAMES, M::PARAM_DEFAULTS, &settings.params)?;
+
+    let mut state_bounds: Vec<(usize, Bound)> = M::STATE_BOUNDS.to_vec();
+    for (name, bound) in &settings.state_bounds {
+        let i = index_of("state_bound", M::STATE_NAMES, name)?;
+        state_bounds.retain(|(j, _)| *j != i);
+        if bound.lower.is_finite() || bound.upper.is_finite() {
+            state_bounds.push((i, *bound));
+        }
+    }
+    state_bounds.sort_by_key(|(i, _)| *i);
+
+    let mut constraint_bounds = M::CONSTRAINT_BOUNDS.to_vec();
+    for (row, bound) in &settings.constraint_bounds {
+        match constraint_bounds.get_mut(*row) {
+            Some(b) => *b = *bound,
+            None => {
+                return Err(NmpcError::setting(format!("constraint_bound[{row}]"), row.to_string(), format!("a row of h in 0..{}", M::NH)))
+            }
+        }
+    }
+
+    let mut node_state_bounds = vec![state_bounds.clone(); n + 1];
+    node_state_bounds[0].clear();
+    let mut stage_params = params.repeat(n + 1);
+    if let Some(node) = settings.integral_relaxation {
+        let gains: Vec<usize> = M::PARAM_NAMES.iter().enumerate().filter(|(_, p)| p.starts_with("ki_")).map(|(i, _)| i).collect();
+        let z = M::STATE_GROUPS.iter().find(|g| g.name == "z");
+        let (Some(z), false) = (z, gains.is_empty()) else {
+            return Err(NmpcError::setting(
+                "integral_relaxation",
+                format!("model `{}`", M::NAME),
+                "a model with `ki_*` parameters and a state group `z`",
+            ));
+        };
+        for k in node..=n {
+            for &g in &gains {
+                stage_params[k * M::NP + g] = 0.0;
+            }
+            node_state_bounds[k].retain(|(i, _)| !(z.start..z.start + z.len).contains(i));
+        }
+    }
+    let quaternion_starts = M::STATE_GROUPS.iter().filter(|g| g.name == "q" && g.len == 4).map(|g| g.start).collect();
+    Ok(OcpConfig {
+        nx: M::NX,
+        nu: M::NU,
+        np: M::NP,
+        ny: M::NY,
+        nye: M::NYE,
+        nh: M::NH,
+        grid,
+        substeps,
+        stage_weights,
+        terminal_weights,
+        input_bounds,
+        node_state_bounds,
+        constraint_bounds,
+        params,
+        stage_params,
+        quaternion_starts,
+        formulation: settings.formulation,
+    })
+}
+
+/// The hover command `[mass * gravity, 0, 0, 0]` from the parameters named
+/// `mass` and `gravity`.
+pub(crate) fn hover_command<M: Model>(params: &[f64]) -> Result<[f64; crate::models::NCMD], NmpcError> {
+    let mass = params[index_of("param", M::PARAM_NAMES, "mass")?];
+    let gravity = params[index_of("param", M::PARAM_NAMES, "gravity")?];
+    Ok([mass * gravity, 0.0, 0.0, 0.0])
+}
+
+/// `defaults` with the named entries replaced.
+fn overrides<T: Copy>(field: &str, names: &[&str], defaults: &[T], given: &[(String, T)]) -> Result<Vec<T>, NmpcError> {
+    let mut values = defaults.to_vec();
+    for (name, value) in given {
+        values[index_of(field, names, name)?] = *value;
+    }
+    Ok(values)
+}
+
+/// Index of `name` in `names`, or an error naming the field and the known names.
+fn index_of(field: &str, names: &[&str], name: &str) -> Result<usize, NmpcError> {
+    names.iter().position(|n| *n == name).ok_or_else(|| {
+        NmpcError::setting(format!("{field}.{name}"), format!("unknown name `{name}`"), format!("one of {names:?}"))
+    })
+}

@@ -1,0 +1,113 @@
+//! Small dense kernels on flat column-major slices (entry `(i, j)` of an
+//! `r x c` matrix at `j * r + i`), written out so the tick allocates nothing.
+//!
+//! The matrices of one stage are at most a few dozen rows wide; plain loops in
+//! column order vectorise well at that size and need no packing buffers.
+
+/// `c = alpha * a * b + beta * c` with `a: m x k`, `b: k x n`, `c: m x n`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn gemm_nn(m: usize, n: usize, k: usize, alpha: f64, a: &[f64], b: &[f64], beta: f64, c: &mut [f64]) {
+    debug_assert!(a.len() >= m * k && b.len() >= k * n && c.len() >= m * n);
+    for j in 0..n {
+        let cj = &mut c[j * m..(j + 1) * m];
+        scale(beta, cj);
+        for l in 0..k {
+            let s = alpha * b[j * k + l];
+            if s != 0.0 {
+                axpy(s, &a[l * m..(l + 1) * m], cj);
+            }
+        }
+    }
+}
+
+/// `c = alpha * a^T * b + beta * c` with `a: k x m`, `b: k x n`, `c: m x n`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn gemm_tn(m: usize, n: usize, k: usize, alpha: f64, a: &[f64], b: &[f64], beta: f64, c: &mut [f64]) {
+    debug_assert!(a.len() >= m * k && b.len() >= k * n && c.len() >= m * n);
+    for j in 0..n {
+        let bj = &b[j * k..(j + 1) * k];
+        for i in 0..m {
+            let d = dot(&a[i * k..(i + 1) * k], bj);
+            let cij = &mut c[j * m + i];
+            *cij = if beta == 0.0 { alpha * d } else { alpha * d + beta * *cij };
+        }
+    }
+}
+
+/// `y = alpha * a * x + beta * y` with `a: m x n`.
+pub(crate) fn gemv_n(m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], beta: f64, y: &mut [f64]) {
+    scale(beta, &mut y[..m]);
+    for (j, &xj) in x[..n].iter().enumerate() {
+        let s = alpha * xj;
+        if s != 0.0 {
+            axpy(s, &a[j * m..(j + 1) * m], &mut y[..m]);
+        }
+    }
+}
+
+/// `y = alpha * a^T * x + beta * y` with `a: m x n` (so `x: m`, `y: n`).
+pub(crate) fn gemv_t(m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], beta: f64, y: &mut [f64]) {
+    for (j, yj) in y[..n].iter_mut().enumerate() {
+        let d = dot(&a[j * m..(j + 1) * m], &x[..m]);
+        *yj = if beta == 0.0 { alpha * d } else { alpha * d + beta * *yj };
+    }
+}
+
+/// `y += s * x`.
+pub(crate) fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += s * xi;
+    }
+}
+
+/// `x *= s` (`s = 0` writes exact zeros, so non-finite garbage is cleared).
+pub(crate) fn scale(s: f64, x: &mut [f64]) {
+    if s == 0.0 {
+        x.fill(0.0);
+    } else if s != 1.0 {
+        x.iter_mut().for_each(|v| *v *= s);
+    }
+}
+
+/// Inner product.
+pub(crate) fn dot(x: &[f64], y: &[f64]) -> f64 {
+    x.iter().zip(y).map(|(a, b)| a * b).sum()
+}
+
+/// Writes the `n x n` identity into `a`.
+pub(crate) fn set_identity(n: usize, a: &mut [f64]) {
+    a[..n * n].fill(0.0);
+    for i in 0..n {
+        a[i * n + i] = 1.0;
+    }
+}
+
+/// Whether every entry is finite.
+pub(crate) fn all_finite(x: &[f64]) -> bool {
+    x.iter().all(|v| v.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // 2x3 times 3x2 against a hand-computed product.
+    #[test]
+    fn products_match_hand_computation() {
+        let a = [1.0, 4.0, 2.0, 5.0, 3.0, 6.0]; // [[1 2 3], [4 5 6]]
+        let b = [7.0, 9.0, 11.0, 8.0, 10.0, 12.0]; // [[7 8], [9 10], [11 12]]
+        let mut c = [0.0; 4];
+        gemm_nn(2, 2, 3, 1.0, &a, &b, 0.0, &mut c);
+        assert_eq!(c, [58.0, 139.0, 64.0, 154.0]);
+        // a^T a (3x3) entry (0, 2) = 1*3 + 4*6 = 27.
+        let mut ata = [0.0; 9];
+        gemm_tn(3, 3, 2, 1.0, &a, &a, 0.0, &mut ata);
+        assert_eq!(ata[2 * 3], 27.0);
+        let mut y = [1.0, 1.0];
+        gemv_n(2, 3, 2.0, &a, &[1.0, 0.0, -1.0], 1.0, &mut y);
+        assert_eq!(y, [-3.0, -3.0]);
+        let mut z = [0.0; 3];
+        gemv_t(2, 3, 1.0, &a, &[1.0, 1.0], 0.0, &mut z);
+        assert_eq!(z, [5.0, 7.0, 9.0]);
+    }
+}

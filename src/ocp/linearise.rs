@@ -1,0 +1,121 @@
+//! Linearisation of every stage around the plan with the model's generated
+//! sensitivities (RK4 substeps chained: `A = A2 A1`, `B = A2 B1 + B2`) and
+//! the Gauss-Newton cost `J' W J`, `J' W y`.
+
+use super::config::OcpConfig;
+use super::dense::{gemm_nn, gemm_tn, gemv_t, set_identity};
+use super::stage_data::OcpData;
+use crate::models::{DimensionError, Model};
+
+/// Scratch buffers of [`linearise`], allocated once.
+#[derive(Debug, Clone)]
+pub struct LineariseWork {
+    x: Vec<f64>,
+    x_next: Vec<f64>,
+    a1: Vec<f64>,
+    b1: Vec<f64>,
+    a_tmp: Vec<f64>,
+    y: Vec<f64>,
+    jx: Vec<f64>,
+    ju: Vec<f64>,
+    wjx: Vec<f64>,
+    wju: Vec<f64>,
+}
+
+impl LineariseWork {
+    /// Buffers sized for `cfg`.
+    pub fn new(cfg: &OcpConfig) -> Self {
+        let (nx, nu, ny) = (cfg.nx, cfg.nu, cfg.ny.max(cfg.nye));
+        Self {
+            x: vec![0.0; nx],
+            x_next: vec![0.0; nx],
+            a1: vec![0.0; nx * nx],
+            b1: vec![0.0; nx * nu],
+            a_tmp: vec![0.0; nx * nx],
+            y: vec![0.0; ny],
+            jx: vec![0.0; ny * nx],
+            ju: vec![0.0; ny * nu],
+            wjx: vec![0.0; ny * nx],
+            wju: vec![0.0; ny * nu],
+        }
+    }
+}
+
+/// Fills `data` (dynamics, gaps, cost, path constraints) around the plan stored
+/// in `data.xbar` / `data.ubar`, with per-node references `xref` ((N+1) x NX)
+/// and `uref` ((N+1) x NU).
+pub fn linearise<M: Model>(
+    cfg: &OcpConfig,
+    xref: &[f64],
+    uref: &[f64],
+    data: &mut OcpData,
+    w: &mut LineariseWork,
+) -> Result<(), DimensionError> {
+    let (n, nx, nu, ny, nye) = (cfg.horizon(), cfg.nx, cfg.nu, cfg.ny, cfg.nye);
+    for k in 0..n {
+        let p = cfg.stage_params(k);
+        let steps = cfg.substeps[k];
+        let h = cfg.grid.intervals()[k] / steps as f64;
+        w.x.copy_from_slice(data.xbar_k(k));
+        let u: &[f64] = &data.ubar[k * nu..(k + 1) * nu];
+        let (a, b) = (&mut data.a[k * nx * nx..(k + 1) * nx * nx], &mut data.b[k * nx * nu..(k + 1) * nx * nu]);
+        if steps == 1 {
+            M::step_sens(&w.x, u, p, h, &mut w.x_next, a, b)?;
+        } else {
+            set_identity(nx, a);
+            b.fill(0.0);
+            for _ in 0..steps {
+                M::step_sens(&w.x, u, p, h, &mut w.x_next, &mut w.a1, &mut w.b1)?;
+                // B <- A1 B + B1, A <- A1 A.
+                gemm_nn(nx, nu, nx, 1.0, &w.a1, b, 0.0, &mut w.a_tmp[..nx * nu]);
+                for (bi, (t, b1)) in b.iter_mut().zip(w.a_tmp.iter().zip(&w.b1)) {
+                    *bi = t + b1;
+                }
+                gemm_nn(nx, nx, nx, 1.0, &w.a1, a, 0.0, &mut w.a_tmp);
+                a.copy_from_slice(&w.a_tmp);
+                w.x.copy_from_slice(&w.x_next);
+            }
+        }
+        let next = &data.xbar[(k + 1) * nx..(k + 2) * nx];
+        for ((c, f), xn) in data.gap[k * nx..(k + 1) * nx].iter_mut().zip(&w.x_next).zip(next) {
+            *c = f - xn;
+        }
+
+        let x = &data.xbar[k * nx..(k + 1) * nx];
+        let (xr, ur) = (&xref[k * nx..(k + 1) * nx], &uref[k * nu..(k + 1) * nu]);
+        M::residual_jac(x, u, p, xr, ur, &mut w.y[..ny], &mut w.jx[..ny * nx], &mut w.ju[..ny * nu])?;
+        weigh_rows(ny, &cfg.stage_weights, &w.jx[..ny * nx], &mut w.wjx[..ny * nx]);
+        weigh_rows(ny, &cfg.stage_weights, &w.ju[..ny * nu], &mut w.wju[..ny * nu]);
+        gemm_tn(nx, nx, ny, 1.0, &w.jx, &w.wjx, 0.0, &mut data.q[k * nx * nx..(k + 1) * nx * nx]);
+        gemm_tn(nx, nu, ny, 1.0, &w.jx, &w.wju, 0.0, &mut data.s[k * nx * nu..(k + 1) * nx * nu]);
+        gemm_tn(nu, nu, ny, 1.0, &w.ju, &w.wju, 0.0, &mut data.r[k * nu * nu..(k + 1) * nu * nu]);
+        gemv_t(ny, nx, 1.0, &w.wjx, &w.y, 0.0, &mut data.qx[k * nx..(k + 1) * nx]);
+        gemv_t(ny, nu, 1.0, &w.wju, &w.y, 0.0, &mut data.qu[k * nu..(k + 1) * nu]);
+
+        let nh = cfg.nh;
+        M::constraints_jac(
+            x,
+            u,
+            p,
+            &mut data.h[k * nh..(k + 1) * nh],
+            &mut data.hx[k * nh * nx..(k + 1) * nh * nx],
+            &mut data.hu[k * nh * nu..(k + 1) * nh * nu],
+        )?;
+    }
+    let x = &data.xbar[n * nx..(n + 1) * nx];
+    let xr = &xref[n * nx..(n + 1) * nx];
+    M::terminal_residual_jac(x, cfg.stage_params(n), xr, &mut w.y[..nye], &mut w.jx[..nye * nx])?;
+    weigh_rows(nye, &cfg.terminal_weights, &w.jx[..nye * nx], &mut w.wjx[..nye * nx]);
+    gemm_tn(nx, nx, nye, 1.0, &w.jx, &w.wjx, 0.0, &mut data.q[n * nx * nx..(n + 1) * nx * nx]);
+    gemv_t(nye, nx, 1.0, &w.wjx, &w.y, 0.0, &mut data.qx[n * nx..(n + 1) * nx]);
+    Ok(())
+}
+
+/// `out = diag(weights) * j` for a column-major `rows x cols` matrix `j`.
+fn weigh_rows(rows: usize, weights: &[f64], j: &[f64], out: &mut [f64]) {
+    for (col_in, col_out) in j.chunks_exact(rows).zip(out.chunks_exact_mut(rows)) {
+        for ((o, v), wt) in col_out.iter_mut().zip(col_in).zip(weights) {
+            *o = wt * v;
+        }
+    }
+}

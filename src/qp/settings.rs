@@ -1,0 +1,58 @@
+//! Settings handed to the QP solver backend.
+
+/// Interior-point settings of the QP solver (validated by
+/// [`NmpcSettingsBuilder::build`](crate::controller::NmpcSettingsBuilder::build)).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverSettings {
+    /// Absolute duality-gap tolerance. Default `1e-8`.
+    pub tol_gap_abs: f64,
+    /// Relative duality-gap tolerance. Default `1e-8`.
+    pub tol_gap_rel: f64,
+    /// Primal and dual feasibility tolerance. Default `1e-8`.
+    pub tol_feas: f64,
+    /// Maximum number of interior-point iterations. Default `50`.
+    pub max_iter: u32,
+    /// Wall-clock limit of one solve (s); `f64::INFINITY` for none. Default `f64::INFINITY`.
+    pub time_limit: f64,
+    /// Iterative refinement of each KKT solve. Default `true`.
+    pub iterative_refinement: bool,
+    /// Ruiz equilibration of the data (computed once, from the first tick's QP). Default `true`.
+    pub equilibrate: bool,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            tol_gap_abs: 1e-8,
+            tol_gap_rel: 1e-8,
+            tol_feas: 1e-8,
+            max_iter: 50,
+            time_limit: f64::INFINITY,
+            iterative_refinement: true,
+            equilibrate: true,
+        }
+    }
+}
+
+impl SolverSettings {
+    /// The first field that holds an invalid value: `(field, found, expected)`.
+    pub(crate) fn invalid_field(&self) -> Option<(&'static str, String, &'static str)> {
+        let positive = "a finite number > 0";
+        for (field, value) in [
+            ("solver.tol_gap_abs", self.tol_gap_abs),
+            ("solver.tol_gap_rel", self.tol_gap_rel),
+            ("solver.tol_feas", self.tol_feas),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Some((field, value.to_string(), positive));
+            }
+        }
+        if self.max_iter == 0 {
+            return Some(("solver.max_iter", "0".into(), "an iteration count >= 1"));
+        }
+        if self.time_limit.is_nan() || self.time_limit <= 0.0 {
+            return Some(("solver.time_limit", self.time_limit.to_string(), "a duration (s) > 0 or infinity"));
+        }
+        None
+    }
+}
