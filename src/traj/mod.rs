@@ -1,1 +1,27 @@
-//! traj (work in progress).
+//! Reference trajectories: the paper's shapes, the Poly (minimum-snap) and
+//! PMM (point-mass minimum-time) generators, a common time-sampled
+//! [`Trajectory`] type, full-state references by differential flatness, and
+//! CSV files (a native format and the paper's three formats).
+
+mod banded;
+mod error;
+mod pmm;
+mod pmm_axis;
+mod pmm_segment;
+mod poly;
+mod poly_spline;
+mod sample;
+mod shapes;
+mod stats;
+mod trajectory;
+
+pub use error::{FileLocation, TrajError};
+pub use pmm::{generate_pmm, PmmOptions, PmmTrajectory};
+pub use pmm_axis::{AxisLimits, AxisProfile};
+pub use pmm_segment::PmmSegment;
+pub use poly::{generate_poly, PolyOptions, ThrustLimit};
+pub use poly_spline::PolySpline;
+pub use sample::{interpolate, Sample};
+pub use shapes::{hypotrochoid, Shape, FIG8_LOOPS, FIG8_LOOPS_PMM, HYPOTROCHOID_SIDE_DEG, HYPOTROCHOID_TIPS};
+pub use stats::{gravity, thrust_acceleration, TrajStats, G};
+pub use trajectory::{Fields, Trajectory};
