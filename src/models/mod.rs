@@ -6,11 +6,13 @@
 //! `j * r + i`. A slice of the wrong length is misuse and returns
 //! [`DimensionError`]; nothing is read or written then.
 
+mod by_name;
 mod dimension_error;
 mod fixed_size;
 mod layout;
 mod visitor;
 
+pub use by_name::{evaluate, Arguments, Output, FUNCTION_NAMES};
 pub use dimension_error::DimensionError;
 use fixed_size::{fixed, fixed_mut};
 pub use layout::{Bound, StateGroup};
