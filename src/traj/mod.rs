@@ -4,7 +4,11 @@
 //! CSV files (a native format and the paper's three formats).
 
 mod banded;
+mod csv_fields;
+mod csv_native;
+mod csv_paper;
 mod error;
+mod flatness;
 mod pmm;
 mod pmm_axis;
 mod pmm_segment;
@@ -15,6 +19,9 @@ mod shapes;
 mod stats;
 mod trajectory;
 
+pub use flatness::{flat_state, full_state_reference, FlatnessParams, FullState};
+pub use csv_native::{parse_native_csv, read_native_csv, to_native_csv, write_native_csv};
+pub use csv_paper::{detect_format, parse_cpc, parse_headerless, read_trajectory, TrajFormat, POLY_FILE_DT};
 pub use error::{FileLocation, TrajError};
 pub use pmm::{generate_pmm, PmmOptions, PmmTrajectory};
 pub use pmm_axis::{AxisLimits, AxisProfile};

@@ -1,0 +1,135 @@
+//! Import of the paper's three trajectory formats and format auto-detection.
+//!
+//! - cpc: header row; columns `t, p_*, q_w..q_z, v_*, w_*, a_lin_*, a_rot_*,
+//!   u_1..u_4` (rotor thrusts, N, taken in file order), then planner
+//!   internals (ignored); variable time step.
+//! - pmm: no header, 10 columns `t, p(3), v(3), a(3)`, 1 ms step.
+//! - poly: no header, no time, 14 values each followed by a comma
+//!   `p(3), v(3), a(3), jerk(3), heading, heading_rate`, 100 Hz (t = k / 100).
+
+use std::path::Path;
+
+use nalgebra::{Vector3, Vector4};
+
+use super::csv_fields::{check_time, fields, numbered_lines, parse_row, read_text};
+use super::csv_native::parse_native_csv;
+use super::sample::Sample;
+use super::{TrajError, Trajectory};
+
+/// Sample period of the paper's Poly files (s).
+pub const POLY_FILE_DT: f64 = 0.01;
+
+/// A trajectory file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrajFormat {
+    /// This crate's format (docs/trajectory-csv.md).
+    Native,
+    /// The paper's CPC files.
+    Cpc,
+    /// The paper's PMM files.
+    Pmm,
+    /// The paper's Poly files.
+    Poly,
+}
+
+/// Detects the format from the first non-empty line: a header with `a_lin_x`
+/// is cpc, another header (first field `t`) native; without a header, 10
+/// fields are pmm and 14 values with a trailing comma poly.
+pub fn detect_format(path: &Path, text: &str) -> Result<TrajFormat, TrajError> {
+    let (no, first) = numbered_lines(text).next().ok_or_else(|| TrajError::format(path, 1, 0, "an empty file", "a trajectory"))?;
+    let f = fields(first);
+    if f[0] == "t" {
+        return Ok(if f.contains(&"a_lin_x") { TrajFormat::Cpc } else { TrajFormat::Native });
+    }
+    match (f.len(), f.last()) {
+        (10, _) => Ok(TrajFormat::Pmm),
+        (15, Some(&"")) => Ok(TrajFormat::Poly),
+        (n, _) => Err(TrajError::format(
+            path,
+            no,
+            0,
+            format!("{n} fields and no header"),
+            "a header starting with `t` (native, cpc), 10 fields (pmm) or 14 values with a trailing comma (poly)",
+        )),
+    }
+}
+
+/// Reads a trajectory file of any supported format (auto-detected).
+pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajFormat), TrajError> {
+    let text = read_text(path)?;
+    let format = detect_format(path, &text)?;
+    let traj = match format {
+        TrajFormat::Native => parse_native_csv(path, &text)?,
+        TrajFormat::Cpc => parse_cpc(path, &text)?,
+        TrajFormat::Pmm => parse_headerless(path, &text, false)?,
+        TrajFormat::Poly => parse_headerless(path, &text, true)?,
+    };
+    Ok((traj, format))
+}
+
+/// Parses the paper's CPC format.
+pub fn parse_cpc(path: &Path, text: &str) -> Result<Trajectory, TrajError> {
+    let mut lines = numbered_lines(text);
+    let (hline, header) = lines.next().ok_or_else(|| TrajError::format(path, 1, 0, "an empty file", "a header line"))?;
+    let names = fields(header);
+    let wanted = [
+        "t", "p_x", "p_y", "p_z", "q_w", "q_x", "q_y", "q_z", "v_x", "v_y", "v_z", "w_x", "w_y", "w_z", "a_lin_x", "a_lin_y", "a_lin_z", "u_1", "u_2", "u_3", "u_4",
+    ];
+    let mut c = [0usize; 21];
+    for (k, name) in wanted.iter().enumerate() {
+        c[k] = names
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| TrajError::format(path, hline, 0, format!("no column `{name}`"), "the cpc columns t, p, q, v, w, a_lin, u"))?;
+    }
+    let mut samples = Vec::new();
+    let mut previous = None;
+    for (no, line) in lines {
+        let x = parse_row(path, no, line, names.len(), false)?;
+        let v3 = |i: usize| Vector3::new(x[c[i]], x[c[i + 1]], x[c[i + 2]]);
+        let v4 = |i: usize| Vector4::new(x[c[i]], x[c[i + 1]], x[c[i + 2]], x[c[i + 3]]);
+        let t = x[c[0]];
+        check_time(path, no, c[0] + 1, t, previous)?;
+        previous = Some(t);
+        let mut s = Sample::kinematic(t, v3(1), v3(8), v3(14));
+        s.q = Some(v4(4));
+        s.w = Some(v3(11));
+        s.f = Some(v4(17));
+        samples.push(s);
+    }
+    finish(path, hline, samples, false)
+}
+
+/// Parses the paper's PMM (`poly = false`) or Poly (`poly = true`) format.
+pub fn parse_headerless(path: &Path, text: &str, poly: bool) -> Result<Trajectory, TrajError> {
+    let mut samples = Vec::new();
+    let mut previous = None;
+    let mut last_line = 1;
+    for (k, (no, line)) in numbered_lines(text).enumerate() {
+        last_line = no;
+        let s = if poly {
+            let x = parse_row(path, no, line, 14, true)?;
+            let v3 = |i: usize| Vector3::new(x[i], x[i + 1], x[i + 2]);
+            let mut s = Sample::kinematic(k as f64 * POLY_FILE_DT, v3(0), v3(3), v3(6));
+            s.jerk = Some(v3(9));
+            s.heading = x[12];
+            s.heading_rate = x[13];
+            s
+        } else {
+            let x = parse_row(path, no, line, 10, false)?;
+            let v3 = |i: usize| Vector3::new(x[i], x[i + 1], x[i + 2]);
+            check_time(path, no, 1, x[0], previous)?;
+            previous = Some(x[0]);
+            Sample::kinematic(x[0], v3(1), v3(4), v3(7))
+        };
+        samples.push(s);
+    }
+    finish(path, last_line, samples, poly)
+}
+
+fn finish(path: &Path, line: usize, samples: Vec<Sample>, heading: bool) -> Result<Trajectory, TrajError> {
+    if samples.len() < 2 {
+        return Err(TrajError::format(path, line, 0, format!("{} data rows", samples.len()), "at least 2 data rows"));
+    }
+    Trajectory::new(samples, heading)
+}
