@@ -16,7 +16,14 @@ fn command(hover: f64, t: f64) -> (f64, [f64; 3]) {
     }
     let s = t - 5.0;
     let throttle = hover + 0.15 * (1.3 * s).sin();
-    (throttle, [4.0 * (2.1 * s).sin(), 3.0 * (1.7 * s).cos() - 3.0, 1.5 * (0.9 * s).sin()])
+    (
+        throttle,
+        [
+            4.0 * (2.1 * s).sin(),
+            3.0 * (1.7 * s).cos() - 3.0,
+            1.5 * (0.9 * s).sin(),
+        ],
+    )
 }
 
 /// Flies the 30 s flight and returns the final position (so nothing is optimised away).
@@ -37,7 +44,9 @@ fn bench_sim(c: &mut Criterion) {
     let config = VehicleConfig::paper();
     let mut group = c.benchmark_group("sim");
     group.sample_size(20);
-    group.bench_function("paper_30s_hover_to_manoeuvre_1kHz", |b| b.iter(|| thirty_second_flight(black_box(&config))));
+    group.bench_function("paper_30s_hover_to_manoeuvre_1kHz", |b| {
+        b.iter(|| thirty_second_flight(black_box(&config)))
+    });
     group.finish();
 }
 

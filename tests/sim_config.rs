@@ -19,14 +19,19 @@ fn vehicle_file(name: &str, text: &str) -> PathBuf {
 
 /// The paper file with one line replaced (the old line must exist).
 fn paper_with(old: &str, new: &str) -> String {
-    assert!(PAPER.contains(old), "fixture line `{old}` not in paper.toml");
+    assert!(
+        PAPER.contains(old),
+        "fixture line `{old}` not in paper.toml"
+    );
     PAPER.replacen(old, new, 1)
 }
 
 /// Loads the edited file and returns the error message.
 fn load_error(name: &str, text: &str) -> (String, String) {
     let path = vehicle_file(name, text);
-    let message = VehicleConfig::from_file(&path).expect_err("the file must be rejected").to_string();
+    let message = VehicleConfig::from_file(&path)
+        .expect_err("the file must be rejected")
+        .to_string();
     (message, path.display().to_string())
 }
 
@@ -41,19 +46,39 @@ fn paper_vehicle_has_the_reference_numbers() {
     assert!(c.simulation.physics_rate_hz >= 1000.0);
     assert_eq!(c.propulsion.max_thrust_n, 20.21);
     assert_eq!((c.propulsion.esc_idle, c.propulsion.esc_gain), (0.15, 0.85));
-    assert_eq!((c.propulsion.motor_tau_up_s, c.propulsion.motor_tau_down_s), (0.0486, 0.0545));
+    assert_eq!(
+        (c.propulsion.motor_tau_up_s, c.propulsion.motor_tau_down_s),
+        (0.0486, 0.0545)
+    );
     assert_eq!(c.propulsion.yaw_moment_arm_m, 0.012);
     assert_eq!(c.propulsion.rotor_drag_n_s_m, 0.1);
     let positions: Vec<[f64; 3]> = c.rotors.iter().map(|r| r.position_m).collect();
-    assert_eq!(positions, [[0.095, -0.117, 0.0], [-0.095, 0.117, 0.0], [0.095, 0.117, 0.0], [-0.095, -0.117, 0.0]]);
+    assert_eq!(
+        positions,
+        [
+            [0.095, -0.117, 0.0],
+            [-0.095, 0.117, 0.0],
+            [0.095, 0.117, 0.0],
+            [-0.095, -0.117, 0.0]
+        ]
+    );
     let spins: Vec<Spin> = c.rotors.iter().map(|r| r.spin).collect();
     assert_eq!(spins, [Spin::Ccw, Spin::Ccw, Spin::Cw, Spin::Cw]);
     assert_eq!(c.px4.rate_loop_hz, 250.0);
     assert_eq!(c.px4.mc_airmode, Airmode::RollPitchYaw);
-    assert_eq!((c.px4.roll.p, c.px4.roll.i, c.px4.roll.d), (0.042, 0.08, 0.0015));
-    assert_eq!((c.px4.pitch.p, c.px4.pitch.i, c.px4.pitch.d), (0.042, 0.08, 0.0015));
+    assert_eq!(
+        (c.px4.roll.p, c.px4.roll.i, c.px4.roll.d),
+        (0.042, 0.08, 0.0015)
+    );
+    assert_eq!(
+        (c.px4.pitch.p, c.px4.pitch.i, c.px4.pitch.d),
+        (0.042, 0.08, 0.0015)
+    );
     assert_eq!((c.px4.yaw.p, c.px4.yaw.i, c.px4.yaw.d), (0.2, 0.1, 0.0));
-    assert_eq!((c.px4.roll.int_lim, c.px4.pitch.int_lim, c.px4.yaw.int_lim), (0.3, 0.3, 0.3));
+    assert_eq!(
+        (c.px4.roll.int_lim, c.px4.pitch.int_lim, c.px4.yaw.int_lim),
+        (0.3, 0.3, 0.3)
+    );
     assert!((c.px4.i_attenuation_rad_s - 400f64.to_radians()).abs() < 0.01);
     assert_eq!(c.sensing.state_rate_hz, 100.0);
     assert_eq!(c.sensing.rpm_telemetry_rate_hz, 65.0);
@@ -66,8 +91,14 @@ fn throttle_model_matches_the_reference_formula() {
     for thrust in [2.0, 5.0, 11.87, 20.0, 40.0, 53.4, 80.0] {
         let reference = 0.26 * (thrust / 4.0f64).sqrt() - 0.1765;
         let throttle = model.throttle(thrust);
-        assert!((throttle - reference).abs() < 0.01 * (thrust / 4.0f64).sqrt() * 0.26 + 1e-3, "F = {thrust}: {throttle} vs {reference}");
-        assert!((model.thrust(throttle) - thrust).abs() < 1e-9 * thrust, "round trip at F = {thrust}");
+        assert!(
+            (throttle - reference).abs() < 0.01 * (thrust / 4.0f64).sqrt() * 0.26 + 1e-3,
+            "F = {thrust}: {throttle} vs {reference}"
+        );
+        assert!(
+            (model.thrust(throttle) - thrust).abs() < 1e-9 * thrust,
+            "round trip at F = {thrust}"
+        );
     }
     // Full throttle gives the four rotors' maximum thrust.
     assert!((model.thrust(1.0) - 4.0 * 20.21).abs() < 1e-9);
@@ -80,13 +111,19 @@ fn throttle_model_inverts_the_thrust_curve() {
     let model = ThrottleModel::new(&config);
     for throttle in [0.0, 0.1, 0.45, 0.8, 1.0] {
         let thrust = model.thrust(throttle);
-        assert!((model.throttle(thrust) - throttle).abs() < 1e-12, "throttle {throttle}");
+        assert!(
+            (model.throttle(thrust) - throttle).abs() < 1e-12,
+            "throttle {throttle}"
+        );
     }
 }
 
 #[test]
 fn unknown_key_is_named() {
-    let (message, file) = load_error("unknown.toml", &paper_with("mass_kg = 1.21", "mass_kg = 1.21\nmas_kg = 1.2"));
+    let (message, file) = load_error(
+        "unknown.toml",
+        &paper_with("mass_kg = 1.21", "mass_kg = 1.21\nmas_kg = 1.2"),
+    );
     assert!(message.contains(&file), "{message}");
     assert!(message.contains("mas_kg"), "{message}");
     assert!(message.contains("unknown field"), "{message}");
@@ -96,60 +133,101 @@ fn unknown_key_is_named() {
 fn missing_key_is_named() {
     let (message, file) = load_error("missing.toml", &paper_with("motor_tau_up_s = 0.0486", ""));
     assert!(message.contains(&file), "{message}");
-    assert!(message.contains("missing field `motor_tau_up_s`"), "{message}");
+    assert!(
+        message.contains("missing field `motor_tau_up_s`"),
+        "{message}"
+    );
 }
 
 #[test]
 fn negative_mass_is_rejected() {
-    let (message, file) = load_error("mass.toml", &paper_with("mass_kg = 1.21", "mass_kg = -1.21"));
+    let (message, file) = load_error(
+        "mass.toml",
+        &paper_with("mass_kg = 1.21", "mass_kg = -1.21"),
+    );
     assert!(message.starts_with(&file), "{message}");
     assert!(message.contains("body.mass_kg = -1.21"), "{message}");
 }
 
 #[test]
 fn non_positive_time_constant_is_rejected() {
-    let (message, file) = load_error("tau.toml", &paper_with("motor_tau_down_s = 0.0545", "motor_tau_down_s = 0.0"));
+    let (message, file) = load_error(
+        "tau.toml",
+        &paper_with("motor_tau_down_s = 0.0545", "motor_tau_down_s = 0.0"),
+    );
     assert!(message.starts_with(&file), "{message}");
-    assert!(message.contains("propulsion.motor_tau_down_s = 0"), "{message}");
+    assert!(
+        message.contains("propulsion.motor_tau_down_s = 0"),
+        "{message}"
+    );
 }
 
 #[test]
 fn physics_slower_than_1khz_is_rejected() {
-    let (message, file) = load_error("rate.toml", &paper_with("physics_rate_hz = 1000.0", "physics_rate_hz = 500.0"));
+    let (message, file) = load_error(
+        "rate.toml",
+        &paper_with("physics_rate_hz = 1000.0", "physics_rate_hz = 500.0"),
+    );
     assert!(message.starts_with(&file), "{message}");
-    assert!(message.contains("simulation.physics_rate_hz = 500"), "{message}");
+    assert!(
+        message.contains("simulation.physics_rate_hz = 500"),
+        "{message}"
+    );
 }
 
 #[test]
 fn rate_loop_must_divide_the_physics_rate() {
-    let (message, _) = load_error("loop.toml", &paper_with("rate_loop_hz = 250.0", "rate_loop_hz = 300.0"));
-    assert!(message.contains("simulation.physics_rate_hz") && message.contains("px4.rate_loop_hz"), "{message}");
+    let (message, _) = load_error(
+        "loop.toml",
+        &paper_with("rate_loop_hz = 250.0", "rate_loop_hz = 300.0"),
+    );
+    assert!(
+        message.contains("simulation.physics_rate_hz") && message.contains("px4.rate_loop_hz"),
+        "{message}"
+    );
 }
 
 #[test]
 fn airmode_out_of_range_is_rejected() {
-    let (message, file) = load_error("airmode.toml", &paper_with("mc_airmode = 2", "mc_airmode = 3"));
+    let (message, file) = load_error(
+        "airmode.toml",
+        &paper_with("mc_airmode = 2", "mc_airmode = 3"),
+    );
     assert!(message.contains(&file), "{message}");
-    assert!(message.contains("mc_airmode") && message.contains("expected 0, 1 or 2"), "{message}");
+    assert!(
+        message.contains("mc_airmode") && message.contains("expected 0, 1 or 2"),
+        "{message}"
+    );
 }
 
 #[test]
 fn rotor_out_of_px4_order_is_rejected() {
-    let text = paper_with("position_m = [0.095, -0.117, 0.0]", "position_m = [0.095, 0.117, 0.0]");
+    let text = paper_with(
+        "position_m = [0.095, -0.117, 0.0]",
+        "position_m = [0.095, 0.117, 0.0]",
+    );
     let (message, file) = load_error("order.toml", &text);
     assert!(message.starts_with(&file), "{message}");
-    assert!(message.contains("rotors[0].position_m") && message.contains("front-right"), "{message}");
+    assert!(
+        message.contains("rotors[0].position_m") && message.contains("front-right"),
+        "{message}"
+    );
 }
 
 #[test]
 fn wrong_spin_is_rejected() {
-    let text = paper_with("name = \"m3_front_left\"\nposition_m = [0.095, 0.117, 0.0]\nspin = \"cw\"", "name = \"m3_front_left\"\nposition_m = [0.095, 0.117, 0.0]\nspin = \"ccw\"");
+    let text = paper_with(
+        "name = \"m3_front_left\"\nposition_m = [0.095, 0.117, 0.0]\nspin = \"cw\"",
+        "name = \"m3_front_left\"\nposition_m = [0.095, 0.117, 0.0]\nspin = \"ccw\"",
+    );
     let (message, _) = load_error("spin.toml", &text);
     assert!(message.contains("rotors[2].spin = ccw"), "{message}");
 }
 
 #[test]
 fn missing_file_is_named() {
-    let error = VehicleConfig::from_file("/nonexistent/vehicle.toml").unwrap_err().to_string();
+    let error = VehicleConfig::from_file("/nonexistent/vehicle.toml")
+        .unwrap_err()
+        .to_string();
     assert!(error.contains("/nonexistent/vehicle.toml"), "{error}");
 }

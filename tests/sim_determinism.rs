@@ -27,12 +27,28 @@ fn flight(seed: u64) -> (Vec<u64>, Vec<u64>) {
     let (mut measured, mut truth) = (Vec::new(), Vec::new());
     for k in 0..300 {
         let t = k as f64 * 0.01;
-        sim.set_command(hover + 0.05 * (3.0 * t).sin(), [0.8 * (5.0 * t).sin(), -0.5 * (4.0 * t).cos(), 0.3]).unwrap();
+        sim.set_command(
+            hover + 0.05 * (3.0 * t).sin(),
+            [0.8 * (5.0 * t).sin(), -0.5 * (4.0 * t).cos(), 0.3],
+        )
+        .unwrap();
         sim.advance(0.01).unwrap();
         measured.extend(sim.measurement().iter().map(|x| x.to_bits()));
         let s = sim.true_state();
-        truth.extend(s.position.iter().chain(s.velocity.iter()).chain(s.body_rate.iter()).map(|x| x.to_bits()));
-        truth.extend(s.attitude.coords.iter().chain(s.rotor_speed.iter()).map(|x| x.to_bits()));
+        truth.extend(
+            s.position
+                .iter()
+                .chain(s.velocity.iter())
+                .chain(s.body_rate.iter())
+                .map(|x| x.to_bits()),
+        );
+        truth.extend(
+            s.attitude
+                .coords
+                .iter()
+                .chain(s.rotor_speed.iter())
+                .map(|x| x.to_bits()),
+        );
     }
     (measured, truth)
 }
@@ -47,8 +63,16 @@ fn different_seeds_differ_in_what_is_measured_only() {
     let (measured_a, truth_a) = flight(42);
     let (measured_b, truth_b) = flight(43);
     assert_ne!(measured_a, measured_b);
-    let differing = measured_a.iter().zip(&measured_b).filter(|(a, b)| a != b).count();
-    assert!(differing > measured_a.len() / 2, "only {differing} of {} values differ", measured_a.len());
+    let differing = measured_a
+        .iter()
+        .zip(&measured_b)
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        differing > measured_a.len() / 2,
+        "only {differing} of {} values differ",
+        measured_a.len()
+    );
     // Open-loop commands: the noise never reaches the plant.
     assert_eq!(truth_a, truth_b);
 }

@@ -9,7 +9,8 @@ fn hovering(start: Vector3<f64>, yaw: f64) -> Simulator {
     let config = VehicleConfig::paper();
     let initial = VehicleState::hover(&config, start, yaw);
     let mut sim = Simulator::new(&config, 1, initial).unwrap();
-    sim.set_command(VehicleState::hover_throttle(&config), [0.0; 3]).unwrap();
+    sim.set_command(VehicleState::hover_throttle(&config), [0.0; 3])
+        .unwrap();
     sim
 }
 
@@ -32,7 +33,10 @@ fn hover_throttle_is_the_reference_formula_at_the_weight() {
     let config = VehicleConfig::paper();
     let reference = 0.26 * (1.21 * 9.8066 / 4.0f64).sqrt() - 0.1765;
     let throttle = VehicleState::hover_throttle(&config);
-    assert!((throttle - reference).abs() < 0.005, "{throttle} vs {reference}");
+    assert!(
+        (throttle - reference).abs() < 0.005,
+        "{throttle} vs {reference}"
+    );
 }
 
 #[test]
@@ -41,6 +45,9 @@ fn hover_measurement_shows_the_weight_on_the_rotors() {
     sim.advance(0.5).unwrap();
     let meas = sim.measurement();
     let total: f64 = meas[13..17].iter().sum();
-    assert!((total - 1.21 * 9.8066).abs() < 1e-6, "rotor thrusts sum to {total} N");
+    assert!(
+        (total - 1.21 * 9.8066).abs() < 1e-6,
+        "rotor thrusts sum to {total} N"
+    );
     assert!((meas[2] - 2.0).abs() < 1e-6 && (meas[3] - 1.0).abs() < 1e-9);
 }

@@ -3,6 +3,8 @@
 //! THR_MDL_FAC and the saturation flags.
 #![cfg(feature = "sim")]
 
+use std::f64::consts::FRAC_1_SQRT_2;
+
 use lolnmpc::sim::{Airmode, Mixer, Saturation, VehicleConfig};
 
 /// Hand arithmetic below is carried to 5 decimals.
@@ -17,11 +19,17 @@ fn mixer(airmode: Airmode) -> Mixer {
 
 fn assert_outputs(found: [f64; 4], expected: [f64; 4]) {
     for (f, e) in found.iter().zip(expected) {
-        assert!((f - e).abs() < TOL, "outputs {found:?}, expected {expected:?}");
+        assert!(
+            (f - e).abs() < TOL,
+            "outputs {found:?}, expected {expected:?}"
+        );
     }
 }
 
-const NONE: Saturation = Saturation { positive: [false; 3], negative: [false; 3] };
+const NONE: Saturation = Saturation {
+    positive: [false; 3],
+    negative: [false; 3],
+};
 
 #[test]
 fn unsaturated_mix_is_the_table_in_every_airmode() {
@@ -49,11 +57,23 @@ fn low_end_each_airmode() {
     let (out, sat) = mixer(Airmode::Disabled).mix([0.3, 0.0, 0.0], 0.1);
     assert_outputs(out, [0.0, 0.2, 0.2, 0.0]);
     // m1 (-h, h, 1) and m4 (-h, -h, -1) at the lower limit.
-    assert_eq!(sat, Saturation { positive: [true, true, true], negative: [false, true, true] });
+    assert_eq!(
+        sat,
+        Saturation {
+            positive: [true, true, true],
+            negative: [false, true, true]
+        }
+    );
     // Roll/pitch airmodes raise the thrust by 0.11213 and keep the roll.
     let (out, sat) = mixer(Airmode::RollPitch).mix([0.3, 0.0, 0.0], 0.1);
     assert_outputs(out, [0.0, 0.42426, 0.42426, 0.0]);
-    assert_eq!(sat, Saturation { positive: [false, false, true], negative: [false, false, true] });
+    assert_eq!(
+        sat,
+        Saturation {
+            positive: [false, false, true],
+            negative: [false, false, true]
+        }
+    );
     let (out, sat) = mixer(Airmode::RollPitchYaw).mix([0.3, 0.0, 0.0], 0.1);
     assert_outputs(out, [0.0, 0.42426, 0.42426, 0.0]);
     assert_eq!(sat, NONE);
@@ -64,7 +84,7 @@ fn airmode_2_sacrifices_yaw_first() {
     // thrust 0.5, roll 0.5, yaw 0.5: raw (0.64645, 1.35355, 0.35355, -0.35355);
     // the thrust shift cancels (k_min + k_max = 0), the yaw shift is -0.35355.
     let (out, sat) = mixer(Airmode::RollPitchYaw).mix([0.5, 0.0, 0.5], 0.5);
-    assert_outputs(out, [0.29289, 1.0, 0.70711, 0.0]);
+    assert_outputs(out, [1.0 - FRAC_1_SQRT_2, 1.0, FRAC_1_SQRT_2, 0.0]);
     assert_eq!(sat, NONE);
     let h = std::f64::consts::FRAC_1_SQRT_2;
     let roll = h * (-out[0] + out[1] + out[2] - out[3]) / 2.0;
@@ -96,7 +116,13 @@ fn half_gain_second_pass_equilibrates() {
     let (out, sat) = mixer(Airmode::Disabled).mix([0.2, 1.0, 0.0], 0.5);
     assert_outputs(out, [1.0, 0.0, 1.0, 0.0]);
     // m2 (h, -h, 1) and m4 (-h, -h, -1) at the lower limit.
-    assert_eq!(sat, Saturation { positive: [true, true, true], negative: [true, false, true] });
+    assert_eq!(
+        sat,
+        Saturation {
+            positive: [true, true, true],
+            negative: [true, false, true]
+        }
+    );
 }
 
 #[test]

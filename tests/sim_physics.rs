@@ -41,7 +41,11 @@ fn free_fall_without_drag_is_parabolic() {
     fly(&config, &mut state, Vector4::zeros(), t);
     let g = 9.8066;
     let expected = Vector3::new(1.0 * t, -2.0 * t, 100.0 + 3.0 * t - 0.5 * g * t * t);
-    assert!((state.position - expected).norm() < 1e-9, "{} vs {expected}", state.position);
+    assert!(
+        (state.position - expected).norm() < 1e-9,
+        "{} vs {expected}",
+        state.position
+    );
     assert!((state.velocity - Vector3::new(1.0, -2.0, 3.0 - g * t)).norm() < 1e-9);
     assert!(state.body_rate.norm() < 1e-12);
 }
@@ -57,8 +61,16 @@ fn free_fall_with_body_drag_approaches_terminal_velocity() {
     let decay = (-k * t / m).exp();
     let v = -(m * g / k) * (1.0 - decay);
     let z = 100.0 - (m * g / k) * (t - (m / k) * (1.0 - decay));
-    assert!((state.velocity.z - v).abs() < 1e-8, "{} vs {v}", state.velocity.z);
-    assert!((state.position.z - z).abs() < 1e-8, "{} vs {z}", state.position.z);
+    assert!(
+        (state.velocity.z - v).abs() < 1e-8,
+        "{} vs {v}",
+        state.velocity.z
+    );
+    assert!(
+        (state.position.z - z).abs() < 1e-8,
+        "{} vs {z}",
+        state.position.z
+    );
     assert!(state.velocity.xy().norm() < 1e-12);
 }
 
@@ -74,7 +86,11 @@ fn torque_free_rotation_conserves_momentum_and_energy() {
     let energy = |s: &VehicleState| 0.5 * s.body_rate.dot(&(inertia * s.body_rate));
     let (l0, e0) = (momentum(&state), energy(&state));
     fly(&config, &mut state, Vector4::zeros(), 5.0);
-    assert!((momentum(&state) - l0).norm() < 1e-9 * l0.norm(), "{} vs {l0}", momentum(&state));
+    assert!(
+        (momentum(&state) - l0).norm() < 1e-9 * l0.norm(),
+        "{} vs {l0}",
+        momentum(&state)
+    );
     assert!((energy(&state) - e0).abs() < 1e-9 * e0);
     assert!((state.attitude.quaternion().norm() - 1.0).abs() < 1e-15);
     // The rate really changed direction (the test is not trivial).
@@ -94,8 +110,16 @@ fn drag_opposes_horizontal_motion_at_hover() {
     let rate = |k: f64| (k + 4.0 * 0.1 * w_h) / m;
     let vx = 3.0 * (-rate(0.28) * t).exp();
     let vy = -2.0 * (-rate(0.35) * t).exp();
-    assert!((state.velocity.x - vx).abs() < 1e-8, "{} vs {vx}", state.velocity.x);
-    assert!((state.velocity.y - vy).abs() < 1e-8, "{} vs {vy}", state.velocity.y);
+    assert!(
+        (state.velocity.x - vx).abs() < 1e-8,
+        "{} vs {vx}",
+        state.velocity.x
+    );
+    assert!(
+        (state.velocity.y - vy).abs() < 1e-8,
+        "{} vs {vy}",
+        state.velocity.y
+    );
     let x = 3.0 * (1.0 - (-rate(0.28) * t).exp()) / rate(0.28);
     assert!((state.position.x - x).abs() < 1e-8);
     assert!(state.velocity.z.abs() < 1e-9 && state.body_rate.norm() < 1e-9);
@@ -112,7 +136,11 @@ fn rotor_drag_damps_yaw_rotation() {
     fly(&config, &mut state, Vector4::repeat(w_h), t);
     let arm2 = 4.0 * (0.095f64.powi(2) + 0.117f64.powi(2));
     let expected = 2.0 * (-0.1 * w_h * arm2 / 0.010 * t).exp();
-    assert!((state.body_rate.z - expected).abs() < 1e-8, "{} vs {expected}", state.body_rate.z);
+    assert!(
+        (state.body_rate.z - expected).abs() < 1e-8,
+        "{} vs {expected}",
+        state.body_rate.z
+    );
     assert!(state.velocity.norm() < 1e-9);
 }
 
@@ -140,8 +168,12 @@ fn rotor_drag_acts_at_the_hub() {
     state.rotor_speed = Vector4::new(1.0, 0.0, 0.0, 0.0);
     state.velocity = Vector3::new(2.0, 0.0, 0.0);
     let (force, torque) = vehicle.wrench(&state);
-    assert!((force - Vector3::new(-0.2 - 0.56, 0.0, 20.21)).norm() < 1e-12, "{force}");
+    assert!(
+        (force - Vector3::new(-0.2 - 0.56, 0.0, 20.21)).norm() < 1e-12,
+        "{force}"
+    );
     let r = Vector3::new(0.095, -0.117, 0.0);
-    let expected = r.cross(&Vector3::new(-0.2, 0.0, 20.21)) + Vector3::new(0.0, 0.0, -0.012 * 20.21);
+    let expected =
+        r.cross(&Vector3::new(-0.2, 0.0, 20.21)) + Vector3::new(0.0, 0.0, -0.012 * 20.21);
     assert!((torque - expected).norm() < 1e-12, "{torque} vs {expected}");
 }

@@ -2,7 +2,10 @@
 //! frequency response, a closed-loop step response, and the anti-windup.
 #![cfg(feature = "sim")]
 
-use lolnmpc::sim::{Airmode, Butterworth2, LowLevelController, RateController, Saturation, Simulator, VehicleConfig, VehicleState};
+use lolnmpc::sim::{
+    Airmode, Butterworth2, LowLevelController, RateController, Saturation, Simulator,
+    VehicleConfig, VehicleState,
+};
 use nalgebra::Vector3;
 
 /// The paper's vehicle hovering 10 m up, with airmode `airmode`.
@@ -20,11 +23,22 @@ fn first_iteration_is_the_proportional_term() {
     let config = VehicleConfig::paper();
     let mut rate = RateController::new(&config.px4, Vector3::zeros());
     let torque = rate.update(Vector3::zeros(), Vector3::new(1.0, -2.0, 0.5));
-    assert!((torque - Vector3::new(0.042, -0.084, 0.1)).norm() < 1e-15, "{torque}");
+    assert!(
+        (torque - Vector3::new(0.042, -0.084, 0.1)).norm() < 1e-15,
+        "{torque}"
+    );
     // The integrator ran after the output: I = i_factor * I_gain * e * dt, dt = 4 ms.
     let i_factor = |e: f64| 1.0 - (e / 6.98f64).powi(2);
-    let expected = Vector3::new(i_factor(1.0) * 0.08 * 0.004, -i_factor(2.0) * 0.08 * 2.0 * 0.004, i_factor(0.5) * 0.1 * 0.5 * 0.004);
-    assert!((rate.integrator() - expected).norm() < 1e-15, "{}", rate.integrator());
+    let expected = Vector3::new(
+        i_factor(1.0) * 0.08 * 0.004,
+        -i_factor(2.0) * 0.08 * 2.0 * 0.004,
+        i_factor(0.5) * 0.1 * 0.5 * 0.004,
+    );
+    assert!(
+        (rate.integrator() - expected).norm() < 1e-15,
+        "{}",
+        rate.integrator()
+    );
 }
 
 #[test]
@@ -54,7 +68,10 @@ fn butterworth_has_unit_dc_gain_and_half_power_at_cutoff() {
             peak = peak.max(y.abs());
         }
     }
-    assert!((peak - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.01, "gain at cutoff {peak}");
+    assert!(
+        (peak - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.01,
+        "gain at cutoff {peak}"
+    );
 }
 
 #[test]
@@ -75,7 +92,11 @@ fn roll_rate_step_settles() {
         } else {
             settled_since = None;
         }
-        assert!(w.yz().norm() < 0.1 * command, "cross-axis rate {w} at {} s", sim.time());
+        assert!(
+            w.yz().norm() < 0.1 * command,
+            "cross-axis rate {w} at {} s",
+            sim.time()
+        );
     }
     let settled = settled_since.expect("never settled") as f64 * 0.01;
     assert!(settled < 0.5, "settled after {settled} s");
@@ -83,13 +104,18 @@ fn roll_rate_step_settles() {
     // Back to zero: the rate decays, no divergence.
     sim.set_command(throttle, [0.0; 3]).unwrap();
     sim.advance(1.0).unwrap();
-    assert!(sim.true_state().body_rate.norm() < 0.05 * command, "{}", sim.true_state().body_rate);
+    assert!(
+        sim.true_state().body_rate.norm() < 0.05 * command,
+        "{}",
+        sim.true_state().body_rate
+    );
 }
 
 #[test]
 fn yaw_rate_step_settles() {
     let (config, mut sim) = hovering(Airmode::RollPitchYaw);
-    sim.set_command(VehicleState::hover_throttle(&config), [0.0, 0.0, -1.5]).unwrap();
+    sim.set_command(VehicleState::hover_throttle(&config), [0.0, 0.0, -1.5])
+        .unwrap();
     sim.advance(1.5).unwrap();
     let w = sim.true_state().body_rate;
     assert!((w.z + 1.5).abs() < 0.1 * 1.5, "{w}");
@@ -117,9 +143,16 @@ fn anti_windup_holds_the_integrator_while_saturated() {
     let mut px4 = on_test_stand(Airmode::Disabled);
     for _ in 0..250 {
         let outputs = px4.update(Vector3::zeros(), Vector3::new(3.0, 0.0, 0.0), 0.05);
-        assert!(outputs[0] < 0.005 && outputs[3] < 0.005, "m1, m4 clipped: {outputs:?}");
+        assert!(
+            outputs[0] < 0.005 && outputs[3] < 0.005,
+            "m1, m4 clipped: {outputs:?}"
+        );
         assert!(px4.saturation().positive[0]);
-        assert!((px4.integrator_flu().x - roll_increment()).abs() < 1e-15, "{}", px4.integrator_flu().x);
+        assert!(
+            (px4.integrator_flu().x - roll_increment()).abs() < 1e-15,
+            "{}",
+            px4.integrator_flu().x
+        );
     }
     // A negative error still integrates (it leaves the saturation).
     px4.update(Vector3::zeros(), Vector3::new(-1.0, 0.0, 0.0), 0.05);
@@ -136,7 +169,11 @@ fn without_saturation_reports_the_integrator_winds_up_to_its_limit() {
         px4.update(Vector3::zeros(), Vector3::new(3.0, 0.0, 0.0), 0.05);
         assert_eq!(px4.saturation(), Saturation::default());
         let expected = (n as f64 * roll_increment()).min(0.3);
-        assert!((px4.integrator_flu().x - expected).abs() < 1e-12, "iteration {n}: {}", px4.integrator_flu().x);
+        assert!(
+            (px4.integrator_flu().x - expected).abs() < 1e-12,
+            "iteration {n}: {}",
+            px4.integrator_flu().x
+        );
     }
     assert_eq!(px4.integrator_flu().x, 0.3);
 }
@@ -151,5 +188,8 @@ fn flu_commands_reach_px4_in_frd() {
     assert!(i.y > 0.0 && i.z < 0.0, "{i}");
     // Positive FLU pitch (nose down) raises the rear motors m2, m4.
     let outputs = px4.update(Vector3::zeros(), Vector3::new(0.0, 1.0, 0.0), 0.5);
-    assert!(outputs[1] > outputs[2] && outputs[3] > outputs[0], "{outputs:?}");
+    assert!(
+        outputs[1] > outputs[2] && outputs[3] > outputs[0],
+        "{outputs:?}"
+    );
 }

@@ -10,7 +10,8 @@ use nalgebra::Vector3;
 fn manoeuvring(config: &VehicleConfig) -> Simulator {
     let initial = VehicleState::hover(config, Vector3::new(0.0, 0.0, 5.0), 0.0);
     let mut sim = Simulator::new(config, 9, initial).unwrap();
-    sim.set_command(VehicleState::hover_throttle(config) + 0.1, [1.0, 0.0, 0.5]).unwrap();
+    sim.set_command(VehicleState::hover_throttle(config) + 0.1, [1.0, 0.0, 0.5])
+        .unwrap();
     sim
 }
 
@@ -35,12 +36,20 @@ fn noise_free_measurement_is_the_true_state() {
     assert_eq!(meas.len(), NMEAS);
     let truth = truth_vector(&sim);
     for i in 0..13 {
-        assert!((meas[i] - truth[i]).abs() < 1e-12, "entry {i}: {} vs {}", meas[i], truth[i]);
+        assert!(
+            (meas[i] - truth[i]).abs() < 1e-12,
+            "entry {i}: {} vs {}",
+            meas[i],
+            truth[i]
+        );
     }
     for axis in 0..3 {
         assert_eq!(meas[17 + axis], sim.rate_integrator()[axis]);
     }
-    assert!(sim.rate_integrator().norm() > 0.0, "the integrator is exercised");
+    assert!(
+        sim.rate_integrator().norm() > 0.0,
+        "the integrator is exercised"
+    );
 }
 
 #[test]
@@ -54,7 +63,10 @@ fn latency_shows_the_state_of_the_past() {
     delayed.advance(0.5).unwrap();
     assert!((delayed.measurement_time() - 0.47).abs() < 1e-12);
     for i in 0..13 {
-        assert!((delayed.measurement()[i] - past[i]).abs() < 1e-12, "entry {i}");
+        assert!(
+            (delayed.measurement()[i] - past[i]).abs() < 1e-12,
+            "entry {i}"
+        );
     }
 }
 
@@ -75,7 +87,11 @@ fn rotor_thrusts_are_held_between_telemetry_samples() {
     }
     // Over 1 s of 100 Hz publication about 65 samples see a new telemetry value, and no
     // three consecutive ones all do (three telemetry samples span 30.8 ms > 30 ms).
-    assert!((60..=66).contains(&changes.len()), "{} changes", changes.len());
+    assert!(
+        (60..=66).contains(&changes.len()),
+        "{} changes",
+        changes.len()
+    );
     assert!(changes.windows(3).all(|w| w[2] - w[0] >= 3), "{changes:?}");
     // The held value is the thrust law at the held speed (within its rotor thrust range).
     let f = &sim.measurement()[13..17];
@@ -102,6 +118,12 @@ fn noise_has_the_configured_spread() {
     }
     let (std_p, std_v) = ((sp / n).sqrt(), (sv / n).sqrt());
     // 6000 samples: the sample standard deviation is within ~2 % (1 sigma) of the truth.
-    assert!((std_p - 0.02).abs() < 0.1 * 0.02, "position noise std {std_p}");
-    assert!((std_v - 0.05).abs() < 0.1 * 0.05, "velocity noise std {std_v}");
+    assert!(
+        (std_p - 0.02).abs() < 0.1 * 0.02,
+        "position noise std {std_p}"
+    );
+    assert!(
+        (std_v - 0.05).abs() < 0.1 * 0.05,
+        "velocity noise std {std_v}"
+    );
 }

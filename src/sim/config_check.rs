@@ -35,7 +35,11 @@ fn within(key: &str, value: f64, lower: f64, upper: f64) -> Result<(), ConfigErr
     if value >= lower && value <= upper {
         Ok(())
     } else {
-        Err(ConfigError::invalid(key, value, &format!("a value in [{lower}, {upper}]")))
+        Err(ConfigError::invalid(
+            key,
+            value,
+            &format!("a value in [{lower}, {upper}]"),
+        ))
     }
 }
 
@@ -45,7 +49,11 @@ fn whole_ratio(key: &str, numerator: f64, denominator: f64, what: &str) -> Resul
     if ratio >= 1.0 && (ratio - ratio.round()).abs() < 1e-9 * ratio {
         Ok(())
     } else {
-        Err(ConfigError::invalid(key, numerator, &format!("a whole multiple of {what} = {denominator}")))
+        Err(ConfigError::invalid(
+            key,
+            numerator,
+            &format!("a whole multiple of {what} = {denominator}"),
+        ))
     }
 }
 
@@ -60,19 +68,33 @@ fn check_gains(axis: &str, gains: &AxisGains) -> Result<(), ConfigError> {
 
 fn check_rotors(config: &VehicleConfig) -> Result<(), ConfigError> {
     if config.rotors.len() != PX4_QUAD_X.len() {
-        return Err(ConfigError::invalid("rotors", config.rotors.len(), "4 [[rotors]] tables (quad x)"));
+        return Err(ConfigError::invalid(
+            "rotors",
+            config.rotors.len(),
+            "4 [[rotors]] tables (quad x)",
+        ));
     }
-    for (index, (rotor, (sx, sy, spin, place))) in config.rotors.iter().zip(PX4_QUAD_X).enumerate() {
+    for (index, (rotor, (sx, sy, spin, place))) in config.rotors.iter().zip(PX4_QUAD_X).enumerate()
+    {
         let key = format!("rotors[{index}].position_m");
         let [x, y, z] = rotor.position_m;
         if !(x.is_finite() && y.is_finite() && z.is_finite()) || x * sx <= 0.0 || y * sy <= 0.0 {
             let found = format!("{:?}", rotor.position_m);
-            return Err(ConfigError::invalid(&key, found, &format!("m{} {place} in PX4's quad_x order", index + 1)));
+            return Err(ConfigError::invalid(
+                &key,
+                found,
+                &format!("m{} {place} in PX4's quad_x order", index + 1),
+            ));
         }
         if rotor.spin != spin {
             let found = format!("{:?}", rotor.spin).to_lowercase();
-            let expected = format!("{:?} for m{} {place} (PX4 quad_x)", spin, index + 1).to_lowercase();
-            return Err(ConfigError::invalid(&format!("rotors[{index}].spin"), found, &expected));
+            let expected =
+                format!("{:?} for m{} {place} (PX4 quad_x)", spin, index + 1).to_lowercase();
+            return Err(ConfigError::invalid(
+                &format!("rotors[{index}].spin"),
+                found,
+                &expected,
+            ));
         }
     }
     Ok(())
@@ -83,7 +105,11 @@ impl VehicleConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
         let sim = &self.simulation;
         if !(sim.physics_rate_hz.is_finite() && sim.physics_rate_hz >= 1000.0) {
-            return Err(ConfigError::invalid("simulation.physics_rate_hz", sim.physics_rate_hz, "a rate >= 1000 Hz"));
+            return Err(ConfigError::invalid(
+                "simulation.physics_rate_hz",
+                sim.physics_rate_hz,
+                "a rate >= 1000 Hz",
+            ));
         }
         positive("simulation.gravity_m_s2", sim.gravity_m_s2)?;
 
@@ -102,13 +128,23 @@ impl VehicleConfig {
         non_negative("propulsion.rotor_drag_n_s_m", prop.rotor_drag_n_s_m)?;
         within("propulsion.esc_idle", prop.esc_idle, 0.0, 1.0)?;
         positive("propulsion.esc_gain", prop.esc_gain)?;
-        within("propulsion.esc_gain", prop.esc_gain, 0.0, 1.0 - prop.esc_idle)?;
+        within(
+            "propulsion.esc_gain",
+            prop.esc_gain,
+            0.0,
+            1.0 - prop.esc_idle,
+        )?;
         positive("propulsion.motor_tau_up_s", prop.motor_tau_up_s)?;
         positive("propulsion.motor_tau_down_s", prop.motor_tau_down_s)?;
 
         let px4 = &self.px4;
         positive("px4.rate_loop_hz", px4.rate_loop_hz)?;
-        whole_ratio("simulation.physics_rate_hz", sim.physics_rate_hz, px4.rate_loop_hz, "px4.rate_loop_hz")?;
+        whole_ratio(
+            "simulation.physics_rate_hz",
+            sim.physics_rate_hz,
+            px4.rate_loop_hz,
+            "px4.rate_loop_hz",
+        )?;
         within("px4.thr_mdl_fac", px4.thr_mdl_fac, 0.0, 1.0)?;
         let nyquist = 0.5 * px4.rate_loop_hz;
         positive("px4.gyro_cutoff_hz", px4.gyro_cutoff_hz)?;
@@ -122,14 +158,27 @@ impl VehicleConfig {
 
         let sensing = &self.sensing;
         positive("sensing.state_rate_hz", sensing.state_rate_hz)?;
-        within("sensing.state_rate_hz", sensing.state_rate_hz, 0.0, sim.physics_rate_hz)?;
+        within(
+            "sensing.state_rate_hz",
+            sensing.state_rate_hz,
+            0.0,
+            sim.physics_rate_hz,
+        )?;
         non_negative("sensing.latency_s", sensing.latency_s)?;
         non_negative("sensing.position_noise_m", sensing.position_noise_m)?;
         non_negative("sensing.attitude_noise_rad", sensing.attitude_noise_rad)?;
         non_negative("sensing.velocity_noise_m_s", sensing.velocity_noise_m_s)?;
         non_negative("sensing.rate_noise_rad_s", sensing.rate_noise_rad_s)?;
-        positive("sensing.rpm_telemetry_rate_hz", sensing.rpm_telemetry_rate_hz)?;
-        within("sensing.rpm_telemetry_rate_hz", sensing.rpm_telemetry_rate_hz, 0.0, sim.physics_rate_hz)?;
+        positive(
+            "sensing.rpm_telemetry_rate_hz",
+            sensing.rpm_telemetry_rate_hz,
+        )?;
+        within(
+            "sensing.rpm_telemetry_rate_hz",
+            sensing.rpm_telemetry_rate_hz,
+            0.0,
+            sim.physics_rate_hz,
+        )?;
         non_negative("sensing.rotor_speed_noise", sensing.rotor_speed_noise)
     }
 }

@@ -13,22 +13,30 @@ pub struct ConfigError {
 impl ConfigError {
     /// A key whose value is out of range: `key`, what was found, what was expected.
     pub(crate) fn invalid(key: &str, found: impl fmt::Display, expected: &str) -> Self {
-        Self { message: format!("{key} = {found}: expected {expected}") }
+        Self {
+            message: format!("{key} = {found}: expected {expected}"),
+        }
     }
 
     /// Prefixes the message with the file it came from.
     pub(crate) fn in_file(self, source: &str) -> Self {
-        Self { message: format!("{source}: {}", self.message) }
+        Self {
+            message: format!("{source}: {}", self.message),
+        }
     }
 
     /// The file could not be read.
     pub(crate) fn io(source: &str, error: &std::io::Error) -> Self {
-        Self { message: format!("{source}: cannot read the vehicle file: {error}") }
+        Self {
+            message: format!("{source}: cannot read the vehicle file: {error}"),
+        }
     }
 
     /// The file is not valid TOML, or a key is unknown, missing or of the wrong type.
     pub(crate) fn parse(source: &str, error: &toml::de::Error) -> Self {
-        Self { message: format!("{source}: {}", error.to_string().trim_end()) }
+        Self {
+            message: format!("{source}: {}", error.to_string().trim_end()),
+        }
     }
 }
 

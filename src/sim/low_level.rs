@@ -35,8 +35,15 @@ impl LowLevelController {
 
     /// One rate-loop iteration: gyro sample and rate setpoint in FLU (rad/s),
     /// collective throttle in [0, 1]; returns the motor outputs in [0, 1].
-    pub fn update(&mut self, gyro_flu: Vector3<f64>, rates_flu: Vector3<f64>, throttle: f64) -> [f64; 4] {
-        let torque = self.rate.update(flip_flu_frd(gyro_flu), flip_flu_frd(rates_flu));
+    pub fn update(
+        &mut self,
+        gyro_flu: Vector3<f64>,
+        rates_flu: Vector3<f64>,
+        throttle: f64,
+    ) -> [f64; 4] {
+        let torque = self
+            .rate
+            .update(flip_flu_frd(gyro_flu), flip_flu_frd(rates_flu));
         let (outputs, saturation) = self.mixer.mix(torque.into(), throttle);
         self.rate.set_saturation(saturation);
         self.outputs = outputs;

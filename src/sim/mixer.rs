@@ -76,7 +76,11 @@ impl Mixer {
                 thrust: 1.0,
             }
         };
-        Self { rows: [row(0), row(1), row(2), row(3)], airmode: config.px4.mc_airmode, thrust_factor: config.px4.thr_mdl_fac }
+        Self {
+            rows: [row(0), row(1), row(2), row(3)],
+            airmode: config.px4.mc_airmode,
+            thrust_factor: config.px4.thr_mdl_fac,
+        }
     }
 
     /// Mixes normalised torques (FRD; clamped to [-1, 1] as PX4 does) and a
@@ -85,10 +89,19 @@ impl Mixer {
         let [roll, pitch, yaw] = torque.map(|t| t.clamp(-1.0, 1.0));
         let thrust = thrust.clamp(0.0, 1.0);
         let column = |pick: fn(&Row) -> f64| self.rows.map(|r| pick(&r));
-        let (thrust_dir, roll_dir, pitch_dir, yaw_dir) =
-            (column(|r| r.thrust), column(|r| r.roll), column(|r| r.pitch), column(|r| r.yaw));
+        let (thrust_dir, roll_dir, pitch_dir, yaw_dir) = (
+            column(|r| r.thrust),
+            column(|r| r.roll),
+            column(|r| r.pitch),
+            column(|r| r.yaw),
+        );
         let mix = |with_yaw: bool| {
-            self.rows.map(|r| roll * r.roll + pitch * r.pitch + thrust * r.thrust + if with_yaw { yaw * r.yaw } else { 0.0 })
+            self.rows.map(|r| {
+                roll * r.roll
+                    + pitch * r.pitch
+                    + thrust * r.thrust
+                    + if with_yaw { yaw * r.yaw } else { 0.0 }
+            })
         };
         let mut out;
         match self.airmode {
@@ -175,7 +188,10 @@ fn desaturation_gain(dir: &Direction, out: &[f64; 4], lower: f64, upper: f64) ->
         if d.abs() < f64::from(f32::EPSILON) {
             continue;
         }
-        for limit in [(u < lower).then_some(lower), (u > upper).then_some(upper)].into_iter().flatten() {
+        for limit in [(u < lower).then_some(lower), (u > upper).then_some(upper)]
+            .into_iter()
+            .flatten()
+        {
             let k = (limit - u) / d;
             k_min = k_min.min(k);
             k_max = k_max.max(k);
@@ -186,7 +202,13 @@ fn desaturation_gain(dir: &Direction, out: &[f64; 4], lower: f64, upper: f64) ->
 
 /// PX4's `minimize_saturation`: `u += k v`, then `u += 0.5 k' v` with the gain recomputed;
 /// with `reduce_only` nothing happens when the first gain is positive.
-fn minimize_saturation(dir: &Direction, out: &mut [f64; 4], lower: f64, upper: f64, reduce_only: bool) {
+fn minimize_saturation(
+    dir: &Direction,
+    out: &mut [f64; 4],
+    lower: f64,
+    upper: f64,
+    reduce_only: bool,
+) {
     let k1 = desaturation_gain(dir, out, lower, upper);
     if reduce_only && k1 > 0.0 {
         return;

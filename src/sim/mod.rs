@@ -25,8 +25,8 @@ mod vehicle;
 
 pub use butterworth::Butterworth2;
 pub use config::{
-    AxisGains, BodyConfig, PropulsionConfig, Px4Config, RotorConfig, SensingConfig, SimulationConfig, Spin,
-    VehicleConfig,
+    AxisGains, BodyConfig, PropulsionConfig, Px4Config, RotorConfig, SensingConfig,
+    SimulationConfig, Spin, VehicleConfig,
 };
 pub use error::{ConfigError, SimError};
 pub use low_level::LowLevelController;

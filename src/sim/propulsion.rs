@@ -50,7 +50,11 @@ impl Propulsion {
     /// First-order motor lag: `dw/dt = (w_ref - w) / tau`, with `tau_up` when
     /// speeding up and `tau_down` when slowing down.
     pub fn speed_rate(&self, w: f64, w_ref: f64) -> f64 {
-        let tau = if w_ref > w { self.tau_up } else { self.tau_down };
+        let tau = if w_ref > w {
+            self.tau_up
+        } else {
+            self.tau_down
+        };
         (w_ref - w) / tau
     }
 }

@@ -75,7 +75,8 @@ impl RateController {
         }
         self.previous_raw = gyro;
         let error = setpoint - rate;
-        let torque = self.gain_p.component_mul(&error) + self.integrator - self.gain_d.component_mul(&acceleration)
+        let torque = self.gain_p.component_mul(&error) + self.integrator
+            - self.gain_d.component_mul(&acceleration)
             + self.gain_ff.component_mul(&setpoint);
         self.update_integral(error);
         torque

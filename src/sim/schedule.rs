@@ -19,7 +19,10 @@ pub(crate) struct Schedule {
 impl Schedule {
     /// Fires at 0, 1/rate, 2/rate, ... (`rate` in Hz).
     pub(crate) fn at_rate(rate_hz: f64) -> Self {
-        Self { period_ns: to_ns(1.0 / rate_hz), next_ns: 0 }
+        Self {
+            period_ns: to_ns(1.0 / rate_hz),
+            next_ns: 0,
+        }
     }
 
     /// Whether the event is due at `now_ns`; if so the next one is scheduled.

@@ -42,7 +42,8 @@ pub(crate) struct Sensing {
 impl Sensing {
     /// Sensors of a vehicle stepped every `physics_dt_ns`.
     pub(crate) fn new(config: &VehicleConfig, physics_dt_ns: u64) -> Self {
-        let latency_steps = (to_ns(config.sensing.latency_s) as f64 / physics_dt_ns as f64).round() as usize;
+        let latency_steps =
+            (to_ns(config.sensing.latency_s) as f64 / physics_dt_ns as f64).round() as usize;
         Self {
             config: config.sensing.clone(),
             propulsion: Propulsion::new(&config.propulsion),
@@ -59,11 +60,20 @@ impl Sensing {
 
     /// Records the true state after a physics step at `now_ns` and publishes
     /// the samples that are due.
-    pub(crate) fn record(&mut self, now_ns: u64, state: &VehicleState, integrator_flu: Vector3<f64>, rng: &mut ChaCha8Rng) {
+    pub(crate) fn record(
+        &mut self,
+        now_ns: u64,
+        state: &VehicleState,
+        integrator_flu: Vector3<f64>,
+        rng: &mut ChaCha8Rng,
+    ) {
         if self.history.len() > self.latency_steps {
             self.history.pop_front();
         }
-        self.history.push_back(Snapshot { state: *state, integrator_flu });
+        self.history.push_back(Snapshot {
+            state: *state,
+            integrator_flu,
+        });
         if self.rpm_schedule.due(now_ns) {
             let sigma = self.config.rotor_speed_noise;
             self.held_speed = state.rotor_speed.map(|w| w + sigma * gaussian(rng));

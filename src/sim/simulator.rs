@@ -42,10 +42,15 @@ impl Simulator {
     /// A simulator of `config` starting at `initial`, its noise drawn from `seed`.
     ///
     /// The command starts as the vehicle's hover throttle with zero body rates.
-    pub fn new(config: &VehicleConfig, seed: u64, initial: VehicleState) -> Result<Self, ConfigError> {
+    pub fn new(
+        config: &VehicleConfig,
+        seed: u64,
+        initial: VehicleState,
+    ) -> Result<Self, ConfigError> {
         config.validate()?;
         let physics_dt_ns = to_ns(config.physics_dt());
-        let steps_per_rate_loop = (config.simulation.physics_rate_hz / config.px4.rate_loop_hz).round() as u64;
+        let steps_per_rate_loop =
+            (config.simulation.physics_rate_hz / config.px4.rate_loop_hz).round() as u64;
         let mut simulator = Self {
             vehicle: Vehicle::new(config),
             propulsion: Propulsion::new(&config.propulsion),
@@ -60,7 +65,9 @@ impl Simulator {
             steps_per_rate_loop,
             physics_dt_ns,
         };
-        simulator.sensing.record(0, &initial, Vector3::zeros(), &mut simulator.rng);
+        simulator
+            .sensing
+            .record(0, &initial, Vector3::zeros(), &mut simulator.rng);
         Ok(simulator)
     }
 
@@ -94,13 +101,22 @@ impl Simulator {
 
     fn physics_step(&mut self, physics_dt: f64) {
         if self.steps % self.steps_per_rate_loop == 0 {
-            let outputs = self.low_level.update(self.state.body_rate, self.rates_flu, self.throttle);
-            self.speed_reference = Vector4::from(outputs.map(|u| self.propulsion.speed_reference(u)));
+            let outputs =
+                self.low_level
+                    .update(self.state.body_rate, self.rates_flu, self.throttle);
+            self.speed_reference =
+                Vector4::from(outputs.map(|u| self.propulsion.speed_reference(u)));
         }
-        self.vehicle.step(&mut self.state, &self.speed_reference, physics_dt);
+        self.vehicle
+            .step(&mut self.state, &self.speed_reference, physics_dt);
         self.steps += 1;
         let now_ns = self.steps * self.physics_dt_ns;
-        self.sensing.record(now_ns, &self.state, self.low_level.integrator_flu(), &mut self.rng);
+        self.sensing.record(
+            now_ns,
+            &self.state,
+            self.low_level.integrator_flu(),
+            &mut self.rng,
+        );
     }
 
     /// The latest published measurement (see [`crate::models::NMEAS`]).

@@ -34,7 +34,9 @@ impl ThrottleModel {
     /// can hold (below the idle thrust, above full thrust); they are returned
     /// unclipped so the caller sees it.
     pub fn throttle(&self, thrust_n: f64) -> f64 {
-        let speed = self.propulsion.speed_for_thrust(thrust_n / self.rotor_count);
+        let speed = self
+            .propulsion
+            .speed_for_thrust(thrust_n / self.rotor_count);
         let pwm = self.propulsion.esc_input(speed);
         // PX4's thrust model: throttle = (1 - a) pwm + a pwm^2.
         (1.0 - self.thr_mdl_fac) * pwm + self.thr_mdl_fac * pwm * pwm

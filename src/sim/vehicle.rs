@@ -68,7 +68,8 @@ impl Vehicle {
             let r = &self.rotor_position[i];
             let mut hub_velocity = v_body + state.body_rate.cross(r);
             hub_velocity.z = 0.0;
-            let rotor_force = Vector3::new(0.0, 0.0, thrust) - self.rotor_drag * w.abs() * hub_velocity;
+            let rotor_force =
+                Vector3::new(0.0, 0.0, thrust) - self.rotor_drag * w.abs() * hub_velocity;
             force += rotor_force;
             torque += r.cross(&rotor_force);
             torque.z += self.reaction_sign[i] * self.yaw_moment_arm * thrust;
@@ -83,7 +84,8 @@ impl Vehicle {
         let q = state.attitude.quaternion();
         let omega = state.body_rate;
         let q_dot = q * Quaternion::from_parts(0.0, omega) * 0.5;
-        let acceleration = state.attitude * force / self.mass - Vector3::new(0.0, 0.0, self.gravity);
+        let acceleration =
+            state.attitude * force / self.mass - Vector3::new(0.0, 0.0, self.gravity);
         let momentum = self.inertia.component_mul(&omega);
         let omega_dot = (torque - omega.cross(&momentum)).component_div(&self.inertia);
         let mut dx = Flat::zeros();
