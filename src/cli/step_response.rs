@@ -16,8 +16,13 @@ use std::path::PathBuf;
 
 use clap::ValueEnum;
 
+mod metrics;
+mod prediction;
+
+use metrics::StepMetrics;
+use prediction::LolPrediction;
+
 use super::CliError;
-use crate::models::{lol::Lol, Model};
 use crate::sim::{Simulator, ThrottleModel, VehicleConfig, VehicleState};
 
 /// Sample interval of the CSV and of the model integration (s).
@@ -63,40 +68,6 @@ pub struct StepResponseArgs {
     output: PathBuf,
 }
 
-/// Rise time (10 % to 90 %) and overshoot of one response to a step of size `target`.
-struct StepMetrics {
-    rise_s: Option<f64>,
-    overshoot_pct: f64,
-}
-
-impl StepMetrics {
-    /// From samples `(t, y)` taken while the step is held (t from the step onset).
-    fn of(samples: &[(f64, f64)], target: f64) -> Self {
-        let crossing = |level: f64| {
-            samples
-                .iter()
-                .find(|(_, y)| y / target >= level)
-                .map(|(t, _)| *t)
-        };
-        let rise_s = crossing(0.1).zip(crossing(0.9)).map(|(t10, t90)| t90 - t10);
-        let peak = samples
-            .iter()
-            .map(|(_, y)| y / target)
-            .fold(f64::NEG_INFINITY, f64::max);
-        Self {
-            rise_s,
-            overshoot_pct: 100.0 * (peak - 1.0).max(0.0),
-        }
-    }
-
-    fn describe(&self) -> String {
-        let rise = self.rise_s.map_or("90 % not reached".to_string(), |r| {
-            format!("rise {:.3} s", r)
-        });
-        format!("{rise}, overshoot {:.1} %", self.overshoot_pct)
-    }
-}
-
 /// Whole number of samples in `seconds`, or an error naming the option.
 fn samples(option: &str, seconds: f64) -> Result<usize, CliError> {
     if !(seconds.is_finite() && seconds >= 0.0) {
@@ -105,56 +76,75 @@ fn samples(option: &str, seconds: f64) -> Result<usize, CliError> {
     Ok((seconds / SAMPLE_DT).round() as usize)
 }
 
-/// The lol model's open-loop rate prediction, one sample per [`SAMPLE_DT`].
-struct LolPrediction {
-    params: Vec<f64>,
-    state: Vec<f64>,
-    next: Vec<f64>,
-    rates_at: usize,
-    throttle: f64,
+/// One CSV row: time, command in force over the coming interval, and the
+/// rates now of the plant, the standard model and the lol model.
+struct Row {
+    t: f64,
+    command: [f64; 3],
+    plant: [f64; 3],
+    standard: [f64; 3],
+    lol: [f64; 3],
 }
 
-impl LolPrediction {
-    /// Starts from a measurement; `thrust_n` is the collective thrust the plant's throttle holds.
-    fn new(measurement: &[f64], thrust_n: f64) -> Result<Self, CliError> {
-        let params = Lol::PARAM_DEFAULTS.to_vec();
-        let f_max = Lol::PARAM_NAMES
-            .iter()
-            .position(|n| *n == "f_max")
-            .map(|i| params[i])
-            .ok_or("lol model has no f_max parameter")?;
-        let rates_at = Lol::STATE_GROUPS
-            .iter()
-            .find(|g| g.name == "w")
-            .ok_or("lol model has no state group w")?
-            .start;
-        let mut state = vec![0.0; Lol::NX];
-        Lol::state_from_measurement(measurement, &params, &mut state)?;
-        // The model's t_c is a normalised rotor speed: collective thrust = 4 f_max t_c^2.
-        let throttle = (thrust_n / (4.0 * f_max)).sqrt();
-        Ok(Self {
-            params,
-            next: state.clone(),
-            state,
-            rates_at,
-            throttle,
-        })
+/// Flies the step: `lead` samples of hover, `hold` of `step`, `tail` of zero rates.
+fn fly(
+    config: &VehicleConfig,
+    seed: u64,
+    step: [f64; 3],
+    (lead, hold, tail): (usize, usize, usize),
+) -> Result<Vec<Row>, CliError> {
+    let throttle = VehicleState::hover_throttle(config);
+    let thrust = ThrottleModel::new(config).thrust(throttle);
+    let initial = VehicleState::hover(config, [0.0, 0.0, 10.0].into(), 0.0);
+    let mut sim = Simulator::new(config, seed, initial)?;
+    let mut lol: Option<LolPrediction> = None;
+    let mut previous = [0.0; 3];
+    let mut rows = Vec::with_capacity(lead + hold + tail + 1);
+    for k in 0..=lead + hold + tail {
+        let command = if (lead..lead + hold).contains(&k) {
+            step
+        } else {
+            [0.0; 3]
+        };
+        if k == lead {
+            lol = Some(LolPrediction::new(sim.measurement(), thrust)?);
+        }
+        let plant: [f64; 3] = sim.true_state().body_rate.into();
+        rows.push(Row {
+            t: k as f64 * SAMPLE_DT,
+            command,
+            plant,
+            // The standard model's rates follow the command instantly.
+            standard: previous,
+            // Before the step the prediction has not started: it equals the plant.
+            lol: lol.as_ref().map_or(plant, LolPrediction::rates),
+        });
+        sim.set_command(throttle, command)?;
+        sim.advance(SAMPLE_DT)?;
+        if let Some(model) = lol.as_mut() {
+            model.step(command, SAMPLE_DT)?;
+        }
+        previous = command;
     }
+    Ok(rows)
+}
 
-    fn rates(&self) -> [f64; 3] {
-        [
-            self.state[self.rates_at],
-            self.state[self.rates_at + 1],
-            self.state[self.rates_at + 2],
-        ]
+fn write_csv(path: &std::path::Path, rows: &[Row]) -> Result<(), CliError> {
+    let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut csv = std::io::BufWriter::new(file);
+    writeln!(
+        csv,
+        "t,wx_cmd,wy_cmd,wz_cmd,wx,wy,wz,wx_standard,wy_standard,wz_standard,wx_lol,wy_lol,wz_lol"
+    )?;
+    for row in rows {
+        write!(csv, "{:.2}", row.t)?;
+        for v in [row.command, row.plant, row.standard, row.lol].concat() {
+            write!(csv, ",{v:.6}")?;
+        }
+        writeln!(csv)?;
     }
-
-    fn step(&mut self, command: [f64; 3]) -> Result<(), CliError> {
-        let u = [self.throttle, command[0], command[1], command[2]];
-        Lol::step(&self.state, &u, &self.params, SAMPLE_DT, &mut self.next)?;
-        std::mem::swap(&mut self.state, &mut self.next);
-        Ok(())
-    }
+    csv.flush()?;
+    Ok(())
 }
 
 /// Runs the subcommand.
@@ -167,119 +157,53 @@ pub fn run(args: StepResponseArgs) -> Result<(), CliError> {
         ),
     };
     if !(args.magnitude.is_finite() && args.magnitude != 0.0) {
-        return Err(format!(
-            "--magnitude {}: expected a finite, non-zero rate (rad/s)",
-            args.magnitude
-        )
-        .into());
+        let found = args.magnitude;
+        return Err(
+            format!("--magnitude {found}: expected a finite, non-zero rate (rad/s)").into(),
+        );
     }
-    let (lead, hold, tail) = (
-        samples("lead", args.lead)?,
-        samples("duration", args.duration)?,
-        samples("tail", args.tail)?,
-    );
+    let lead = samples("lead", args.lead)?;
+    let hold = samples("duration", args.duration)?;
+    let tail = samples("tail", args.tail)?;
     if hold == 0 {
-        return Err(format!(
-            "--duration {}: expected at least {SAMPLE_DT} s",
-            args.duration
-        )
-        .into());
+        let found = args.duration;
+        return Err(format!("--duration {found}: expected at least {SAMPLE_DT} s").into());
     }
     let axis = args.axis as usize;
-    let throttle = VehicleState::hover_throttle(&config);
-    let thrust = ThrottleModel::new(&config).thrust(throttle);
-    let mut sim = Simulator::new(
-        &config,
-        args.seed,
-        VehicleState::hover(&config, [0.0, 0.0, 10.0].into(), 0.0),
-    )?;
-    let mut csv = std::io::BufWriter::new(
-        std::fs::File::create(&args.output)
-            .map_err(|e| format!("{}: {e}", args.output.display()))?,
-    );
-    writeln!(
-        csv,
-        "t,wx_cmd,wy_cmd,wz_cmd,wx,wy,wz,wx_standard,wy_standard,wz_standard,wx_lol,wy_lol,wz_lol"
-    )?;
+    let mut step = [0.0; 3];
+    step[axis] = args.magnitude;
+    let rows = fly(&config, args.seed, step, (lead, hold, tail))?;
+    write_csv(&args.output, &rows)?;
 
-    let mut lol: Option<LolPrediction> = None;
-    let (mut plant_step, mut lol_step) = (Vec::new(), Vec::new());
-    let mut cross_peak = [0.0f64; 3];
-    for k in 0..=lead + hold + tail {
-        let t = k as f64 * SAMPLE_DT;
-        let mut command = [0.0; 3];
-        if (lead..lead + hold).contains(&k) {
-            command[axis] = args.magnitude;
-        }
-        if k == lead {
-            lol = Some(LolPrediction::new(sim.measurement(), thrust)?);
-        }
-        let plant: [f64; 3] = sim.true_state().body_rate.into();
-        let predicted = lol.as_ref().map_or(plant, LolPrediction::rates);
-        let in_step = (lead + 1..=lead + hold).contains(&k);
-        if in_step {
-            let since = t - lead as f64 * SAMPLE_DT;
-            plant_step.push((since, plant[axis]));
-            lol_step.push((since, predicted[axis]));
-            for (peak, (i, w)) in cross_peak.iter_mut().zip(plant.iter().enumerate()) {
-                if i != axis {
-                    *peak = peak.max(w.abs());
-                }
-            }
-        }
-        // Row k shows the command in force over the coming interval and the state now.
-        let standard = if k > lead && k <= lead + hold {
-            let mut s = [0.0; 3];
-            s[axis] = args.magnitude;
-            s
-        } else {
-            [0.0; 3]
-        };
-        let row = [command, plant, standard, predicted].concat();
-        writeln!(
-            csv,
-            "{t:.2},{}",
-            row.iter()
-                .map(|v| format!("{v:.6}"))
-                .collect::<Vec<_>>()
-                .join(",")
-        )?;
-        sim.set_command(throttle, command)?;
-        sim.advance(SAMPLE_DT)?;
-        if let Some(model) = lol.as_mut() {
-            model.step(command)?;
-        }
-    }
-    csv.flush()?;
-
+    // While the step is held, from the first sample after its onset.
+    let held = &rows[lead + 1..=lead + hold];
+    let onset = rows[lead].t;
+    let series = |pick: fn(&Row) -> [f64; 3]| -> Vec<(f64, f64)> {
+        held.iter().map(|r| (r.t - onset, pick(r)[axis])).collect()
+    };
     let names = ["roll", "pitch", "yaw"];
+    let throttle = VehicleState::hover_throttle(&config);
     println!(
         "{} step of {} rad/s for {} s from hover at throttle {throttle:.4} ({source})",
         names[axis],
         args.magnitude,
         hold as f64 * SAMPLE_DT
     );
-    println!(
-        "  plant {}: {}",
-        names[axis],
-        StepMetrics::of(&plant_step, args.magnitude).describe()
-    );
-    println!(
-        "  lol   {}: {}",
-        names[axis],
-        StepMetrics::of(&lol_step, args.magnitude).describe()
-    );
-    for (i, peak) in cross_peak.iter().enumerate().filter(|(i, _)| *i != axis) {
+    let plant = StepMetrics::of(&series(|r| r.plant), args.magnitude);
+    let lol = StepMetrics::of(&series(|r| r.lol), args.magnitude);
+    println!("  plant    {}: {}", names[axis], plant.describe());
+    println!("  lol      {}: {}", names[axis], lol.describe());
+    println!("  standard {}: follows the command instantly", names[axis]);
+    for other in (0..3).filter(|&i| i != axis) {
+        let peak = held
+            .iter()
+            .map(|r| r.plant[other].abs())
+            .fold(0.0, f64::max);
         println!(
-            "  plant {}: peak |w| {peak:.3} rad/s while the step is held (commanded 0)",
-            names[i]
+            "  plant    {}: peak |w| {peak:.3} rad/s (commanded 0)",
+            names[other]
         );
     }
-    println!("  standard: follows the command instantly (rise 0 s, overshoot 0 %)");
-    println!(
-        "wrote {} ({} rows)",
-        args.output.display(),
-        lead + hold + tail + 1
-    );
+    println!("wrote {} ({} rows)", args.output.display(), rows.len());
     Ok(())
 }
