@@ -7,12 +7,16 @@ mod common;
 use common::linear_model::{reference_window, rk4, BoundedLinear};
 use lolnmpc::controller::{Nmpc, NmpcSettings, TickStatus};
 use lolnmpc::ocp::QpFormulation;
+use lolnmpc::qp::SolverSettings;
 
 const INTERVALS: [f64; 7] = [0.05, 0.05, 0.05, 0.1, 0.1, 0.2, 0.2];
 const X0: [f64; 3] = [1.0, 0.3, 0.0];
 
 fn plan(formulation: QpFormulation) -> (Vec<f64>, Vec<f64>) {
-    let settings = NmpcSettings::builder().intervals(INTERVALS.to_vec()).formulation(formulation).build().unwrap();
+    // Tight interior-point tolerances: the plans are compared to 1e-6.
+    let solver = SolverSettings { tol_gap_abs: 1e-11, tol_gap_rel: 1e-11, tol_feas: 1e-11, ..SolverSettings::default() };
+    let settings =
+        NmpcSettings::builder().intervals(INTERVALS.to_vec()).formulation(formulation).solver(solver).build().unwrap();
     let mut nmpc = Nmpc::<BoundedLinear>::new(&settings).unwrap();
     let out = nmpc.tick(&X0, &reference_window(INTERVALS.len() + 1, [0.0; 3]), 0.0).unwrap();
     assert_eq!(out.status, TickStatus::Solved, "{formulation:?}");

@@ -70,9 +70,9 @@ pub(crate) fn resolve<M: Model>(settings: &NmpcSettings) -> Result<OcpConfig, Nm
         ny: M::NY,
         nye: M::NYE,
         nh: M::NH,
-        grid,
         substeps,
         stage_weights,
+        stage_cost_scale: grid.intervals().iter().map(|&dt| settings.cost_scaling.factor(dt)).collect(),
         terminal_weights,
         input_bounds,
         node_state_bounds,
@@ -80,6 +80,7 @@ pub(crate) fn resolve<M: Model>(settings: &NmpcSettings) -> Result<OcpConfig, Nm
         params,
         stage_params,
         quaternion_starts,
+        grid,
         formulation: settings.formulation,
     })
 }

@@ -4,7 +4,7 @@
 //! controller is built ([`Nmpc::new`](super::Nmpc::new)); everything else here.
 
 use crate::models::Bound;
-use crate::ocp::{QpFormulation, TimeGrid};
+use crate::ocp::{CostScaling, QpFormulation, TimeGrid};
 use crate::qp::SolverSettings;
 
 use super::NmpcError;
@@ -27,6 +27,7 @@ pub struct NmpcSettings {
     pub(crate) substeps: Substeps,
     pub(crate) stage_weights: Vec<(String, f64)>,
     pub(crate) terminal_weights: Vec<(String, f64)>,
+    pub(crate) cost_scaling: CostScaling,
     pub(crate) input_bounds: Vec<(String, Bound)>,
     pub(crate) state_bounds: Vec<(String, Bound)>,
     pub(crate) constraint_bounds: Vec<(usize, Bound)>,
@@ -75,6 +76,8 @@ pub struct NmpcSettingsBuilder {
     stage_weights: Vec<(String, f64)>,
     /// Terminal weight overrides by residual name. Default none (`M::TERMINAL_WEIGHTS`).
     terminal_weights: Vec<(String, f64)>,
+    /// Weighting of each stage by its interval. Default [`CostScaling::IntervalLength`] (acados').
+    cost_scaling: CostScaling,
     /// Input bound overrides by input name. Default none (`M::INPUT_BOUNDS`).
     input_bounds: Vec<(String, Bound)>,
     /// State bound overrides (added or replaced) by state name; both ends infinite removes
@@ -100,6 +103,7 @@ impl Default for NmpcSettingsBuilder {
             substeps: Substeps::Auto,
             stage_weights: Vec::new(),
             terminal_weights: Vec::new(),
+            cost_scaling: CostScaling::IntervalLength,
             input_bounds: Vec::new(),
             state_bounds: Vec::new(),
             constraint_bounds: Vec::new(),
@@ -139,6 +143,12 @@ impl NmpcSettingsBuilder {
     /// Overrides the terminal weight of the terminal residual component `name`.
     pub fn terminal_weight(mut self, name: &str, weight: f64) -> Self {
         self.terminal_weights.push((name.into(), weight));
+        self
+    }
+
+    /// How stage weights scale with the interval length.
+    pub fn cost_scaling(mut self, cost_scaling: CostScaling) -> Self {
+        self.cost_scaling = cost_scaling;
         self
     }
 
@@ -244,6 +254,7 @@ impl NmpcSettingsBuilder {
             substeps: self.substeps,
             stage_weights: self.stage_weights,
             terminal_weights: self.terminal_weights,
+            cost_scaling: self.cost_scaling,
             input_bounds: self.input_bounds,
             state_bounds: self.state_bounds,
             constraint_bounds: self.constraint_bounds,

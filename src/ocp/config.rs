@@ -3,7 +3,7 @@
 
 use crate::models::Bound;
 
-use super::{QpFormulation, TimeGrid};
+use super::{CostScaling, QpFormulation, TimeGrid};
 
 /// Everything the OCP assembly needs, with every name already resolved.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,6 +26,9 @@ pub struct OcpConfig {
     pub substeps: Vec<usize>,
     /// Stage weights, one per stage residual component.
     pub stage_weights: Vec<f64>,
+    /// Factor on the stage weights of every interval (its length under
+    /// [`CostScaling::IntervalLength`], else 1).
+    pub stage_cost_scale: Vec<f64>,
     /// Terminal weights, one per terminal residual component.
     pub terminal_weights: Vec<f64>,
     /// Input bounds, one per input.
@@ -53,6 +56,16 @@ impl OcpConfig {
     /// Parameters of node `k`.
     pub fn stage_params(&self, k: usize) -> &[f64] {
         &self.stage_params[k * self.np..(k + 1) * self.np]
+    }
+}
+
+impl CostScaling {
+    /// The factor on the stage weights of an interval of length `dt`.
+    pub fn factor(self, dt: f64) -> f64 {
+        match self {
+            CostScaling::None => 1.0,
+            CostScaling::IntervalLength => dt,
+        }
     }
 }
 

@@ -84,8 +84,9 @@ pub fn linearise<M: Model>(
         let x = &data.xbar[k * nx..(k + 1) * nx];
         let (xr, ur) = (&xref[k * nx..(k + 1) * nx], &uref[k * nu..(k + 1) * nu]);
         M::residual_jac(x, u, p, xr, ur, &mut w.y[..ny], &mut w.jx[..ny * nx], &mut w.ju[..ny * nu])?;
-        weigh_rows(ny, &cfg.stage_weights, &w.jx[..ny * nx], &mut w.wjx[..ny * nx]);
-        weigh_rows(ny, &cfg.stage_weights, &w.ju[..ny * nu], &mut w.wju[..ny * nu]);
+        let scale = cfg.stage_cost_scale[k];
+        weigh_rows(ny, &cfg.stage_weights, scale, &w.jx[..ny * nx], &mut w.wjx[..ny * nx]);
+        weigh_rows(ny, &cfg.stage_weights, scale, &w.ju[..ny * nu], &mut w.wju[..ny * nu]);
         gemm_tn(nx, nx, ny, 1.0, &w.jx, &w.wjx, 0.0, &mut data.q[k * nx * nx..(k + 1) * nx * nx]);
         gemm_tn(nx, nu, ny, 1.0, &w.jx, &w.wju, 0.0, &mut data.s[k * nx * nu..(k + 1) * nx * nu]);
         gemm_tn(nu, nu, ny, 1.0, &w.ju, &w.wju, 0.0, &mut data.r[k * nu * nu..(k + 1) * nu * nu]);
@@ -105,17 +106,17 @@ pub fn linearise<M: Model>(
     let x = &data.xbar[n * nx..(n + 1) * nx];
     let xr = &xref[n * nx..(n + 1) * nx];
     M::terminal_residual_jac(x, cfg.stage_params(n), xr, &mut w.y[..nye], &mut w.jx[..nye * nx])?;
-    weigh_rows(nye, &cfg.terminal_weights, &w.jx[..nye * nx], &mut w.wjx[..nye * nx]);
+    weigh_rows(nye, &cfg.terminal_weights, 1.0, &w.jx[..nye * nx], &mut w.wjx[..nye * nx]);
     gemm_tn(nx, nx, nye, 1.0, &w.jx, &w.wjx, 0.0, &mut data.q[n * nx * nx..(n + 1) * nx * nx]);
     gemv_t(nye, nx, 1.0, &w.wjx, &w.y, 0.0, &mut data.qx[n * nx..(n + 1) * nx]);
     Ok(())
 }
 
-/// `out = diag(weights) * j` for a column-major `rows x cols` matrix `j`.
-fn weigh_rows(rows: usize, weights: &[f64], j: &[f64], out: &mut [f64]) {
+/// `out = scale * diag(weights) * j` for a column-major `rows x cols` matrix `j`.
+fn weigh_rows(rows: usize, weights: &[f64], scale: f64, j: &[f64], out: &mut [f64]) {
     for (col_in, col_out) in j.chunks_exact(rows).zip(out.chunks_exact_mut(rows)) {
         for ((o, v), wt) in col_out.iter_mut().zip(col_in).zip(weights) {
-            *o = wt * v;
+            *o = scale * wt * v;
         }
     }
 }

@@ -14,7 +14,7 @@ mod stage_data;
 
 pub use assemble::QpAssembler;
 pub use config::OcpConfig;
-pub use formulation::QpFormulation;
+pub use formulation::{CostScaling, QpFormulation};
 pub use grid::TimeGrid;
 pub use layout::{Block, QpLayout};
 pub use linearise::{linearise, LineariseWork};

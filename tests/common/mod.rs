@@ -1,3 +1,4 @@
 //! Fixtures shared by the controller and QP tests.
 
+pub mod closed_loop;
 pub mod linear_model;
