@@ -24,7 +24,7 @@ pub use csv_native::{parse_native_csv, read_native_csv, to_native_csv, write_nat
 pub use csv_paper::{detect_format, parse_cpc, parse_headerless, read_trajectory, TrajFormat, POLY_FILE_DT};
 pub use error::{FileLocation, TrajError};
 pub use pmm::{generate_pmm, PmmOptions, PmmTrajectory};
-pub use pmm_axis::{AxisLimits, AxisProfile};
+pub use pmm_axis::{min_time as pmm_min_time, with_duration as pmm_with_duration, AxisLimits, AxisProfile};
 pub use pmm_segment::PmmSegment;
 pub use poly::{generate_poly, PolyOptions, ThrustLimit};
 pub use poly_spline::PolySpline;

@@ -116,7 +116,22 @@ pub fn min_time(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits) -> Option<
 /// factor (two phases, or three with a cruise at the cap when the two-phase
 /// one would exceed it); among the solutions the one using the smallest
 /// fraction of the limits. `None` if there is none within the limits.
+///
+/// When the limits are asymmetric and no such profile exists, the symmetric
+/// limits `+-min(a_max, -a_min)` are tried too.
 pub fn with_duration(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits, duration: f64) -> Option<AxisProfile> {
+    scaled_with_duration(p0, v0, p1, v1, lim, duration).or_else(|| {
+        let a = lim.a_max.min(-lim.a_min);
+        let symmetric = AxisLimits { a_max: a, a_min: -a, v_max: lim.v_max };
+        if symmetric == *lim {
+            None
+        } else {
+            scaled_with_duration(p0, v0, p1, v1, &symmetric, duration)
+        }
+    })
+}
+
+fn scaled_with_duration(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits, duration: f64) -> Option<AxisProfile> {
     let (a, d, cap, tt) = (lim.a_max, -lim.a_min, lim.v_max, duration);
     let (dp, dv) = (p1 - p0, v1 - v0);
     let e = dp - v0 * tt;

@@ -112,7 +112,11 @@ pub(crate) fn synchronise(p0: &Vector3<f64>, v0: &Vector3<f64>, p1: &Vector3<f64
         }
         duration *= 1.005;
     }
-    Err(TrajError::invalid("pmm segment", format!("no common duration of the axes from {t_min} s to {duration} s")))
+    let stuck: Vec<String> = (0..3)
+        .filter(|&k| stretch(k, t_min * 1.01).is_none())
+        .map(|k| format!("axis {k}: {} m at {} m/s to {} m at {} m/s within {:?}", p0[k], v0[k], p1[k], v1[k], lims[k]))
+        .collect();
+    Err(TrajError::invalid("pmm segment", format!("no common duration of the axes from {t_min} s to {duration} s ({})", stuck.join("; "))))
 }
 
 /// The equal per-axis decomposition of the thrust and speed limits: every
@@ -131,8 +135,8 @@ pub(crate) fn equal_limits(bounds: &SegmentBounds) -> [AxisLimits; 3] {
 /// Starting from `lims`, repeats: synchronise; give the slowest axis, for
 /// each direction it accelerates in, the acceleration left by the other
 /// axes' thrust components (incl. gravity and drag) in the pieces where it
-/// does; give its cruise speed what the others' velocities leave of the speed
-/// cap. Then makes the segment feasible by bisection: the speed caps between
+/// does, but never less than the equal decomposition; give its cruise speed
+/// what the others' velocities leave of the speed cap. Then makes the segment feasible by bisection: the speed caps between
 /// the equal decomposition (always within the cap) and the grown ones, and
 /// one common factor on all acceleration limits, the largest whose peak
 /// thrust stays within `a_T`. Returns the segment and the limits used.
@@ -145,6 +149,7 @@ pub(crate) fn decompose(
     bounds: &SegmentBounds,
 ) -> Result<(PmmSegment, [AxisLimits; 3]), TrajError> {
     let mut lims = *lims;
+    let eq = equal_limits(bounds);
     let at2 = bounds.a_thrust * bounds.a_thrust;
     for _ in 0..DECOMPOSITION_STEPS {
         let (seg, s) = synchronise(p0, v0, p1, v1, &lims)?;
@@ -166,10 +171,10 @@ pub(crate) fn decompose(
         }
         let offset = if s == 2 { G } else { 0.0 };
         if other_up < at2 {
-            lims[s].a_max = ((at2 - other_up).sqrt() - offset).max(1e-3);
+            lims[s].a_max = ((at2 - other_up).sqrt() - offset).max(eq[s].a_max);
         }
         if other_down < at2 {
-            let down = -(at2 - other_down).sqrt() - offset;
+            let down = (-(at2 - other_down).sqrt() - offset).min(eq[s].a_min);
             lims[s].a_min = if s == 2 { down.max(-G) } else { down };
         }
         if let Some(o) = other_speed {
@@ -179,7 +184,6 @@ pub(crate) fn decompose(
             }
         }
     }
-    let eq = equal_limits(bounds);
     let grown = lims;
     let with_caps = |mu: f64| {
         let mut l = grown;
