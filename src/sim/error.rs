@@ -48,9 +48,19 @@ impl fmt::Display for ConfigError {
 
 impl std::error::Error for ConfigError {}
 
-/// Misuse of the [`Simulator`](super::Simulator): a command or time step it cannot accept.
+/// Misuse of the [`Simulator`](super::Simulator): a configuration, initial
+/// state, command or time step it cannot accept.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SimError {
+    /// The vehicle configuration is out of range.
+    Config(ConfigError),
+    /// A component of the initial state is not finite, or a rotor speed is outside [0, 1].
+    InitialState {
+        /// The state field (`position`, `rotor_speed`, ...).
+        field: &'static str,
+        /// Its value.
+        found: String,
+    },
     /// The collective throttle is not finite or outside [0, 1].
     Throttle(f64),
     /// A body-rate command component is not finite (axis index, value).
@@ -67,6 +77,11 @@ pub enum SimError {
 impl fmt::Display for SimError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            SimError::Config(error) => error.fmt(f),
+            SimError::InitialState { field, found } => write!(
+                f,
+                "initial state {field} = {found}: expected finite values (rotor speeds in [0, 1])"
+            ),
             SimError::Throttle(t) => write!(f, "throttle command {t}: expected a finite value in [0, 1]"),
             SimError::BodyRate(axis, w) => {
                 write!(f, "body-rate command {w} on axis {axis}: expected a finite rate (rad/s)")
@@ -80,3 +95,9 @@ impl fmt::Display for SimError {
 }
 
 impl std::error::Error for SimError {}
+
+impl From<ConfigError> for SimError {
+    fn from(error: ConfigError) -> Self {
+        SimError::Config(error)
+    }
+}

@@ -6,7 +6,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::config::VehicleConfig;
-use super::error::{ConfigError, SimError};
+use super::error::SimError;
 use super::low_level::LowLevelController;
 use super::propulsion::Propulsion;
 use super::schedule::{to_ns, NS_PER_S};
@@ -42,12 +42,9 @@ impl Simulator {
     /// A simulator of `config` starting at `initial`, its noise drawn from `seed`.
     ///
     /// The command starts as the vehicle's hover throttle with zero body rates.
-    pub fn new(
-        config: &VehicleConfig,
-        seed: u64,
-        initial: VehicleState,
-    ) -> Result<Self, ConfigError> {
+    pub fn new(config: &VehicleConfig, seed: u64, initial: VehicleState) -> Result<Self, SimError> {
         config.validate()?;
+        check_initial_state(&initial)?;
         let physics_dt_ns = to_ns(config.physics_dt());
         let steps_per_rate_loop =
             (config.simulation.physics_rate_hz / config.px4.rate_loop_hz).round() as u64;
@@ -163,4 +160,24 @@ impl Simulator {
     pub fn command(&self) -> (f64, [f64; 3]) {
         (self.throttle, self.rates_flu.into())
     }
+}
+
+/// Every component finite, rotor speeds in [0, 1].
+fn check_initial_state(state: &VehicleState) -> Result<(), SimError> {
+    let q = state.attitude.quaternion();
+    let fields: [(&'static str, &[f64], bool); 5] = [
+        ("position", state.position.as_slice(), true),
+        ("attitude", q.coords.as_slice(), true),
+        ("velocity", state.velocity.as_slice(), true),
+        ("body_rate", state.body_rate.as_slice(), true),
+        ("rotor_speed", state.rotor_speed.as_slice(), false),
+    ];
+    for (field, values, unbounded) in fields {
+        let valid = |v: &f64| v.is_finite() && (unbounded || (0.0..=1.0).contains(v));
+        if !values.iter().all(valid) {
+            let found = format!("{values:?}");
+            return Err(SimError::InitialState { field, found });
+        }
+    }
+    Ok(())
 }
