@@ -1,12 +1,131 @@
-//! `lolnmpc model` (being built).
+//! `lolnmpc model list` and `lolnmpc model eval <name>`: inspect the
+//! generated models and evaluate every function at a point read from stdin.
+
+use std::io::Read;
+
+use serde_json::{Map, Value};
 
 use super::CliError;
+use crate::models::{evaluate, visit_model, Arguments, Model, ModelVisitor, FUNCTION_NAMES, MODELS, MODEL_NAMES, NMEAS, NREF};
 
 /// Arguments of this subcommand.
 #[derive(clap::Args, Debug)]
-pub struct ModelArgs {}
+pub struct ModelArgs {
+    #[command(subcommand)]
+    command: ModelCommand,
+}
+
+#[derive(clap::Subcommand, Debug)]
+enum ModelCommand {
+    /// One line per generated model: name, dimensions, description.
+    List,
+    /// Evaluates every function of model NAME at the point on stdin and
+    /// prints `{"model", "outputs": {function: {output: [dense column-major]}}}`.
+    ///
+    /// Stdin holds one JSON object. Required: `x` (NX numbers), `u` (NU),
+    /// `dt` (a number, s). Optional: `p` (NP; default: the model's parameter
+    /// defaults), `x1` (NX, the node-1 state `command` reads; default: `x`),
+    /// `xref` (NX; default: `x`), `uref` (NU; default: `u`), `r` (17, the
+    /// flat reference) and `meas` (20, the measurement). Without `r`
+    /// (`meas`), `reference` (`state_from_measurement`) prints `null`.
+    /// Non-finite results print as `null`.
+    Eval {
+        /// The model's name (see `lolnmpc model list`).
+        name: String,
+    },
+}
 
 /// Runs the subcommand.
-pub fn run(_args: ModelArgs) -> Result<(), CliError> {
-    Err("this subcommand is being built".into())
+pub fn run(args: ModelArgs) -> Result<(), CliError> {
+    match args.command {
+        ModelCommand::List => {
+            for model in MODELS {
+                println!(
+                    "{:<12} nx={:<3} nu={:<3} np={:<3} ny={:<3} nye={:<3} nh={:<3} {}",
+                    model.name, model.nx, model.nu, model.np, model.ny, model.nye, model.nh, model.description
+                );
+            }
+            Ok(())
+        }
+        ModelCommand::Eval { name } => {
+            let mut text = String::new();
+            std::io::stdin().read_to_string(&mut text)?;
+            let result = visit_model(&name, Eval { text: &text }).ok_or_else(|| -> CliError {
+                format!("unknown model `{name}` (generated models: {})", MODEL_NAMES.join(", ")).into()
+            })?;
+            println!("{}", result?);
+            Ok(())
+        }
+    }
+}
+
+/// Evaluates every function of a model at the point in `text`.
+struct Eval<'a> {
+    text: &'a str,
+}
+
+const FIELDS: &[&str] = &["x", "x1", "u", "p", "dt", "xref", "uref", "r", "meas"];
+
+impl ModelVisitor for Eval<'_> {
+    type Output = Result<String, CliError>;
+
+    fn visit<M: Model>(self) -> Result<String, CliError> {
+        let value: Value = serde_json::from_str(self.text).map_err(|e| format!("stdin: not valid JSON: {e}"))?;
+        let object = value.as_object().ok_or("stdin: expected one JSON object {x, u, dt, ...}")?;
+        if let Some(field) = object.keys().find(|key| !FIELDS.contains(&key.as_str())) {
+            return Err(format!("stdin: unknown field `{field}` (expected: {})", FIELDS.join(", ")).into());
+        }
+        let x = vector(object, "x", M::NX, "NX")?.ok_or_else(|| missing("x", M::NX, "NX"))?;
+        let u = vector(object, "u", M::NU, "NU")?.ok_or_else(|| missing("u", M::NU, "NU"))?;
+        let dt = match object.get("dt") {
+            Some(value) => value.as_f64().ok_or_else(|| format!("stdin: field `dt`: expected a number, found {value}"))?,
+            None => return Err("stdin: missing field `dt` (expected a number, s)".into()),
+        };
+        let r = vector(object, "r", NREF, "NREF")?;
+        let meas = vector(object, "meas", NMEAS, "NMEAS")?;
+        let args = Arguments {
+            p: vector(object, "p", M::NP, "NP")?.unwrap_or_else(|| M::PARAM_DEFAULTS.to_vec()),
+            x1: vector(object, "x1", M::NX, "NX")?.unwrap_or_else(|| x.clone()),
+            xref: vector(object, "xref", M::NX, "NX")?.unwrap_or_else(|| x.clone()),
+            uref: vector(object, "uref", M::NU, "NU")?.unwrap_or_else(|| u.clone()),
+            r: r.clone().unwrap_or_else(|| vec![0.0; NREF]),
+            meas: meas.clone().unwrap_or_else(|| vec![0.0; NMEAS]),
+            x,
+            u,
+            dt,
+        };
+        let mut functions = Vec::new();
+        for function in FUNCTION_NAMES {
+            let skipped = (function == "reference" && r.is_none()) || (function == "state_from_measurement" && meas.is_none());
+            let rendered = if skipped {
+                "null".to_string()
+            } else {
+                let outputs = evaluate::<M>(function, &args)?.ok_or_else(|| format!("{}: no function `{function}`", M::NAME))?;
+                let fields: Vec<String> = outputs
+                    .iter()
+                    .map(|(output, values)| Ok(format!("\"{output}\":{}", serde_json::to_string(values)?)))
+                    .collect::<Result<_, serde_json::Error>>()?;
+                format!("{{{}}}", fields.join(","))
+            };
+            functions.push(format!("\"{function}\":{rendered}"));
+        }
+        Ok(format!("{{\"model\":{},\"outputs\":{{{}}}}}", serde_json::to_string(M::NAME)?, functions.join(",")))
+    }
+}
+
+fn missing(field: &str, size: usize, dimension: &str) -> CliError {
+    format!("stdin: missing field `{field}` (expected {size} numbers, {dimension})").into()
+}
+
+/// Field `field` as exactly `size` numbers, `None` if absent.
+fn vector(object: &Map<String, Value>, field: &str, size: usize, dimension: &str) -> Result<Option<Vec<f64>>, CliError> {
+    let Some(value) = object.get(field) else {
+        return Ok(None);
+    };
+    let wrong = || -> CliError { format!("stdin: field `{field}`: expected an array of {size} numbers ({dimension}), found {value}").into() };
+    let items = value.as_array().ok_or_else(wrong)?;
+    if items.len() != size {
+        return Err(format!("stdin: field `{field}`: expected {size} numbers ({dimension}), found {}", items.len()).into());
+    }
+    items.iter().map(|item| item.as_f64().ok_or_else(wrong)).collect::<Result<Vec<f64>, CliError>>().map(Some)
 }

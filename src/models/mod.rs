@@ -10,13 +10,13 @@ mod by_name;
 mod dimension_error;
 mod fixed_size;
 mod layout;
-mod visitor;
+mod registry;
 
 pub use by_name::{evaluate, Arguments, Output, FUNCTION_NAMES};
 pub use dimension_error::DimensionError;
 use fixed_size::{fixed, fixed_mut};
 pub use layout::{Bound, StateGroup};
-pub use visitor::ModelVisitor;
+pub use registry::{ModelInfo, ModelVisitor};
 
 /// Length of the flat full-state reference consumed by [`Model::reference`]:
 /// `p(3), q(4, w first), v(3), w(3), f(4)` (rotor thrusts, N, declared rotor order).

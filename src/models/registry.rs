@@ -1,8 +1,6 @@
-//! Choosing a generated model by name at run time: [`visit_model`] calls a
-//! [`ModelVisitor`] with the model's type, so callers stay generic over
-//! [`Model`] and adding a model needs no edit of the runtime.
-//!
-//! [`visit_model`]: super::visit_model
+//! The registry of generated models (`MODELS`, `MODEL_NAMES`, `visit_model`,
+//! rendered by build.rs): choosing a model by name at run time while callers
+//! stay generic over [`Model`], so adding a model needs no runtime edit.
 
 use super::Model;
 
@@ -12,4 +10,25 @@ pub trait ModelVisitor {
     type Output;
     /// Does the work for model `M`.
     fn visit<M: Model>(self) -> Self::Output;
+}
+
+/// A generated model's name, description and dimensions (see [`super::MODELS`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ModelInfo {
+    /// The model's name (its module under `models`).
+    pub name: &'static str,
+    /// One line describing the model.
+    pub description: &'static str,
+    /// State dimension.
+    pub nx: usize,
+    /// Input dimension.
+    pub nu: usize,
+    /// Parameter dimension.
+    pub np: usize,
+    /// Stage residual dimension.
+    pub ny: usize,
+    /// Terminal residual dimension.
+    pub nye: usize,
+    /// Number of path constraints.
+    pub nh: usize,
 }
