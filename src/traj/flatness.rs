@@ -22,8 +22,8 @@ use super::stats::gravity;
 use super::{TrajError, Trajectory};
 use crate::models::NREF;
 
-/// Fixed-point passes for the drag coupling.
-const DRAG_PASSES: usize = 8;
+/// Most fixed-point passes for the drag coupling (it stops once converged).
+const MAX_DRAG_PASSES: usize = 100;
 
 /// Vehicle parameters the flat outputs map through.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -110,13 +110,20 @@ pub fn flat_state(s: &Sample, params: &FlatnessParams) -> FullState {
     let base = (s.a - gravity()) * m;
     let mut rot: Matrix3<f64> = Matrix3::identity();
     let mut omega_hat: Matrix3<f64> = Matrix3::zeros();
-    let passes = if params.body_drag == Vector3::zeros() { 1 } else { DRAG_PASSES };
+    let passes = if params.body_drag == Vector3::zeros() { 1 } else { MAX_DRAG_PASSES };
     let (mut c, mut dc) = (base, jerk * m);
     for pass in 0..=passes {
         if pass > 0 {
             let dr: Matrix3<f64> = rot * omega_hat;
-            c = base + rot * d * rot.transpose() * s.v;
-            dc = jerk * m + (dr * d * rot.transpose() + rot * d * dr.transpose()) * s.v + rot * d * rot.transpose() * s.a;
+            let (c_new, dc_new) = (
+                base + rot * d * rot.transpose() * s.v,
+                jerk * m + (dr * d * rot.transpose() + rot * d * dr.transpose()) * s.v + rot * d * rot.transpose() * s.a,
+            );
+            let converged = (c_new - c).norm() <= 1e-15 * c.norm() && (dc_new - dc).norm() <= 1e-13 * (1.0 + dc.norm());
+            (c, dc) = (c_new, dc_new);
+            if converged {
+                break;
+            }
         }
         let z = c / c.norm();
         let dz = (dc - z * z.dot(&dc)) / c.norm();
