@@ -62,11 +62,8 @@ fn latency_shows_the_state_of_the_past() {
     let past = truth_vector(&reference);
     delayed.advance(0.5).unwrap();
     assert!((delayed.measurement_time() - 0.47).abs() < 1e-12);
-    for i in 0..13 {
-        assert!(
-            (delayed.measurement()[i] - past[i]).abs() < 1e-12,
-            "entry {i}"
-        );
+    for (i, (measured, truth)) in delayed.measurement().iter().zip(past).enumerate() {
+        assert!((measured - truth).abs() < 1e-12, "entry {i}");
     }
 }
 
