@@ -231,3 +231,27 @@ fn missing_file_is_named() {
         .to_string();
     assert!(error.contains("/nonexistent/vehicle.toml"), "{error}");
 }
+
+#[test]
+fn every_shipped_vehicle_file_loads() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("config/vehicle");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            VehicleConfig::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+            count += 1;
+        }
+    }
+    assert!(count >= 2, "paper.toml and px4_default_gains.toml at least");
+    let defaults = VehicleConfig::from_file(dir.join("px4_default_gains.toml")).unwrap();
+    assert_eq!(
+        (
+            defaults.px4.roll.p,
+            defaults.px4.roll.i,
+            defaults.px4.roll.d
+        ),
+        (0.15, 0.2, 0.003)
+    );
+    assert_eq!(defaults.body, VehicleConfig::paper().body);
+}

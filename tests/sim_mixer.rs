@@ -154,3 +154,31 @@ fn thrust_model_factor_inverts_the_quadratic() {
         assert!((pwm - 0.57338).abs() < TOL);
     }
 }
+
+#[test]
+fn rate_commands_make_torques_of_their_sign_on_the_plant() {
+    // End to end through the FLU/FRD boundary: a positive FLU rate command on
+    // a test stand (gyro reads 0) -> PX4 -> mixer -> ESC -> rotor speeds ->
+    // the plant's torque has that sign on that axis and none on the others.
+    use lolnmpc::sim::{LowLevelController, Propulsion, Vehicle, VehicleState};
+    use nalgebra::{UnitQuaternion, Vector3, Vector4};
+    let config = VehicleConfig::paper();
+    let propulsion = Propulsion::new(&config.propulsion);
+    let vehicle = Vehicle::new(&config);
+    for axis in 0..3 {
+        let mut px4 = LowLevelController::new(&config, Vector3::zeros());
+        let outputs = px4.update(Vector3::zeros(), Vector3::ith(axis, 1.0), 0.5);
+        let state = VehicleState {
+            position: Vector3::zeros(),
+            attitude: UnitQuaternion::identity(),
+            velocity: Vector3::zeros(),
+            body_rate: Vector3::zeros(),
+            rotor_speed: Vector4::from(outputs.map(|u| propulsion.speed_reference(u))),
+        };
+        let (_, torque) = vehicle.wrench(&state);
+        assert!(torque[axis] > 1e-3, "axis {axis}: torque {torque}");
+        for other in (0..3).filter(|&o| o != axis) {
+            assert!(torque[other].abs() < 1e-12, "axis {axis}: torque {torque}");
+        }
+    }
+}
