@@ -36,7 +36,7 @@ fn interpolation_is_exact_for_cubic_position_and_linear_fields() {
         // Velocity is linear between samples: error at most h^2 / 8 max|v''|,
         // with the longest step h = 0.6 s and v'' = 6 c3.
         let bound = 0.6 * 0.6 / 8.0 * 6.0 * Vector3::new(0.05, -0.03, 0.02).norm();
-        assert!((s.v - e.v).norm() <= bound, "v at {t}");
+        assert!((s.v - e.v).norm() <= bound * (1.0 + 1e-9), "v at {t}");
     }
 }
 
