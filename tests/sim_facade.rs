@@ -85,3 +85,9 @@ fn invalid_configuration_is_refused() {
         "{error}"
     );
 }
+
+#[test]
+fn simulators_can_run_on_worker_threads() {
+    fn assert_send_sync<T: Send + Sync + Clone>() {}
+    assert_send_sync::<Simulator>();
+}

@@ -1,6 +1,11 @@
 //! PX4 1.13 `MultirotorMixer` for quad_x: airmode desaturation, THR_MDL_FAC,
 //! output clipping and the saturation flags the rate controller's
-//! anti-windup reads. Works in PX4's FRD body frame.
+//! anti-windup reads. Works in PX4's FRD body frame, in f64 (PX4: f32).
+//!
+//! As in PX4, only clipping at the lower end is flagged (airmode 0: roll,
+//! pitch and yaw; airmode 1: yaw; airmode 2: nothing), since the upper end is
+//! always resolved by reducing thrust. Output slew-rate limiting
+//! (MOT_SLEW_MAX, 0 by default) is not modelled.
 
 use serde::Deserialize;
 
