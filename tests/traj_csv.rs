@@ -5,7 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-use lolnmpc::traj::{read_native_csv, read_trajectory, write_native_csv, Sample, TrajError, TrajFormat, Trajectory};
+use lolnmpc::traj::{
+    read_native_csv, read_trajectory, write_native_csv, Sample, TrajError, TrajFormat, Trajectory,
+};
 use nalgebra::{Vector3, Vector4};
 
 fn temp_file(name: &str, text: &str) -> PathBuf {
@@ -23,7 +25,12 @@ fn full_trajectory() -> Trajectory {
         .map(|k| {
             let t = k as f64 * 0.1 + 1e-17 * k as f64;
             let x = (k as f64 * 0.7).sin() / 3.0;
-            let mut s = Sample::kinematic(t, Vector3::new(x, -0.0, 1e-300 * x), Vector3::new(1e300 * x, 2.0 / 3.0, -x), Vector3::new(x.exp(), x.ln_1p(), 0.1));
+            let mut s = Sample::kinematic(
+                t,
+                Vector3::new(x, -0.0, 1e-300 * x),
+                Vector3::new(1e300 * x, 2.0 / 3.0, -x),
+                Vector3::new(x.exp(), x.ln_1p(), 0.1),
+            );
             s.jerk = Some(Vector3::new(x * 7.0, -1.0 / 7.0, 5e-324));
             s.snap = Some(Vector3::new(-x, x * x, 1.0 / 9.0));
             s.q = Some(Vector4::new(0.5, -0.5, 0.5, x));
@@ -47,7 +54,14 @@ fn native_csv_round_trips_bit_exactly() {
     for (a, b) in traj.samples().iter().zip(back.samples()) {
         let bits = |s: &Sample| {
             let mut v = vec![s.t, s.heading, s.heading_rate];
-            for x in [s.p, s.v, s.a, s.jerk.unwrap(), s.snap.unwrap(), s.w.unwrap()] {
+            for x in [
+                s.p,
+                s.v,
+                s.a,
+                s.jerk.unwrap(),
+                s.snap.unwrap(),
+                s.w.unwrap(),
+            ] {
                 v.extend(x.iter());
             }
             v.extend(s.q.unwrap().iter().chain(s.f.unwrap().iter()));
@@ -65,9 +79,19 @@ fn native_csv_round_trips_bit_exactly() {
 fn assert_error_at(name: &str, text: &str, line: usize, column: usize) {
     let path = temp_file(name, text);
     let err = read_trajectory(&path).expect_err(name);
-    let at = err.location().unwrap_or_else(|| panic!("{name}: no location in {err}"));
-    assert_eq!((at.file.as_path(), at.line, at.column), (path.as_path(), line, column), "{name}: {err}");
-    assert!(err.to_string().contains(&path.display().to_string()) && err.to_string().contains(&format!(":{line}:{column}:")), "{err}");
+    let at = err
+        .location()
+        .unwrap_or_else(|| panic!("{name}: no location in {err}"));
+    assert_eq!(
+        (at.file.as_path(), at.line, at.column),
+        (path.as_path(), line, column),
+        "{name}: {err}"
+    );
+    assert!(
+        err.to_string().contains(&path.display().to_string())
+            && err.to_string().contains(&format!(":{line}:{column}:")),
+        "{err}"
+    );
 }
 
 const HEADER: &str = "t,p_x,p_y,p_z,v_x,v_y,v_z,a_x,a_y,a_z";
@@ -75,25 +99,90 @@ const HEADER: &str = "t,p_x,p_y,p_z,v_x,v_y,v_z,a_x,a_y,a_z";
 #[test]
 fn bad_files_name_file_line_and_column() {
     // Missing required column (whole header line).
-    assert_error_at("missing.csv", "t,p_x,p_y,p_z,v_x,v_y,v_z,a_x,a_y\n0,0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0,0\n", 1, 0);
+    assert_error_at(
+        "missing.csv",
+        "t,p_x,p_y,p_z,v_x,v_y,v_z,a_x,a_y\n0,0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0,0\n",
+        1,
+        0,
+    );
     // Incomplete optional group.
-    assert_error_at("group.csv", &format!("{HEADER},q_w,q_x\n0,0,0,0,0,0,0,0,0,0,1,0\n"), 1, 0);
+    assert_error_at(
+        "group.csv",
+        &format!("{HEADER},q_w,q_x\n0,0,0,0,0,0,0,0,0,0,1,0\n"),
+        1,
+        0,
+    );
     // Unknown column.
-    assert_error_at("unknown.csv", &format!("{HEADER},speed\n0,0,0,0,0,0,0,0,0,0,1\n"), 1, 11);
+    assert_error_at(
+        "unknown.csv",
+        &format!("{HEADER},speed\n0,0,0,0,0,0,0,0,0,0,1\n"),
+        1,
+        11,
+    );
     // Repeated and decreasing time (column of t).
-    assert_error_at("repeat.csv", &format!("{HEADER}\n0,0,0,0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0,0,0,0\n"), 4, 1);
-    assert_error_at("decrease.csv", &format!("{HEADER}\n0,0,0,0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0,0,0,0\n0.25,0,0,0,0,0,0,0,0,0\n"), 4, 1);
+    assert_error_at(
+        "repeat.csv",
+        &format!("{HEADER}\n0,0,0,0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0,0,0,0\n"),
+        4,
+        1,
+    );
+    assert_error_at(
+        "decrease.csv",
+        &format!("{HEADER}\n0,0,0,0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0,0,0,0\n0.25,0,0,0,0,0,0,0,0,0\n"),
+        4,
+        1,
+    );
     // Non-finite and unparsable numbers.
-    assert_error_at("nan.csv", &format!("{HEADER}\n0,0,0,0,0,0,0,0,0,0\n1,0,0,NaN,0,0,0,0,0,0\n"), 3, 4);
-    assert_error_at("inf.csv", &format!("{HEADER}\n0,0,0,0,0,0,0,0,0,0\n1,0,0,0,0,0,inf,0,0,0\n"), 3, 7);
-    assert_error_at("text.csv", &format!("{HEADER}\n0,0,0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0,zero,0\n"), 3, 9);
+    assert_error_at(
+        "nan.csv",
+        &format!("{HEADER}\n0,0,0,0,0,0,0,0,0,0\n1,0,0,NaN,0,0,0,0,0,0\n"),
+        3,
+        4,
+    );
+    assert_error_at(
+        "inf.csv",
+        &format!("{HEADER}\n0,0,0,0,0,0,0,0,0,0\n1,0,0,0,0,0,inf,0,0,0\n"),
+        3,
+        7,
+    );
+    assert_error_at(
+        "text.csv",
+        &format!("{HEADER}\n0,0,0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0,zero,0\n"),
+        3,
+        9,
+    );
     // Wrong column count (native, pmm, poly).
-    assert_error_at("count.csv", &format!("{HEADER}\n0,0,0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0,0\n"), 3, 0);
-    assert_error_at("pmm_count.csv", "0,0,0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0,0\n", 2, 0);
-    assert_error_at("poly_count.csv", "0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, \n0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, \n", 2, 0);
+    assert_error_at(
+        "count.csv",
+        &format!("{HEADER}\n0,0,0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0,0\n"),
+        3,
+        0,
+    );
+    assert_error_at(
+        "pmm_count.csv",
+        "0,0,0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0,0\n",
+        2,
+        0,
+    );
+    assert_error_at(
+        "poly_count.csv",
+        "0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, \n0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, \n",
+        2,
+        0,
+    );
     // Time not increasing in a pmm file; unparsable value in a poly file.
-    assert_error_at("pmm_time.csv", "0,0,0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0,0,0\n", 3, 1);
-    assert_error_at("poly_text.csv", "0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, \n0, 0, 0, 0, 0, x, 0, 0, 0, 0, 0, 0, 0, 0, \n", 2, 6);
+    assert_error_at(
+        "pmm_time.csv",
+        "0,0,0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0,0,0\n0.001,0,0,0,0,0,0,0,0,0\n",
+        3,
+        1,
+    );
+    assert_error_at(
+        "poly_text.csv",
+        "0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, \n0, 0, 0, 0, 0, x, 0, 0, 0, 0, 0, 0, 0, 0, \n",
+        2,
+        6,
+    );
     // A file of no recognised layout.
     assert_error_at("layout.csv", "1,2,3\n4,5,6\n", 1, 0);
 }
@@ -102,7 +191,9 @@ fn bad_files_name_file_line_and_column() {
 fn unreadable_file_is_an_io_error_naming_it() {
     let path = Path::new("/nonexistent/lolnmpc/traj.csv");
     match read_trajectory(path) {
-        Err(e @ TrajError::Io { .. }) => assert!(e.to_string().contains("/nonexistent/lolnmpc/traj.csv")),
+        Err(e @ TrajError::Io { .. }) => {
+            assert!(e.to_string().contains("/nonexistent/lolnmpc/traj.csv"))
+        }
         other => panic!("{other:?}"),
     }
 }
@@ -118,22 +209,44 @@ fn the_papers_formats_parse() {
     for (name, format, rows, duration) in [
         ("cpc_fig8_drag_2.5g.csv", TrajFormat::Cpc, 1361, 29.20),
         ("pmm_fig8_drag_2.5g.csv", TrajFormat::Pmm, 33854, 33.86),
-        ("poly_hypotrochoid_nodrag_3.5g.csv", TrajFormat::Poly, 2976, 29.75),
+        (
+            "poly_hypotrochoid_nodrag_3.5g.csv",
+            TrajFormat::Poly,
+            2976,
+            29.75,
+        ),
     ] {
         let (traj, found) = read_trajectory(&dir.join(name)).unwrap();
         assert_eq!(found, format, "{name}");
         assert_eq!(traj.samples().len(), rows, "{name}");
-        assert!((traj.duration() - duration).abs() < 0.01, "{name}: {}", traj.duration());
+        assert!(
+            (traj.duration() - duration).abs() < 0.01,
+            "{name}: {}",
+            traj.duration()
+        );
         let first = &traj.samples()[0];
-        assert!(first.p.norm() < 1e-9 && first.v.norm() < 1e-9, "{name} starts at rest at the origin");
+        assert!(
+            first.p.norm() < 1e-9 && first.v.norm() < 1e-9,
+            "{name} starts at rest at the origin"
+        );
         match format {
             TrajFormat::Cpc => {
-                assert!(traj.fields().q && traj.fields().w && traj.fields().f && !traj.fields().jerk);
+                assert!(
+                    traj.fields().q && traj.fields().w && traj.fields().f && !traj.fields().jerk
+                );
                 // Unit quaternions and rotor thrusts near hover at the start.
                 assert!((first.q.unwrap().norm() - 1.0).abs() < 1e-6);
-                assert!((first.f.unwrap().sum() - 1.21 * 9.8066).abs() < 1.0, "{:?}", first.f);
+                assert!(
+                    (first.f.unwrap().sum() - 1.21 * 9.8066).abs() < 1.0,
+                    "{:?}",
+                    first.f
+                );
             }
-            TrajFormat::Poly => assert!(traj.fields().jerk && traj.fields().heading && (traj.samples()[1].t - 0.01).abs() < 1e-15),
+            TrajFormat::Poly => assert!(
+                traj.fields().jerk
+                    && traj.fields().heading
+                    && (traj.samples()[1].t - 0.01).abs() < 1e-15
+            ),
             _ => assert!(!traj.fields().jerk && !traj.fields().q),
         }
     }

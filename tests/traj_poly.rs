@@ -5,7 +5,10 @@
 
 use std::path::{Path, PathBuf};
 
-use lolnmpc::traj::{generate_poly, gravity, read_trajectory, PolyOptions, PolySpline, Shape, ThrustLimit, TrajStats, G};
+use lolnmpc::traj::{
+    generate_poly, gravity, read_trajectory, PolyOptions, PolySpline, Shape, ThrustLimit,
+    TrajStats, G,
+};
 use nalgebra::Vector3;
 
 fn shared_trajectories() -> Option<PathBuf> {
@@ -13,7 +16,10 @@ fn shared_trajectories() -> Option<PathBuf> {
     if dir.is_dir() {
         Some(dir)
     } else {
-        println!("skipping the comparison with the paper's files: {} is absent", dir.display());
+        println!(
+            "skipping the comparison with the paper's files: {} is absent",
+            dir.display()
+        );
         None
     }
 }
@@ -21,7 +27,11 @@ fn shared_trajectories() -> Option<PathBuf> {
 /// Largest |a - g| and |a| over a fine grid of the spline.
 fn peaks(s: &PolySpline) -> (f64, f64) {
     let n = 200_000;
-    (0..=n).map(|k| s.derivative(s.duration() * k as f64 / n as f64, 2)).fold((0.0, 0.0), |(p, q), a| (f64::max(p, (a - gravity()).norm()), f64::max(q, a.norm())))
+    (0..=n)
+        .map(|k| s.derivative(s.duration() * k as f64 / n as f64, 2))
+        .fold((0.0, 0.0), |(p, q), a| {
+            (f64::max(p, (a - gravity()).norm()), f64::max(q, a.norm()))
+        })
 }
 
 #[test]
@@ -31,8 +41,13 @@ fn two_waypoints_give_the_closed_form_rest_to_rest_min_snap() {
     let spline = PolySpline::min_snap(&[p0, p1], &[2.0]).unwrap();
     for k in 0..=20 {
         let s: f64 = k as f64 / 20.0;
-        let expected = p0 + (p1 - p0) * (35.0 * s.powi(4) - 84.0 * s.powi(5) + 70.0 * s.powi(6) - 20.0 * s.powi(7));
-        assert!((spline.derivative(2.0 * s, 0) - expected).norm() < 1e-12, "s = {s}");
+        let expected = p0
+            + (p1 - p0)
+                * (35.0 * s.powi(4) - 84.0 * s.powi(5) + 70.0 * s.powi(6) - 20.0 * s.powi(7));
+        assert!(
+            (spline.derivative(2.0 * s, 0) - expected).norm() < 1e-12,
+            "s = {s}"
+        );
     }
 }
 
@@ -49,12 +64,19 @@ fn interior_knots_are_c6_waypoints_exact_rest_to_rest() {
                 let left = spline.segment_derivative(i - 1, 1.0, r);
                 let right = spline.segment_derivative(i, 0.0, r);
                 let scale = 1.0 + left.norm();
-                assert!((left - right).norm() < 1e-7 * scale, "knot {i} derivative {r}: {left:?} vs {right:?}");
+                assert!(
+                    (left - right).norm() < 1e-7 * scale,
+                    "knot {i} derivative {r}: {left:?} vs {right:?}"
+                );
             }
         }
     }
     for r in 1..=3 {
-        assert!(spline.derivative(0.0, r).norm() < 1e-9 && spline.derivative(spline.duration(), r).norm() < 1e-9, "derivative {r} at the ends");
+        assert!(
+            spline.derivative(0.0, r).norm() < 1e-9
+                && spline.derivative(spline.duration(), r).norm() < 1e-9,
+            "derivative {r} at the ends"
+        );
     }
 }
 
@@ -64,18 +86,35 @@ fn thrust_limit_is_reached_and_respected() {
         for n in [2.5, 3.5] {
             let s = generate_poly(&shape.waypoints(), &PolyOptions::new(n)).unwrap();
             let (peak, _) = peaks(&s);
-            assert!(peak <= n * G * (1.0 + 1e-3), "{shape:?} {n}: peak {} g", peak / G);
+            assert!(
+                peak <= n * G * (1.0 + 1e-3),
+                "{shape:?} {n}: peak {} g",
+                peak / G
+            );
             assert!(peak >= n * G * 0.99, "{shape:?} {n}: peak {} g", peak / G);
-            let c = generate_poly(&shape.waypoints(), &PolyOptions { thrust_g: n, limit: ThrustLimit::AccelerationNorm }).unwrap();
+            let c = generate_poly(
+                &shape.waypoints(),
+                &PolyOptions {
+                    thrust_g: n,
+                    limit: ThrustLimit::AccelerationNorm,
+                },
+            )
+            .unwrap();
             let (_, acc) = peaks(&c);
-            assert!((acc - (n - 1.0) * G).abs() < 1e-3 * n * G, "{shape:?} {n}: |a| peak {} g", acc / G);
+            assert!(
+                (acc - (n - 1.0) * G).abs() < 1e-3 * n * G,
+                "{shape:?} {n}: |a| peak {} g",
+                acc / G
+            );
         }
     }
 }
 
 #[test]
 fn durations_within_15_percent_of_the_papers_poly_files() {
-    let Some(dir) = shared_trajectories() else { return };
+    let Some(dir) = shared_trajectories() else {
+        return;
+    };
     for shape in [Shape::Fig8, Shape::Fig8Slanted, Shape::Hypotrochoid] {
         for n in [2.5, 3.5] {
             let file = dir.join(format!("poly_{}_nodrag_{n}g.csv", shape.name()));
@@ -83,8 +122,17 @@ fn durations_within_15_percent_of_the_papers_poly_files() {
             let paper = TrajStats::of(&paper);
             let ours = generate_poly(&shape.waypoints(), &PolyOptions::new(n)).unwrap();
             let ratio = ours.duration() / paper.duration;
-            println!("{}: ours {:.2} s, paper {:.2} s, ratio {ratio:.3}", file.display(), ours.duration(), paper.duration);
-            assert!((ratio - 1.0).abs() <= 0.15, "{}: ratio {ratio}", file.display());
+            println!(
+                "{}: ours {:.2} s, paper {:.2} s, ratio {ratio:.3}",
+                file.display(),
+                ours.duration(),
+                paper.duration
+            );
+            assert!(
+                (ratio - 1.0).abs() <= 0.15,
+                "{}: ratio {ratio}",
+                file.display()
+            );
         }
     }
 }

@@ -7,7 +7,12 @@ use nalgebra::{Vector3, Vector4};
 
 /// p(t) = c0 + c1 t + c2 t^2 + c3 t^3 per axis, v, a its derivatives.
 fn cubic(t: f64) -> Sample {
-    let c = [Vector3::new(1.0, -2.0, 0.5), Vector3::new(0.3, 1.0, -1.0), Vector3::new(-0.2, 0.4, 0.1), Vector3::new(0.05, -0.03, 0.02)];
+    let c = [
+        Vector3::new(1.0, -2.0, 0.5),
+        Vector3::new(0.3, 1.0, -1.0),
+        Vector3::new(-0.2, 0.4, 0.1),
+        Vector3::new(0.05, -0.03, 0.02),
+    ];
     let p = c[0] + c[1] * t + c[2] * t * t + c[3] * t * t * t;
     let v = c[1] + c[2] * (2.0 * t) + c[3] * (3.0 * t * t);
     let a = c[2] * 2.0 + c[3] * (6.0 * t);
@@ -32,7 +37,10 @@ fn interpolation_is_exact_for_cubic_position_and_linear_fields() {
         let s = traj.sample(t);
         let e = cubic(t);
         assert!((s.p - e.p).norm() < 1e-13, "p at {t}");
-        assert!((s.heading - e.heading).abs() < 1e-14 && (s.f.unwrap() - e.f.unwrap()).norm() < 1e-12, "linear fields at {t}");
+        assert!(
+            (s.heading - e.heading).abs() < 1e-14 && (s.f.unwrap() - e.f.unwrap()).norm() < 1e-12,
+            "linear fields at {t}"
+        );
         // Velocity is linear between samples: error at most h^2 / 8 max|v''|,
         // with the longest step h = 0.6 s and v'' = 6 c3.
         let bound = 0.6 * 0.6 / 8.0 * 6.0 * Vector3::new(0.05, -0.03, 0.02).norm();
@@ -82,10 +90,16 @@ fn invalid_trajectories_are_rejected_naming_the_sample() {
     assert!(err.contains("samples[2].t"), "{err}");
     s[2] = cubic(0.2);
     s[1].v.x = f64::NAN;
-    assert!(Trajectory::new(s.clone(), true).unwrap_err().to_string().contains("samples[1]"));
+    assert!(Trajectory::new(s.clone(), true)
+        .unwrap_err()
+        .to_string()
+        .contains("samples[1]"));
     s[1] = cubic(0.1);
     s[1].f = None;
-    assert!(Trajectory::new(s.clone(), true).unwrap_err().to_string().contains("samples[1]"));
+    assert!(Trajectory::new(s.clone(), true)
+        .unwrap_err()
+        .to_string()
+        .contains("samples[1]"));
     assert!(Trajectory::new(vec![cubic(0.0)], true).is_err());
     assert!(irregular().resample(0.0).is_err());
 }

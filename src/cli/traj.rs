@@ -10,7 +10,10 @@ use nalgebra::Vector3;
 
 use super::CliError;
 use crate::sim::VehicleConfig;
-use crate::traj::{generate_pmm, generate_poly, read_trajectory, write_native_csv, PmmOptions, PolyOptions, Shape, ThrustLimit, TrajStats, Trajectory, G};
+use crate::traj::{
+    generate_pmm, generate_poly, read_trajectory, write_native_csv, PmmOptions, PolyOptions, Shape,
+    ThrustLimit, TrajStats, Trajectory, G,
+};
 
 /// Arguments of this subcommand.
 #[derive(Args, Debug)]
@@ -91,7 +94,11 @@ pub fn run(args: TrajArgs) -> Result<(), CliError> {
         TrajCommand::Generate(g) => generate(&g),
         TrajCommand::Info { file } => {
             let (traj, format) = read_trajectory(&file)?;
-            println!("{}: format {format:?}, {} samples", file.display(), traj.samples().len());
+            println!(
+                "{}: format {format:?}, {} samples",
+                file.display(),
+                traj.samples().len()
+            );
             print_stats(&traj);
             Ok(())
         }
@@ -116,8 +123,18 @@ fn generate(g: &GenerateArgs) -> Result<(), CliError> {
             if g.vmax.is_some() || g.drag {
                 return Err("--vmax and --drag apply to --method pmm only".into());
             }
-            let limit = if g.limit == Limit::Accel { ThrustLimit::AccelerationNorm } else { ThrustLimit::ThrustNorm };
-            let spline = generate_poly(&waypoints, &PolyOptions { thrust_g: g.thrust_g, limit })?;
+            let limit = if g.limit == Limit::Accel {
+                ThrustLimit::AccelerationNorm
+            } else {
+                ThrustLimit::ThrustNorm
+            };
+            let spline = generate_poly(
+                &waypoints,
+                &PolyOptions {
+                    thrust_g: g.thrust_g,
+                    limit,
+                },
+            )?;
             spline.to_trajectory(g.dt.unwrap_or(0.01))?
         }
         Method::Pmm => {
@@ -130,12 +147,23 @@ fn generate(g: &GenerateArgs) -> Result<(), CliError> {
             } else {
                 None
             };
-            let plan = generate_pmm(&waypoints, &PmmOptions { thrust_g: g.thrust_g, v_max: g.vmax, drag })?;
+            let plan = generate_pmm(
+                &waypoints,
+                &PmmOptions {
+                    thrust_g: g.thrust_g,
+                    v_max: g.vmax,
+                    drag,
+                },
+            )?;
             plan.to_trajectory(g.dt.unwrap_or(0.001))?
         }
     };
     write_native_csv(&traj, &g.out)?;
-    println!("wrote {} ({} samples)", g.out.display(), traj.samples().len());
+    println!(
+        "wrote {} ({} samples)",
+        g.out.display(),
+        traj.samples().len()
+    );
     print_stats(&traj);
     Ok(())
 }
@@ -144,5 +172,9 @@ fn print_stats(traj: &Trajectory) {
     let s = TrajStats::of(traj);
     println!("duration {:.3} s", s.duration);
     println!("max speed {:.3} m/s", s.max_speed);
-    println!("peak |a - g| {:.3} m/s^2 ({:.3} g)", s.peak_thrust_acc, s.peak_thrust_acc / G);
+    println!(
+        "peak |a - g| {:.3} m/s^2 ({:.3} g)",
+        s.peak_thrust_acc,
+        s.peak_thrust_acc / G
+    );
 }

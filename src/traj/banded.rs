@@ -18,7 +18,13 @@ impl BandedMatrix {
     /// An `n x n` zero matrix with `kl` sub- and `ku` super-diagonals.
     pub(crate) fn zeros(n: usize, kl: usize, ku: usize) -> Self {
         let ld = 2 * kl + ku + 1;
-        BandedMatrix { n, kl, ku, ld, ab: vec![0.0; ld * n] }
+        BandedMatrix {
+            n,
+            kl,
+            ku,
+            ld,
+            ab: vec![0.0; ld * n],
+        }
     }
 
     fn index(&self, i: usize, j: usize) -> usize {
@@ -27,7 +33,10 @@ impl BandedMatrix {
 
     /// Sets entry `(i, j)`; it must lie within the declared band.
     pub(crate) fn set(&mut self, i: usize, j: usize, value: f64) {
-        assert!(i < self.n && j < self.n && j <= i + self.ku && i <= j + self.kl, "entry ({i}, {j}) outside the band");
+        assert!(
+            i < self.n && j < self.n && j <= i + self.ku && i <= j + self.kl,
+            "entry ({i}, {j}) outside the band"
+        );
         let k = self.index(i, j);
         self.ab[k] = value;
     }
@@ -42,7 +51,10 @@ impl BandedMatrix {
     pub(crate) fn solve<const M: usize>(mut self, b: &mut [[f64; M]]) -> Result<(), TrajError> {
         let n = self.n;
         if b.len() != n {
-            return Err(TrajError::invalid("right-hand side", format!("{} rows, expected {n}", b.len())));
+            return Err(TrajError::invalid(
+                "right-hand side",
+                format!("{} rows, expected {n}", b.len()),
+            ));
         }
         let width = self.kl + self.ku;
         for k in 0..n {
@@ -56,7 +68,10 @@ impl BandedMatrix {
             }
             let pivot = self.get(p, k);
             if pivot == 0.0 || !pivot.is_finite() {
-                return Err(TrajError::invalid("linear system", format!("singular at column {k}")));
+                return Err(TrajError::invalid(
+                    "linear system",
+                    format!("singular at column {k}"),
+                ));
             }
             if p != k {
                 for j in k..=last_col {
@@ -84,10 +99,10 @@ impl BandedMatrix {
         for i in (0..n).rev() {
             let last_col = (i + width).min(n - 1);
             let mut x = b[i];
-            for j in i + 1..=last_col {
+            for (j, bj) in b.iter().enumerate().take(last_col + 1).skip(i + 1) {
                 let a = self.get(i, j);
                 for m in 0..M {
-                    x[m] -= a * b[j][m];
+                    x[m] -= a * bj[m];
                 }
             }
             let d = self.get(i, i);

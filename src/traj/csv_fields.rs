@@ -7,12 +7,18 @@ use super::TrajError;
 
 /// The text of `path`, or an I/O error naming it.
 pub(crate) fn read_text(path: &Path) -> Result<String, TrajError> {
-    std::fs::read_to_string(path).map_err(|source| TrajError::Io { file: path.to_path_buf(), source })
+    std::fs::read_to_string(path).map_err(|source| TrajError::Io {
+        file: path.to_path_buf(),
+        source,
+    })
 }
 
 /// The non-empty lines of `text` with their 1-based line numbers.
 pub(crate) fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
-    text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r'))).filter(|(_, l)| !l.trim().is_empty())
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
+        .filter(|(_, l)| !l.trim().is_empty())
 }
 
 /// The comma-separated fields of `line`, trimmed.
@@ -22,25 +28,51 @@ pub(crate) fn fields(line: &str) -> Vec<&str> {
 
 /// Parses the finite numbers of one data line, expecting exactly `expected`
 /// fields (after dropping one empty trailing field when `trailing_comma`).
-pub(crate) fn parse_row(path: &Path, line_no: usize, line: &str, expected: usize, trailing_comma: bool) -> Result<Vec<f64>, TrajError> {
+pub(crate) fn parse_row(
+    path: &Path,
+    line_no: usize,
+    line: &str,
+    expected: usize,
+    trailing_comma: bool,
+) -> Result<Vec<f64>, TrajError> {
     let mut f = fields(line);
     if trailing_comma {
         if f.last() != Some(&"") {
-            return Err(TrajError::format(path, line_no, f.len(), format!("no trailing comma after {} fields", f.len()), format!("{expected} values each followed by a comma")));
+            return Err(TrajError::format(
+                path,
+                line_no,
+                f.len(),
+                format!("no trailing comma after {} fields", f.len()),
+                format!("{expected} values each followed by a comma"),
+            ));
         }
         f.pop();
     }
     if f.len() != expected {
-        return Err(TrajError::format(path, line_no, 0, format!("{} fields", f.len()), format!("{expected} fields")));
+        return Err(TrajError::format(
+            path,
+            line_no,
+            0,
+            format!("{} fields", f.len()),
+            format!("{expected} fields"),
+        ));
     }
     f.iter()
         .enumerate()
         .map(|(i, s)| {
-            let x: f64 = s.parse().map_err(|_| TrajError::format(path, line_no, i + 1, format!("`{s}`"), "a number"))?;
+            let x: f64 = s.parse().map_err(|_| {
+                TrajError::format(path, line_no, i + 1, format!("`{s}`"), "a number")
+            })?;
             if x.is_finite() {
                 Ok(x)
             } else {
-                Err(TrajError::format(path, line_no, i + 1, format!("`{s}`"), "a finite number"))
+                Err(TrajError::format(
+                    path,
+                    line_no,
+                    i + 1,
+                    format!("`{s}`"),
+                    "a finite number",
+                ))
             }
         })
         .collect()
@@ -48,7 +80,13 @@ pub(crate) fn parse_row(path: &Path, line_no: usize, line: &str, expected: usize
 
 /// Checks that time `t` (column `column` of line `line_no`) strictly
 /// increases after `previous`.
-pub(crate) fn check_time(path: &Path, line_no: usize, column: usize, t: f64, previous: Option<f64>) -> Result<(), TrajError> {
+pub(crate) fn check_time(
+    path: &Path,
+    line_no: usize,
+    column: usize,
+    t: f64,
+    previous: Option<f64>,
+) -> Result<(), TrajError> {
     match previous {
         Some(p) if t <= p => Err(TrajError::format(
             path,

@@ -12,7 +12,9 @@ use super::sample::Sample;
 use super::{Fields, TrajError, Trajectory};
 
 /// The required columns, in the order they are written.
-const REQUIRED: [&str; 10] = ["t", "p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "a_x", "a_y", "a_z"];
+const REQUIRED: [&str; 10] = [
+    "t", "p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "a_x", "a_y", "a_z",
+];
 
 /// The optional column groups, in the order they are written; a group is
 /// present with all its columns or not at all.
@@ -55,10 +57,8 @@ pub fn to_native_csv(traj: &Trajectory) -> String {
     for s in traj.samples() {
         let mut row: Vec<f64> = vec![s.t];
         row.extend(s.p.iter().chain(s.v.iter()).chain(s.a.iter()));
-        for opt3 in [s.jerk, s.snap] {
-            if let Some(x) = opt3 {
-                row.extend(x.iter());
-            }
+        for x in [s.jerk, s.snap].into_iter().flatten() {
+            row.extend(x.iter());
         }
         if let Some(q) = s.q {
             row.extend(q.iter());
@@ -85,7 +85,10 @@ pub fn to_native_csv(traj: &Trajectory) -> String {
 
 /// Writes `traj` to `path` in the native format.
 pub fn write_native_csv(traj: &Trajectory, path: &Path) -> Result<(), TrajError> {
-    std::fs::write(path, to_native_csv(traj)).map_err(|source| TrajError::Io { file: path.to_path_buf(), source })
+    std::fs::write(path, to_native_csv(traj)).map_err(|source| TrajError::Io {
+        file: path.to_path_buf(),
+        source,
+    })
 }
 
 /// Reads a native CSV file.
@@ -96,19 +99,42 @@ pub fn read_native_csv(path: &Path) -> Result<Trajectory, TrajError> {
 /// Parses native CSV `text` (read from `path`, named in errors).
 pub fn parse_native_csv(path: &Path, text: &str) -> Result<Trajectory, TrajError> {
     let mut lines = numbered_lines(text);
-    let (hline, header) = lines.next().ok_or_else(|| TrajError::format(path, 1, 0, "an empty file", "a header line"))?;
+    let (hline, header) = lines
+        .next()
+        .ok_or_else(|| TrajError::format(path, 1, 0, "an empty file", "a header line"))?;
     let names = fields(header);
     let index = |name: &str| names.iter().position(|n| *n == name);
     for (i, n) in names.iter().enumerate() {
         let known = REQUIRED.contains(n) || GROUPS.iter().any(|(_, c)| c.contains(n));
         if !known || names[..i].contains(n) {
-            let what = if known { "a repeated column" } else { "an unknown column" };
-            return Err(TrajError::format(path, hline, i + 1, format!("{what} `{n}`"), format!("the columns of docs/trajectory-csv.md: {}", REQUIRED.join(","))));
+            let what = if known {
+                "a repeated column"
+            } else {
+                "an unknown column"
+            };
+            return Err(TrajError::format(
+                path,
+                hline,
+                i + 1,
+                format!("{what} `{n}`"),
+                format!(
+                    "the columns of docs/trajectory-csv.md: {}",
+                    REQUIRED.join(",")
+                ),
+            ));
         }
     }
     let mut req = [0usize; 10];
     for (k, name) in REQUIRED.iter().enumerate() {
-        req[k] = index(name).ok_or_else(|| TrajError::format(path, hline, 0, format!("no column `{name}`"), format!("the required columns {}", REQUIRED.join(","))))?;
+        req[k] = index(name).ok_or_else(|| {
+            TrajError::format(
+                path,
+                hline,
+                0,
+                format!("no column `{name}`"),
+                format!("the required columns {}", REQUIRED.join(",")),
+            )
+        })?;
     }
     let mut groups: Vec<Option<Vec<usize>>> = Vec::new();
     for (gname, cols) in GROUPS {
@@ -116,7 +142,13 @@ pub fn parse_native_csv(path: &Path, text: &str) -> Result<Trajectory, TrajError
         if found.iter().all(Option::is_none) {
             groups.push(None);
         } else if let Some(k) = found.iter().position(Option::is_none) {
-            return Err(TrajError::format(path, hline, 0, format!("no column `{}` of group {gname}", cols[k]), format!("all of {}", cols.join(","))));
+            return Err(TrajError::format(
+                path,
+                hline,
+                0,
+                format!("no column `{}` of group {gname}", cols[k]),
+                format!("all of {}", cols.join(",")),
+            ));
         } else {
             groups.push(Some(found.into_iter().flatten().collect()));
         }
@@ -143,7 +175,13 @@ pub fn parse_native_csv(path: &Path, text: &str) -> Result<Trajectory, TrajError
         samples.push(s);
     }
     if samples.len() < 2 {
-        return Err(TrajError::format(path, hline, 0, format!("{} data rows", samples.len()), "at least 2 data rows"));
+        return Err(TrajError::format(
+            path,
+            hline,
+            0,
+            format!("{} data rows", samples.len()),
+            "at least 2 data rows",
+        ));
     }
     Trajectory::new(samples, groups[5].is_some())
 }

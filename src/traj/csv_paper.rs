@@ -36,10 +36,16 @@ pub enum TrajFormat {
 /// is cpc, another header (first field `t`) native; without a header, 10
 /// fields are pmm and 14 values with a trailing comma poly.
 pub fn detect_format(path: &Path, text: &str) -> Result<TrajFormat, TrajError> {
-    let (no, first) = numbered_lines(text).next().ok_or_else(|| TrajError::format(path, 1, 0, "an empty file", "a trajectory"))?;
+    let (no, first) = numbered_lines(text)
+        .next()
+        .ok_or_else(|| TrajError::format(path, 1, 0, "an empty file", "a trajectory"))?;
     let f = fields(first);
     if f[0] == "t" {
-        return Ok(if f.contains(&"a_lin_x") { TrajFormat::Cpc } else { TrajFormat::Native });
+        return Ok(if f.contains(&"a_lin_x") {
+            TrajFormat::Cpc
+        } else {
+            TrajFormat::Native
+        });
     }
     match (f.len(), f.last()) {
         (10, _) => Ok(TrajFormat::Pmm),
@@ -70,17 +76,25 @@ pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajFormat), TrajErro
 /// Parses the paper's CPC format.
 pub fn parse_cpc(path: &Path, text: &str) -> Result<Trajectory, TrajError> {
     let mut lines = numbered_lines(text);
-    let (hline, header) = lines.next().ok_or_else(|| TrajError::format(path, 1, 0, "an empty file", "a header line"))?;
+    let (hline, header) = lines
+        .next()
+        .ok_or_else(|| TrajError::format(path, 1, 0, "an empty file", "a header line"))?;
     let names = fields(header);
     let wanted = [
-        "t", "p_x", "p_y", "p_z", "q_w", "q_x", "q_y", "q_z", "v_x", "v_y", "v_z", "w_x", "w_y", "w_z", "a_lin_x", "a_lin_y", "a_lin_z", "u_1", "u_2", "u_3", "u_4",
+        "t", "p_x", "p_y", "p_z", "q_w", "q_x", "q_y", "q_z", "v_x", "v_y", "v_z", "w_x", "w_y",
+        "w_z", "a_lin_x", "a_lin_y", "a_lin_z", "u_1", "u_2", "u_3", "u_4",
     ];
     let mut c = [0usize; 21];
     for (k, name) in wanted.iter().enumerate() {
-        c[k] = names
-            .iter()
-            .position(|n| n == name)
-            .ok_or_else(|| TrajError::format(path, hline, 0, format!("no column `{name}`"), "the cpc columns t, p, q, v, w, a_lin, u"))?;
+        c[k] = names.iter().position(|n| n == name).ok_or_else(|| {
+            TrajError::format(
+                path,
+                hline,
+                0,
+                format!("no column `{name}`"),
+                "the cpc columns t, p, q, v, w, a_lin, u",
+            )
+        })?;
     }
     let mut samples = Vec::new();
     let mut previous = None;
@@ -127,9 +141,20 @@ pub fn parse_headerless(path: &Path, text: &str, poly: bool) -> Result<Trajector
     finish(path, last_line, samples, poly)
 }
 
-fn finish(path: &Path, line: usize, samples: Vec<Sample>, heading: bool) -> Result<Trajectory, TrajError> {
+fn finish(
+    path: &Path,
+    line: usize,
+    samples: Vec<Sample>,
+    heading: bool,
+) -> Result<Trajectory, TrajError> {
     if samples.len() < 2 {
-        return Err(TrajError::format(path, line, 0, format!("{} data rows", samples.len()), "at least 2 data rows"));
+        return Err(TrajError::format(
+            path,
+            line,
+            0,
+            format!("{} data rows", samples.len()),
+            "at least 2 data rows",
+        ));
     }
     Trajectory::new(samples, heading)
 }

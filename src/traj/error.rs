@@ -54,7 +54,11 @@ impl TrajError {
         expected: impl Into<String>,
     ) -> Self {
         TrajError::Format {
-            at: FileLocation { file: file.to_path_buf(), line, column },
+            at: FileLocation {
+                file: file.to_path_buf(),
+                line,
+                column,
+            },
             found: found.into(),
             expected: expected.into(),
         }
@@ -62,7 +66,10 @@ impl TrajError {
 
     /// An invalid argument or field.
     pub(crate) fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
-        TrajError::Invalid { field: field.into(), message: message.into() }
+        TrajError::Invalid {
+            field: field.into(),
+            message: message.into(),
+        }
     }
 
     /// The file location of a format error, if this is one.
@@ -78,7 +85,11 @@ impl fmt::Display for TrajError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             TrajError::Io { file, source } => write!(f, "{}: {source}", file.display()),
-            TrajError::Format { at, found, expected } => write!(
+            TrajError::Format {
+                at,
+                found,
+                expected,
+            } => write!(
                 f,
                 "{}:{}:{}: found {found}, expected {expected}",
                 at.file.display(),

@@ -38,15 +38,24 @@ impl FlatnessParams {
     /// Parameters for `mass` without drag.
     pub fn new(mass: f64) -> Result<Self, TrajError> {
         if !(mass.is_finite() && mass > 0.0) {
-            return Err(TrajError::invalid("mass", format!("{mass}, expected a positive mass in kg")));
+            return Err(TrajError::invalid(
+                "mass",
+                format!("{mass}, expected a positive mass in kg"),
+            ));
         }
-        Ok(FlatnessParams { mass, body_drag: Vector3::zeros() })
+        Ok(FlatnessParams {
+            mass,
+            body_drag: Vector3::zeros(),
+        })
     }
 
     /// The same with linear body drag `body_drag` (N s/m, each >= 0).
     pub fn with_drag(self, body_drag: Vector3<f64>) -> Result<Self, TrajError> {
         if body_drag.iter().any(|d| !(d.is_finite() && *d >= 0.0)) {
-            return Err(TrajError::invalid("body_drag", format!("{body_drag:?}, expected finite non-negative coefficients")));
+            return Err(TrajError::invalid(
+                "body_drag",
+                format!("{body_drag:?}, expected finite non-negative coefficients"),
+            ));
         }
         Ok(FlatnessParams { body_drag, ..self })
     }
@@ -84,7 +93,12 @@ impl FullState {
 
 /// The attitude of thrust direction `z` (unit) and heading `psi`, and its
 /// time derivative for `dz` and `dpsi`.
-fn attitude(z: &Vector3<f64>, dz: &Vector3<f64>, psi: f64, dpsi: f64) -> (Matrix3<f64>, Matrix3<f64>) {
+fn attitude(
+    z: &Vector3<f64>,
+    dz: &Vector3<f64>,
+    psi: f64,
+    dpsi: f64,
+) -> (Matrix3<f64>, Matrix3<f64>) {
     let yc = Vector3::new(-psi.sin(), psi.cos(), 0.0);
     let dyc = Vector3::new(-psi.cos(), -psi.sin(), 0.0) * dpsi;
     let u = yc.cross(z);
@@ -93,7 +107,10 @@ fn attitude(z: &Vector3<f64>, dz: &Vector3<f64>, psi: f64, dpsi: f64) -> (Matrix
     let dx = (du - x * x.dot(&du)) / u.norm();
     let y = z.cross(&x);
     let dy = dz.cross(&x) + z.cross(&dx);
-    (Matrix3::from_columns(&[x, y, *z]), Matrix3::from_columns(&[dx, dy, *dz]))
+    (
+        Matrix3::from_columns(&[x, y, *z]),
+        Matrix3::from_columns(&[dx, dy, *dz]),
+    )
 }
 
 /// The full state of sample `s` by differential flatness (see the module
@@ -102,7 +119,14 @@ fn attitude(z: &Vector3<f64>, dz: &Vector3<f64>, psi: f64, dpsi: f64) -> (Matrix
 /// their sum.
 pub fn flat_state(s: &Sample, params: &FlatnessParams) -> FullState {
     if let (Some(q), Some(w), Some(f)) = (s.q, s.w, s.f) {
-        return FullState { p: s.p, q, v: s.v, w, thrust: f.sum(), f };
+        return FullState {
+            p: s.p,
+            q,
+            v: s.v,
+            w,
+            thrust: f.sum(),
+            f,
+        };
     }
     let m = params.mass;
     let d = Matrix3::from_diagonal(&params.body_drag);
@@ -110,16 +134,23 @@ pub fn flat_state(s: &Sample, params: &FlatnessParams) -> FullState {
     let base = (s.a - gravity()) * m;
     let mut rot: Matrix3<f64> = Matrix3::identity();
     let mut omega_hat: Matrix3<f64> = Matrix3::zeros();
-    let passes = if params.body_drag == Vector3::zeros() { 1 } else { MAX_DRAG_PASSES };
+    let passes = if params.body_drag == Vector3::zeros() {
+        1
+    } else {
+        MAX_DRAG_PASSES
+    };
     let (mut c, mut dc) = (base, jerk * m);
     for pass in 0..=passes {
         if pass > 0 {
             let dr: Matrix3<f64> = rot * omega_hat;
             let (c_new, dc_new) = (
                 base + rot * d * rot.transpose() * s.v,
-                jerk * m + (dr * d * rot.transpose() + rot * d * dr.transpose()) * s.v + rot * d * rot.transpose() * s.a,
+                jerk * m
+                    + (dr * d * rot.transpose() + rot * d * dr.transpose()) * s.v
+                    + rot * d * rot.transpose() * s.a,
             );
-            let converged = (c_new - c).norm() <= 1e-15 * c.norm() && (dc_new - dc).norm() <= 1e-13 * (1.0 + dc.norm());
+            let converged = (c_new - c).norm() <= 1e-15 * c.norm()
+                && (dc_new - dc).norm() <= 1e-13 * (1.0 + dc.norm());
             (c, dc) = (c_new, dc_new);
             if converged {
                 break;
@@ -136,7 +167,14 @@ pub fn flat_state(s: &Sample, params: &FlatnessParams) -> FullState {
     let sign = if uq.w < 0.0 { -1.0 } else { 1.0 };
     let q = Vector4::new(uq.w, uq.i, uq.j, uq.k) * sign;
     let thrust = c.norm();
-    FullState { p: s.p, q, v: s.v, w, thrust, f: Vector4::repeat(thrust / 4.0) }
+    FullState {
+        p: s.p,
+        q,
+        v: s.v,
+        w,
+        thrust,
+        f: Vector4::repeat(thrust / 4.0),
+    }
 }
 
 /// The flat full-state reference (see [`NREF`]) of `traj` at time `t`

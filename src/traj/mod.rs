@@ -19,16 +19,22 @@ mod shapes;
 mod stats;
 mod trajectory;
 
-pub use flatness::{flat_state, full_state_reference, FlatnessParams, FullState};
 pub use csv_native::{parse_native_csv, read_native_csv, to_native_csv, write_native_csv};
-pub use csv_paper::{detect_format, parse_cpc, parse_headerless, read_trajectory, TrajFormat, POLY_FILE_DT};
+pub use csv_paper::{
+    detect_format, parse_cpc, parse_headerless, read_trajectory, TrajFormat, POLY_FILE_DT,
+};
 pub use error::{FileLocation, TrajError};
+pub use flatness::{flat_state, full_state_reference, FlatnessParams, FullState};
 pub use pmm::{generate_pmm, PmmOptions, PmmTrajectory};
-pub use pmm_axis::{min_time as pmm_min_time, with_duration as pmm_with_duration, AxisLimits, AxisProfile};
+pub use pmm_axis::{
+    min_time as pmm_min_time, with_duration as pmm_with_duration, AxisLimits, AxisProfile,
+};
 pub use pmm_segment::PmmSegment;
 pub use poly::{generate_poly, PolyOptions, ThrustLimit};
 pub use poly_spline::PolySpline;
 pub use sample::{interpolate, Sample};
-pub use shapes::{hypotrochoid, Shape, FIG8_LOOPS, FIG8_LOOPS_PMM, HYPOTROCHOID_SIDE_DEG, HYPOTROCHOID_TIPS};
+pub use shapes::{
+    hypotrochoid, Shape, FIG8_LOOPS, FIG8_LOOPS_PMM, HYPOTROCHOID_SIDE_DEG, HYPOTROCHOID_TIPS,
+};
 pub use stats::{gravity, thrust_acceleration, TrajStats, G};
 pub use trajectory::{Fields, Trajectory};

@@ -37,7 +37,11 @@ pub struct PmmOptions {
 impl PmmOptions {
     /// Options for limit `n`, no speed cap, no drag.
     pub fn new(thrust_g: f64) -> Self {
-        PmmOptions { thrust_g, v_max: None, drag: None }
+        PmmOptions {
+            thrust_g,
+            v_max: None,
+            drag: None,
+        }
     }
 }
 
@@ -52,25 +56,48 @@ pub struct PmmTrajectory {
 
 /// Plans the minimum-time point-mass trajectory through `waypoints` (at
 /// least 2), from rest to rest.
-pub fn generate_pmm(waypoints: &[Vector3<f64>], options: &PmmOptions) -> Result<PmmTrajectory, TrajError> {
+pub fn generate_pmm(
+    waypoints: &[Vector3<f64>],
+    options: &PmmOptions,
+) -> Result<PmmTrajectory, TrajError> {
     let n = options.thrust_g;
     if !(n.is_finite() && n > 1.0) {
-        return Err(TrajError::invalid("thrust_g", format!("{n}, expected a limit above 1 g (hover)")));
+        return Err(TrajError::invalid(
+            "thrust_g",
+            format!("{n}, expected a limit above 1 g (hover)"),
+        ));
     }
     if waypoints.len() < 2 {
-        return Err(TrajError::invalid("waypoints", format!("{}, expected at least 2", waypoints.len())));
+        return Err(TrajError::invalid(
+            "waypoints",
+            format!("{}, expected at least 2", waypoints.len()),
+        ));
     }
     let v_max = options.v_max.unwrap_or(f64::INFINITY);
-    if !(v_max > 0.0) {
-        return Err(TrajError::invalid("v_max", format!("{v_max}, expected a positive speed")));
+    if v_max.is_nan() || v_max <= 0.0 {
+        return Err(TrajError::invalid(
+            "v_max",
+            format!("{v_max}, expected a positive speed"),
+        ));
     }
     let drag = options.drag.unwrap_or_else(Vector3::zeros);
     if drag.iter().any(|d| !(d.is_finite() && *d >= 0.0)) {
-        return Err(TrajError::invalid("drag", format!("{drag:?}, expected finite non-negative coefficients")));
+        return Err(TrajError::invalid(
+            "drag",
+            format!("{drag:?}, expected finite non-negative coefficients"),
+        ));
     }
-    let bounds = SegmentBounds { a_thrust: n * G, v_max, drag };
+    let bounds = SegmentBounds {
+        a_thrust: n * G,
+        v_max,
+        drag,
+    };
     let m = waypoints.len() - 1;
-    let box_v = if v_max.is_finite() { v_max / 3f64.sqrt() } else { f64::INFINITY };
+    let box_v = if v_max.is_finite() {
+        v_max / 3f64.sqrt()
+    } else {
+        f64::INFINITY
+    };
     let mut lims = vec![equal_limits(&bounds); m];
     if !v_max.is_finite() {
         // No cap: a cap far above anything the thrust allows keeps the profiles finite.
@@ -84,7 +111,14 @@ pub fn generate_pmm(waypoints: &[Vector3<f64>], options: &PmmOptions) -> Result<
         descend(waypoints, &mut vel, &lims, box_v);
         segments.clear();
         for i in 0..m {
-            let (seg, l) = decompose(&waypoints[i], &vel[i], &waypoints[i + 1], &vel[i + 1], &lims[i], &bounds)?;
+            let (seg, l) = decompose(
+                &waypoints[i],
+                &vel[i],
+                &waypoints[i + 1],
+                &vel[i + 1],
+                &lims[i],
+                &bounds,
+            )?;
             lims[i] = l;
             segments.push(seg);
         }
@@ -93,11 +127,21 @@ pub fn generate_pmm(waypoints: &[Vector3<f64>], options: &PmmOptions) -> Result<
     for s in &segments {
         knots.push(knots[knots.len() - 1] + s.duration);
     }
-    Ok(PmmTrajectory { knots, segments, waypoint_velocities: vel })
+    Ok(PmmTrajectory {
+        knots,
+        segments,
+        waypoint_velocities: vel,
+    })
 }
 
 /// Time of one segment with fixed limits: the slowest axis's minimum time.
-fn segment_time(p0: &Vector3<f64>, v0: &Vector3<f64>, p1: &Vector3<f64>, v1: &Vector3<f64>, lims: &[AxisLimits; 3]) -> Option<(f64, usize)> {
+fn segment_time(
+    p0: &Vector3<f64>,
+    v0: &Vector3<f64>,
+    p1: &Vector3<f64>,
+    v1: &Vector3<f64>,
+    lims: &[AxisLimits; 3],
+) -> Option<(f64, usize)> {
     let mut best = (0.0, 0);
     for k in 0..3 {
         let t = min_time(p0[k], v0[k], p1[k], v1[k], &lims[k])?.duration();
@@ -109,7 +153,12 @@ fn segment_time(p0: &Vector3<f64>, v0: &Vector3<f64>, p1: &Vector3<f64>, v1: &Ve
 }
 
 fn total_time(w: &[Vector3<f64>], vel: &[Vector3<f64>], lims: &[[AxisLimits; 3]]) -> f64 {
-    (0..lims.len()).map(|i| segment_time(&w[i], &vel[i], &w[i + 1], &vel[i + 1], &lims[i]).map_or(f64::INFINITY, |t| t.0)).sum()
+    (0..lims.len())
+        .map(|i| {
+            segment_time(&w[i], &vel[i], &w[i + 1], &vel[i + 1], &lims[i])
+                .map_or(f64::INFINITY, |t| t.0)
+        })
+        .sum()
 }
 
 /// Projected gradient descent with an adaptive step on the interior
@@ -123,8 +172,13 @@ fn descend(w: &[Vector3<f64>], vel: &mut [Vector3<f64>], lims: &[[AxisLimits; 3]
     for _ in 0..DESCENT_ITERATIONS {
         grad.iter_mut().for_each(|g| *g = Vector3::zeros());
         for i in 0..m {
-            let Some((_, k)) = segment_time(&w[i], &vel[i], &w[i + 1], &vel[i + 1], &lims[i]) else { return };
-            let t = |v0: f64, v1: f64| min_time(w[i][k], v0, w[i + 1][k], v1, &lims[i][k]).map(|p| p.duration());
+            let Some((_, k)) = segment_time(&w[i], &vel[i], &w[i + 1], &vel[i + 1], &lims[i])
+            else {
+                return;
+            };
+            let t = |v0: f64, v1: f64| {
+                min_time(w[i][k], v0, w[i + 1][k], v1, &lims[i][k]).map(|p| p.duration())
+            };
             let (v0, v1) = (vel[i][k], vel[i + 1][k]);
             if i > 0 {
                 if let (Some(a), Some(b)) = (t(v0 + FD_STEP, v1), t(v0 - FD_STEP, v1)) {
@@ -199,7 +253,10 @@ impl PmmTrajectory {
     /// [`Trajectory`] (no jerk: the acceleration is piecewise constant).
     pub fn to_trajectory(&self, dt: f64) -> Result<Trajectory, TrajError> {
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(TrajError::invalid("dt", format!("{dt}, expected a finite positive step")));
+            return Err(TrajError::invalid(
+                "dt",
+                format!("{dt}, expected a finite positive step"),
+            ));
         }
         let end = self.duration();
         let steps = (end / dt).floor() as usize;

@@ -64,7 +64,10 @@ impl AxisProfile {
 /// boundary speed exceeds the cap or the limits are not usable.
 pub fn min_time(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits) -> Option<AxisProfile> {
     let (a, d, cap) = (lim.a_max, -lim.a_min, lim.v_max);
-    if !(a > 0.0 && d > 0.0 && cap > 0.0) || v0.abs() > cap * (1.0 + EPS) || v1.abs() > cap * (1.0 + EPS) {
+    if !(a > 0.0 && d > 0.0 && cap > 0.0)
+        || v0.abs() > cap * (1.0 + EPS)
+        || v1.abs() > cap * (1.0 + EPS)
+    {
         return None;
     }
     let dp = p1 - p0;
@@ -87,7 +90,11 @@ pub fn min_time(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits) -> Option<
             }
             if vm > cap {
                 let ramps = (cap * cap - v0 * v0) / (2.0 * a) + (cap * cap - v1 * v1) / (2.0 * d);
-                consider([((cap - v0) / a, a), ((dp - ramps) / cap, 0.0), ((cap - v1) / d, -d)]);
+                consider([
+                    ((cap - v0) / a, a),
+                    ((dp - ramps) / cap, 0.0),
+                    ((cap - v1) / d, -d),
+                ]);
             } else {
                 consider([((vm - v0) / a, a), (0.0, 0.0), ((vm - v1) / d, -d)]);
             }
@@ -102,7 +109,11 @@ pub fn min_time(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits) -> Option<
             }
             if vm < -cap {
                 let ramps = (v0 * v0 - cap * cap) / (2.0 * d) + (v1 * v1 - cap * cap) / (2.0 * a);
-                consider([((v0 + cap) / d, -d), ((ramps - dp) / cap, 0.0), ((v1 + cap) / a, a)]);
+                consider([
+                    ((v0 + cap) / d, -d),
+                    ((ramps - dp) / cap, 0.0),
+                    ((v1 + cap) / a, a),
+                ]);
             } else {
                 consider([((v0 - vm) / d, -d), (0.0, 0.0), ((v1 - vm) / a, a)]);
             }
@@ -119,10 +130,21 @@ pub fn min_time(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits) -> Option<
 ///
 /// When the limits are asymmetric and no such profile exists, the symmetric
 /// limits `+-min(a_max, -a_min)` are tried too.
-pub fn with_duration(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits, duration: f64) -> Option<AxisProfile> {
+pub fn with_duration(
+    p0: f64,
+    v0: f64,
+    p1: f64,
+    v1: f64,
+    lim: &AxisLimits,
+    duration: f64,
+) -> Option<AxisProfile> {
     scaled_with_duration(p0, v0, p1, v1, lim, duration).or_else(|| {
         let a = lim.a_max.min(-lim.a_min);
-        let symmetric = AxisLimits { a_max: a, a_min: -a, v_max: lim.v_max };
+        let symmetric = AxisLimits {
+            a_max: a,
+            a_min: -a,
+            v_max: lim.v_max,
+        };
         if symmetric == *lim {
             None
         } else {
@@ -131,14 +153,25 @@ pub fn with_duration(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits, durat
     })
 }
 
-fn scaled_with_duration(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits, duration: f64) -> Option<AxisProfile> {
+fn scaled_with_duration(
+    p0: f64,
+    v0: f64,
+    p1: f64,
+    v1: f64,
+    lim: &AxisLimits,
+    duration: f64,
+) -> Option<AxisProfile> {
     let (a, d, cap, tt) = (lim.a_max, -lim.a_min, lim.v_max, duration);
     let (dp, dv) = (p1 - p0, v1 - v0);
     let e = dp - v0 * tt;
     let mut best: Option<(f64, AxisProfile)> = None;
     // u1 = c (sign s), u2 = -r c; r = d/a for accelerate-first, a/d otherwise.
     for (s, r, first_limit) in [(1.0, d / a, a), (-1.0, a / d, d)] {
-        let (qa, qb, qc) = (0.5 * dv, e - dv * tt, r * tt * (0.5 * dv * tt - e) / (1.0 + r));
+        let (qa, qb, qc) = (
+            0.5 * dv,
+            e - dv * tt,
+            r * tt * (0.5 * dv * tt - e) / (1.0 + r),
+        );
         let mut roots = [f64::NAN; 2];
         if qa.abs() <= 1e-12 * (qb.abs() + qc.abs() / tt.max(1e-12)) {
             if qb != 0.0 {
@@ -161,7 +194,11 @@ fn scaled_with_duration(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits, du
             let t2 = tt - t1;
             let den_v = t1 - r * t2;
             let den_p = 0.5 * t1 * t1 + t1 * t2 - 0.5 * r * t2 * t2;
-            let c = if den_v.abs() * tt >= den_p.abs() { dv / den_v } else { e / den_p };
+            let c = if den_v.abs() * tt >= den_p.abs() {
+                dv / den_v
+            } else {
+                e / den_p
+            };
             if !c.is_finite() || c * s < 0.0 {
                 continue;
             }
@@ -176,7 +213,11 @@ fn scaled_with_duration(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits, du
                     _ => continue,
                 }
             } else {
-                AxisProfile { p0, v0, phases: [(t1, c), (0.0, 0.0), (t2, -r * c)] }
+                AxisProfile {
+                    p0,
+                    v0,
+                    phases: [(t1, c), (0.0, 0.0), (t2, -r * c)],
+                }
             };
             if best.map_or(true, |(u, _)| usage < u) {
                 best = Some((usage, prof));
@@ -188,7 +229,15 @@ fn scaled_with_duration(p0: f64, v0: f64, p1: f64, v1: f64, lim: &AxisLimits, du
 
 /// The three-phase profile of duration `tt` cruising at velocity `vc`
 /// (|vc| = cap): ramps with accelerations `u1`, `-r u1`; returns `(u1, profile)`.
-fn cruise_profile(p0: f64, v0: f64, v1: f64, dp: f64, tt: f64, r: f64, vc: f64) -> Option<(f64, AxisProfile)> {
+fn cruise_profile(
+    p0: f64,
+    v0: f64,
+    v1: f64,
+    dp: f64,
+    tt: f64,
+    r: f64,
+    vc: f64,
+) -> Option<(f64, AxisProfile)> {
     // With w = 1 / u1: t1 = (vc - v0) w, t3 = (vc - v1) w / r, and the
     // distance condition is linear in w.
     let den = 0.5 * (vc - v0).powi(2) + 0.5 * (vc - v1).powi(2) / r;
@@ -202,5 +251,16 @@ fn cruise_profile(p0: f64, v0: f64, v1: f64, dp: f64, tt: f64, r: f64, vc: f64) 
         return None;
     }
     let u1 = 1.0 / w;
-    Some((u1, AxisProfile { p0, v0, phases: [(t1.max(0.0), u1), (t2.max(0.0), 0.0), (t3.max(0.0), -r * u1)] }))
+    Some((
+        u1,
+        AxisProfile {
+            p0,
+            v0,
+            phases: [
+                (t1.max(0.0), u1),
+                (t2.max(0.0), 0.0),
+                (t3.max(0.0), -r * u1),
+            ],
+        },
+    ))
 }

@@ -39,17 +39,29 @@ impl PmmSegment {
     /// Position, velocity, acceleration at time `t` from the segment start.
     pub fn eval(&self, t: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         let e = self.axes.map(|ax| ax.eval(t));
-        (Vector3::new(e[0].0, e[1].0, e[2].0), Vector3::new(e[0].1, e[1].1, e[2].1), Vector3::new(e[0].2, e[1].2, e[2].2))
+        (
+            Vector3::new(e[0].0, e[1].0, e[2].0),
+            Vector3::new(e[0].1, e[1].1, e[2].1),
+            Vector3::new(e[0].2, e[1].2, e[2].2),
+        )
     }
 
     /// The constant-acceleration pieces `(start, end)` between all axes' switches.
     fn pieces(&self) -> Vec<(f64, f64)> {
         let mut ts = vec![0.0, self.duration];
         for ax in &self.axes {
-            ts.extend(ax.switch_times().iter().copied().filter(|t| *t > 0.0 && *t < self.duration));
+            ts.extend(
+                ax.switch_times()
+                    .iter()
+                    .copied()
+                    .filter(|t| *t > 0.0 && *t < self.duration),
+            );
         }
         ts.sort_by(f64::total_cmp);
-        ts.windows(2).filter(|w| w[1] > w[0]).map(|w| (w[0], w[1])).collect()
+        ts.windows(2)
+            .filter(|w| w[1] > w[0])
+            .map(|w| (w[0], w[1]))
+            .collect()
     }
 
     /// Per piece: the piece's acceleration and the velocities at its ends.
@@ -79,21 +91,40 @@ impl PmmSegment {
 
     /// Largest speed over the segment (exact, at piece ends).
     pub(crate) fn max_speed(&self) -> f64 {
-        self.piece_states().iter().flat_map(|(_, vs)| vs.iter().map(|v| v.norm())).fold(0.0, f64::max)
+        self.piece_states()
+            .iter()
+            .flat_map(|(_, vs)| vs.iter().map(|v| v.norm()))
+            .fold(0.0, f64::max)
     }
 }
 
 /// The axes' minimum-time profiles synchronised to the slowest; returns the
 /// segment and the slowest axis.
-pub(crate) fn synchronise(p0: &Vector3<f64>, v0: &Vector3<f64>, p1: &Vector3<f64>, v1: &Vector3<f64>, lims: &[AxisLimits; 3]) -> Result<(PmmSegment, usize), TrajError> {
+pub(crate) fn synchronise(
+    p0: &Vector3<f64>,
+    v0: &Vector3<f64>,
+    p1: &Vector3<f64>,
+    v1: &Vector3<f64>,
+    lims: &[AxisLimits; 3],
+) -> Result<(PmmSegment, usize), TrajError> {
     let mut fastest = [None; 3];
     for k in 0..3 {
-        fastest[k] = Some(min_time(p0[k], v0[k], p1[k], v1[k], &lims[k]).ok_or_else(|| {
-            TrajError::invalid("pmm segment", format!("axis {k}: boundary speed {} or {} above the axis cap {}", v0[k], v1[k], lims[k].v_max))
-        })?);
+        fastest[k] = Some(
+            min_time(p0[k], v0[k], p1[k], v1[k], &lims[k]).ok_or_else(|| {
+                TrajError::invalid(
+                    "pmm segment",
+                    format!(
+                        "axis {k}: boundary speed {} or {} above the axis cap {}",
+                        v0[k], v1[k], lims[k].v_max
+                    ),
+                )
+            })?,
+        );
     }
     let fastest = fastest.map(|p| p.expect("set above"));
-    let slowest = (0..3).max_by(|&i, &j| fastest[i].duration().total_cmp(&fastest[j].duration())).expect("three axes");
+    let slowest = (0..3)
+        .max_by(|&i, &j| fastest[i].duration().total_cmp(&fastest[j].duration()))
+        .expect("three axes");
     let t_min = fastest[slowest].duration();
     let stretch = |k: usize, duration: f64| {
         if k == slowest && duration == t_min {
@@ -108,15 +139,32 @@ pub(crate) fn synchronise(p0: &Vector3<f64>, v0: &Vector3<f64>, p1: &Vector3<f64
     let mut duration = t_min;
     for _ in 0..STRETCH_STEPS {
         if let [Some(x), Some(y), Some(z)] = [0, 1, 2].map(|k| stretch(k, duration)) {
-            return Ok((PmmSegment { duration, axes: [x, y, z] }, slowest));
+            return Ok((
+                PmmSegment {
+                    duration,
+                    axes: [x, y, z],
+                },
+                slowest,
+            ));
         }
         duration *= 1.005;
     }
     let stuck: Vec<String> = (0..3)
         .filter(|&k| stretch(k, t_min * 1.01).is_none())
-        .map(|k| format!("axis {k}: {} m at {} m/s to {} m at {} m/s within {:?}", p0[k], v0[k], p1[k], v1[k], lims[k]))
+        .map(|k| {
+            format!(
+                "axis {k}: {} m at {} m/s to {} m at {} m/s within {:?}",
+                p0[k], v0[k], p1[k], v1[k], lims[k]
+            )
+        })
         .collect();
-    Err(TrajError::invalid("pmm segment", format!("no common duration of the axes from {t_min} s to {duration} s ({})", stuck.join("; "))))
+    Err(TrajError::invalid(
+        "pmm segment",
+        format!(
+            "no common duration of the axes from {t_min} s to {duration} s ({})",
+            stuck.join("; ")
+        ),
+    ))
 }
 
 /// The equal per-axis decomposition of the thrust and speed limits: every
@@ -124,10 +172,22 @@ pub(crate) fn synchronise(p0: &Vector3<f64>, v0: &Vector3<f64>, p1: &Vector3<f64
 /// upward stays within the thrust norm), z downward at most free fall; each
 /// axis speed `v_max / sqrt(3)`.
 pub(crate) fn equal_limits(bounds: &SegmentBounds) -> [AxisLimits; 3] {
-    let a = (-2.0 * G + (4.0 * G * G - 12.0 * (G * G - bounds.a_thrust * bounds.a_thrust)).sqrt()) / 6.0;
+    let a = (-2.0 * G + (4.0 * G * G - 12.0 * (G * G - bounds.a_thrust * bounds.a_thrust)).sqrt())
+        / 6.0;
     let v = bounds.v_max / 3f64.sqrt();
-    let axis = AxisLimits { a_max: a, a_min: -a, v_max: v };
-    [axis, axis, AxisLimits { a_min: -a.min(G), ..axis }]
+    let axis = AxisLimits {
+        a_max: a,
+        a_min: -a,
+        v_max: v,
+    };
+    [
+        axis,
+        axis,
+        AxisLimits {
+            a_min: -a.min(G),
+            ..axis
+        },
+    ]
 }
 
 /// The limited thrust (and speed) decomposition of one segment.
@@ -153,7 +213,8 @@ pub(crate) fn decompose(
     let at2 = bounds.a_thrust * bounds.a_thrust;
     for _ in 0..DECOMPOSITION_STEPS {
         let (seg, s) = synchronise(p0, v0, p1, v1, &lims)?;
-        let (mut other_up, mut other_down, mut other_speed): (f64, f64, Option<f64>) = (0.0, 0.0, None);
+        let (mut other_up, mut other_down, mut other_speed): (f64, f64, Option<f64>) =
+            (0.0, 0.0, None);
         for (a, vs) in seg.piece_states() {
             for v in vs {
                 let mut thrust = thrust_acceleration(&a, &v, &bounds.drag);
@@ -195,7 +256,8 @@ pub(crate) fn decompose(
         l
     };
     let speed_ok = |l: &[AxisLimits; 3]| -> Result<bool, TrajError> {
-        Ok(!bounds.v_max.is_finite() || synchronise(p0, v0, p1, v1, l)?.0.max_speed() <= bounds.v_max * (1.0 + 1e-9))
+        Ok(!bounds.v_max.is_finite()
+            || synchronise(p0, v0, p1, v1, l)?.0.max_speed() <= bounds.v_max * (1.0 + 1e-9))
     };
     let mut lims = grown;
     if !speed_ok(&grown)? {
@@ -211,11 +273,20 @@ pub(crate) fn decompose(
         lims = with_caps(lo);
     }
     let scaled = |k: f64| {
-        let mut l = lims.map(|l| AxisLimits { a_max: l.a_max * k, a_min: l.a_min * k, v_max: l.v_max });
+        let mut l = lims.map(|l| AxisLimits {
+            a_max: l.a_max * k,
+            a_min: l.a_min * k,
+            v_max: l.v_max,
+        });
         l[2].a_min = l[2].a_min.max(-G);
         l
     };
-    let thrust_ok = |k: f64| -> Result<bool, TrajError> { Ok(synchronise(p0, v0, p1, v1, &scaled(k))?.0.peak_thrust(&bounds.drag) <= bounds.a_thrust) };
+    let thrust_ok = |k: f64| -> Result<bool, TrajError> {
+        Ok(synchronise(p0, v0, p1, v1, &scaled(k))?
+            .0
+            .peak_thrust(&bounds.drag)
+            <= bounds.a_thrust)
+    };
     let (mut lo, mut hi) = (0.0, 2.0);
     if thrust_ok(1.0)? {
         lo = 1.0;
@@ -231,7 +302,10 @@ pub(crate) fn decompose(
         }
     }
     if lo == 0.0 {
-        return Err(TrajError::invalid("pmm segment", "no acceleration keeps the thrust within the limit (drag too large?)"));
+        return Err(TrajError::invalid(
+            "pmm segment",
+            "no acceleration keeps the thrust within the limit (drag too large?)",
+        ));
     }
     let lims = scaled(lo);
     Ok((synchronise(p0, v0, p1, v1, &lims)?.0, lims))

@@ -42,21 +42,33 @@ pub struct PolyOptions {
 impl PolyOptions {
     /// Options for limit `n` with the default [`ThrustLimit::ThrustNorm`].
     pub fn new(thrust_g: f64) -> Self {
-        PolyOptions { thrust_g, limit: ThrustLimit::ThrustNorm }
+        PolyOptions {
+            thrust_g,
+            limit: ThrustLimit::ThrustNorm,
+        }
     }
 }
 
 /// Generates the time-scaled minimum-snap spline through `waypoints`.
-pub fn generate_poly(waypoints: &[Vector3<f64>], options: &PolyOptions) -> Result<PolySpline, TrajError> {
+pub fn generate_poly(
+    waypoints: &[Vector3<f64>],
+    options: &PolyOptions,
+) -> Result<PolySpline, TrajError> {
     let n = options.thrust_g;
     if !(n.is_finite() && n > 1.0) {
-        return Err(TrajError::invalid("thrust_g", format!("{n}, expected a limit above 1 g (hover)")));
+        return Err(TrajError::invalid(
+            "thrust_g",
+            format!("{n}, expected a limit above 1 g (hover)"),
+        ));
     }
     let mut durations = Vec::with_capacity(waypoints.len().saturating_sub(1));
     for (i, pair) in waypoints.windows(2).enumerate() {
         let d = (pair[1] - pair[0]).norm();
         if d == 0.0 {
-            return Err(TrajError::invalid(format!("waypoints[{}]", i + 1), "repeats the previous waypoint"));
+            return Err(TrajError::invalid(
+                format!("waypoints[{}]", i + 1),
+                "repeats the previous waypoint",
+            ));
         }
         durations.push(d.sqrt());
     }
@@ -71,7 +83,10 @@ pub fn generate_poly(waypoints: &[Vector3<f64>], options: &PolyOptions) -> Resul
         }
     }
     if !mu.is_finite() {
-        return Err(TrajError::invalid("waypoints", "the spline has no acceleration to scale"));
+        return Err(TrajError::invalid(
+            "waypoints",
+            "the spline has no acceleration to scale",
+        ));
     }
     Ok(base.time_scaled(1.0 / mu.sqrt()))
 }
@@ -97,7 +112,10 @@ impl PolySpline {
     /// [`Trajectory`] with jerk and snap; heading fixed at 0.
     pub fn to_trajectory(&self, dt: f64) -> Result<Trajectory, TrajError> {
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(TrajError::invalid("dt", format!("{dt}, expected a finite positive step")));
+            return Err(TrajError::invalid(
+                "dt",
+                format!("{dt}, expected a finite positive step"),
+            ));
         }
         let end = self.duration();
         let steps = (end / dt).floor() as usize;
@@ -108,7 +126,12 @@ impl PolySpline {
         let samples = times
             .into_iter()
             .map(|t| {
-                let mut s = Sample::kinematic(t, self.derivative(t, 0), self.derivative(t, 1), self.derivative(t, 2));
+                let mut s = Sample::kinematic(
+                    t,
+                    self.derivative(t, 0),
+                    self.derivative(t, 1),
+                    self.derivative(t, 2),
+                );
                 s.jerk = Some(self.derivative(t, 3));
                 s.snap = Some(self.derivative(t, 4));
                 s

@@ -36,10 +36,19 @@ impl PolySpline {
     pub fn min_snap(waypoints: &[Vector3<f64>], durations: &[f64]) -> Result<Self, TrajError> {
         let m = durations.len();
         if waypoints.len() < 2 || waypoints.len() != m + 1 {
-            return Err(TrajError::invalid("durations", format!("{m} durations for {} waypoints, expected one per gap", waypoints.len())));
+            return Err(TrajError::invalid(
+                "durations",
+                format!(
+                    "{m} durations for {} waypoints, expected one per gap",
+                    waypoints.len()
+                ),
+            ));
         }
         if let Some(i) = durations.iter().position(|d| !(d.is_finite() && *d > 0.0)) {
-            return Err(TrajError::invalid(format!("durations[{i}]"), format!("{}, expected a finite positive duration", durations[i])));
+            return Err(TrajError::invalid(
+                format!("durations[{i}]"),
+                format!("{}, expected a finite positive duration", durations[i]),
+            ));
         }
         let n = NC * m;
         let mut a = BandedMatrix::zeros(n, 11, 11);
@@ -81,7 +90,9 @@ impl PolySpline {
             row += 1;
         }
         a.solve(&mut b)?;
-        let coeffs = (0..m).map(|i| std::array::from_fn(|k| b[NC * i + k])).collect();
+        let coeffs = (0..m)
+            .map(|i| std::array::from_fn(|k| b[NC * i + k]))
+            .collect();
         let mut knots = Vec::with_capacity(m + 1);
         knots.push(0.0);
         for d in durations {
@@ -102,7 +113,10 @@ impl PolySpline {
 
     /// The same path flown `factor` times slower (durations multiplied by `factor`).
     pub fn time_scaled(&self, factor: f64) -> Self {
-        PolySpline { knots: self.knots.iter().map(|t| t * factor).collect(), coeffs: self.coeffs.clone() }
+        PolySpline {
+            knots: self.knots.iter().map(|t| t * factor).collect(),
+            coeffs: self.coeffs.clone(),
+        }
     }
 
     /// Derivative `r` (0 = position ... 4 = snap) of segment `seg` at

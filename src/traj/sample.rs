@@ -33,7 +33,19 @@ pub struct Sample {
 impl Sample {
     /// A sample with position, velocity and acceleration only.
     pub fn kinematic(t: f64, p: Vector3<f64>, v: Vector3<f64>, a: Vector3<f64>) -> Self {
-        Sample { t, p, v, a, jerk: None, snap: None, heading: 0.0, heading_rate: 0.0, q: None, w: None, f: None }
+        Sample {
+            t,
+            p,
+            v,
+            a,
+            jerk: None,
+            snap: None,
+            heading: 0.0,
+            heading_rate: 0.0,
+            q: None,
+            w: None,
+            f: None,
+        }
     }
 
     /// This sample held at time `t` with every rate set to zero (velocity,
@@ -62,7 +74,11 @@ impl Sample {
 /// optional field is present only if both samples have it.
 pub fn interpolate(s0: &Sample, s1: &Sample, t: f64) -> Sample {
     let h = s1.t - s0.t;
-    let s = if h > 0.0 { ((t - s0.t) / h).clamp(0.0, 1.0) } else { 0.0 };
+    let s = if h > 0.0 {
+        ((t - s0.t) / h).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let lerp3 = |a: &Vector3<f64>, b: &Vector3<f64>| a + (b - a) * s;
     let lerp4 = |a: &Vector4<f64>, b: &Vector4<f64>| a + (b - a) * s;
     let (s2, s3) = (s * s, s * s * s);

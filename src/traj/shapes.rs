@@ -26,7 +26,10 @@ pub const FIG8_LOOPS_PMM: usize = 4;
 
 /// The figure-8's two loops (x, y), each after leaving the origin; each closes
 /// back at the origin.
-const FIG8_LOOP_WAYPOINTS: [[(f64, f64); 3]; 2] = [[(15.0, -15.0), (20.0, 0.0), (15.0, 15.0)], [(-15.0, -15.0), (-20.0, 0.0), (-15.0, 15.0)]];
+const FIG8_LOOP_WAYPOINTS: [[(f64, f64); 3]; 2] = [
+    [(15.0, -15.0), (20.0, 0.0), (15.0, 15.0)],
+    [(-15.0, -15.0), (-20.0, 0.0), (-15.0, 15.0)],
+];
 
 /// Offset (in the curve parameter s, degrees) of the waypoints either side of
 /// each hypotrochoid tip.
@@ -43,7 +46,10 @@ impl Shape {
             "fig8" => Ok(Shape::Fig8),
             "fig8_slanted" => Ok(Shape::Fig8Slanted),
             "hypotrochoid" => Ok(Shape::Hypotrochoid),
-            other => Err(TrajError::invalid("shape", format!("`{other}`, expected fig8, fig8_slanted or hypotrochoid"))),
+            other => Err(TrajError::invalid(
+                "shape",
+                format!("`{other}`, expected fig8, fig8_slanted or hypotrochoid"),
+            )),
         }
     }
 
@@ -81,9 +87,16 @@ impl Shape {
         let mut w = vec![Vector3::zeros()];
         match self {
             Shape::Fig8 | Shape::Fig8Slanted => {
-                let slant = if self == Shape::Fig8Slanted { -1.0 / 3.0 } else { 0.0 };
+                let slant = if self == Shape::Fig8Slanted {
+                    -1.0 / 3.0
+                } else {
+                    0.0
+                };
                 for lp in 0..count {
-                    for &(x, y) in FIG8_LOOP_WAYPOINTS[lp % 2].iter().chain(std::iter::once(&(0.0, 0.0))) {
+                    for &(x, y) in FIG8_LOOP_WAYPOINTS[lp % 2]
+                        .iter()
+                        .chain(std::iter::once(&(0.0, 0.0)))
+                    {
                         w.push(Vector3::new(x, y, slant * y));
                     }
                 }
@@ -106,5 +119,9 @@ impl Shape {
 /// `x = 6 cos s + 15 cos(2s/3)`, `y = 6 sin s - 15 sin(2s/3)`, `z = 0`.
 pub fn hypotrochoid(s: f64) -> Vector3<f64> {
     let u = 2.0 * s / 3.0;
-    Vector3::new(6.0 * s.cos() + 15.0 * u.cos(), 6.0 * s.sin() - 15.0 * u.sin(), 0.0)
+    Vector3::new(
+        6.0 * s.cos() + 15.0 * u.cos(),
+        6.0 * s.sin() - 15.0 * u.sin(),
+        0.0,
+    )
 }

@@ -15,7 +15,11 @@ pub fn gravity() -> Vector3<f64> {
 /// Mass-normalised thrust needed for acceleration `a` at velocity `v`
 /// against linear world-frame drag `-drag .* v` per unit mass (1/s):
 /// `a - g + drag .* v`.
-pub fn thrust_acceleration(a: &Vector3<f64>, v: &Vector3<f64>, drag: &Vector3<f64>) -> Vector3<f64> {
+pub fn thrust_acceleration(
+    a: &Vector3<f64>,
+    v: &Vector3<f64>,
+    drag: &Vector3<f64>,
+) -> Vector3<f64> {
     a - gravity() + drag.component_mul(v)
 }
 
@@ -40,6 +44,10 @@ impl TrajStats {
             max_speed = max_speed.max(s.v.norm());
             peak = peak.max((s.a - gravity()).norm());
         }
-        TrajStats { duration: traj.duration(), max_speed, peak_thrust_acc: peak }
+        TrajStats {
+            duration: traj.duration(),
+            max_speed,
+            peak_thrust_acc: peak,
+        }
     }
 }

@@ -50,7 +50,10 @@ impl Trajectory {
     /// heading fields carry information (they are written to files then).
     pub fn new(samples: Vec<Sample>, has_heading: bool) -> Result<Self, TrajError> {
         if samples.len() < 2 {
-            return Err(TrajError::invalid("samples", format!("{} samples, expected at least 2", samples.len())));
+            return Err(TrajError::invalid(
+                "samples",
+                format!("{} samples, expected at least 2", samples.len()),
+            ));
         }
         let mut fields = Fields::of(&samples[0]);
         fields.heading = has_heading;
@@ -58,10 +61,16 @@ impl Trajectory {
             let mut f = Fields::of(s);
             f.heading = has_heading;
             if f != fields {
-                return Err(TrajError::invalid(format!("samples[{i}]"), format!("optional fields {f:?} differ from the first sample's {fields:?}")));
+                return Err(TrajError::invalid(
+                    format!("samples[{i}]"),
+                    format!("optional fields {f:?} differ from the first sample's {fields:?}"),
+                ));
             }
             if !sample_is_finite(s) {
-                return Err(TrajError::invalid(format!("samples[{i}]"), format!("non-finite value at t = {}", s.t)));
+                return Err(TrajError::invalid(
+                    format!("samples[{i}]"),
+                    format!("non-finite value at t = {}", s.t),
+                ));
             }
             if i > 0 && s.t <= samples[i - 1].t {
                 return Err(TrajError::invalid(
@@ -104,10 +113,18 @@ impl Trajectory {
     pub fn sample(&self, t: f64) -> Sample {
         let n = self.samples.len();
         if t <= self.samples[0].t {
-            return if t == self.samples[0].t { self.samples[0].clone() } else { self.samples[0].held_at(t) };
+            return if t == self.samples[0].t {
+                self.samples[0].clone()
+            } else {
+                self.samples[0].held_at(t)
+            };
         }
         if t >= self.samples[n - 1].t {
-            return if t == self.samples[n - 1].t { self.samples[n - 1].clone() } else { self.samples[n - 1].held_at(t) };
+            return if t == self.samples[n - 1].t {
+                self.samples[n - 1].clone()
+            } else {
+                self.samples[n - 1].held_at(t)
+            };
         }
         // First index whose time exceeds t; 1 <= k <= n - 1 here.
         let k = self.samples.partition_point(|s| s.t <= t);
@@ -130,7 +147,10 @@ impl Trajectory {
     /// up to the end time (the end time is appended when the grid misses it).
     pub fn resample(&self, dt: f64) -> Result<Trajectory, TrajError> {
         if !(dt.is_finite() && dt > 0.0) {
-            return Err(TrajError::invalid("dt", format!("{dt}, expected a finite positive step")));
+            return Err(TrajError::invalid(
+                "dt",
+                format!("{dt}, expected a finite positive step"),
+            ));
         }
         let (t0, t1) = (self.start_time(), self.end_time());
         let steps = ((t1 - t0) / dt).floor() as usize;

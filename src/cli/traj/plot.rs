@@ -31,7 +31,9 @@ fn register_system_font() -> bool {
 
 /// The range of `values` padded by 5 % (at least 1 m).
 fn padded(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+        (l.min(v), h.max(v))
+    });
     let pad = (0.05 * (hi - lo)).max(1.0);
     (lo - pad)..(hi + pad)
 }
@@ -49,15 +51,31 @@ pub(super) fn plot_path(traj: &Trajectory, out: &Path) -> Result<bool, CliError>
         let mut builder = ChartBuilder::on(panel);
         builder.margin(20);
         if labelled {
-            builder.caption(format!("path x-{name} (m)"), ("sans-serif", 24)).x_label_area_size(40).y_label_area_size(50);
+            builder
+                .caption(format!("path x-{name} (m)"), ("sans-serif", 24))
+                .x_label_area_size(40)
+                .y_label_area_size(50);
         }
         let mut chart = builder.build_cartesian_2d(xr.clone(), yr)?;
         if labelled {
-            chart.configure_mesh().x_desc("x (m)").y_desc(format!("{name} (m)")).draw()?;
+            chart
+                .configure_mesh()
+                .x_desc("x (m)")
+                .y_desc(format!("{name} (m)"))
+                .draw()?;
         } else {
-            chart.configure_mesh().disable_x_mesh().disable_y_mesh().x_labels(0).y_labels(0).draw()?;
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .disable_y_mesh()
+                .x_labels(0)
+                .y_labels(0)
+                .draw()?;
         }
-        chart.draw_series(LineSeries::new(s.iter().map(|x| (x.p.x, x.p[second])), &BLUE))?;
+        chart.draw_series(LineSeries::new(
+            s.iter().map(|x| (x.p.x, x.p[second])),
+            &BLUE,
+        ))?;
     }
     root.present()?;
     Ok(labelled)
