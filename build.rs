@@ -65,7 +65,11 @@ fn run() -> Result<(), String> {
             continue;
         }
         let label = format!("generated/{}", file_name(&path));
-        let regenerate = |error: ir::IrError| format!("{error}\n  (regenerate with `{}`, see the README)", ir::REGENERATE_COMMAND);
+        let regenerate = |error: ir::IrError| match error.problem {
+            // The schema-version message already names the command.
+            ir::Problem::SchemaVersion { .. } => error.to_string(),
+            _ => format!("{error}\n  (regenerate with `{}`, see the README)", ir::REGENERATE_COMMAND),
+        };
         let model = ir::load_ir(&path).map_err(|e| regenerate(ir::IrError { file: label.clone(), ..e }))?;
         let view = view::model_view(&model, &label).map_err(regenerate)?;
         let text = render::ModelTemplate { m: &view }.render().map_err(|e| format!("rendering {label}: {e}"))?;
