@@ -1,6 +1,7 @@
 //! Renders every `generated/<model>.ir.json` into `OUT_DIR/<model>.rs` and
 //! the registry `OUT_DIR/models.rs` (included by `src/models/mod.rs`), with
-//! the askama templates in `templates/`. Needs nothing but cargo.
+//! the askama templates in `templates/`; test fixtures
+//! `tests/fixtures/*.ir.json` go to `OUT_DIR/fixtures/`. Needs nothing but cargo.
 
 // The IR module is shared with the library, which uses all of it.
 #[allow(dead_code, unused_imports)]
@@ -56,31 +57,29 @@ fn run() -> Result<(), String> {
     for input in INPUTS {
         println!("cargo:rerun-if-changed={input}");
     }
-    let generated = root.join("generated");
     println!("cargo:rerun-if-changed=generated");
     let mut entries = Vec::new();
-    for path in json_files(&generated)? {
+    for path in json_files(&root.join("generated"))? {
         println!("cargo:rerun-if-changed=generated/{}", file_name(&path));
-        if !file_name(&path).ends_with(".ir.json") {
-            continue;
+        if file_name(&path).ends_with(".ir.json") {
+            let (view, name) = render_model(&path, "generated", &out)?;
+            entries.push(render::ModelEntry {
+                name_literal: literal::string(&name),
+                type_name: view.type_name,
+                description: view.description,
+                name,
+            });
         }
-        let label = format!("generated/{}", file_name(&path));
-        let regenerate = |error: ir::IrError| match error.problem {
-            // The schema-version message already names the command.
-            ir::Problem::SchemaVersion { .. } => error.to_string(),
-            _ => format!("{error}\n  (regenerate with `{}`, see the README)", ir::REGENERATE_COMMAND),
-        };
-        let model = ir::load_ir(&path).map_err(|e| regenerate(ir::IrError { file: label.clone(), ..e }))?;
-        let view = view::model_view(&model, &label).map_err(regenerate)?;
-        let text = render::ModelTemplate { m: &view }.render().map_err(|e| format!("rendering {label}: {e}"))?;
-        let target = out.join(format!("{}.rs", model.model));
-        render::write_if_changed(&target, &text).map_err(|e| format!("writing {}: {e}", target.display()))?;
-        entries.push(render::ModelEntry {
-            name_literal: literal::string(&model.model),
-            type_name: view.type_name,
-            description: view.description,
-            name: model.model,
-        });
+    }
+    // Test fixtures (not registered as models): `models::emitter_ops` compiles them.
+    println!("cargo:rerun-if-changed=tests/fixtures");
+    let fixtures_out = out.join("fixtures");
+    std::fs::create_dir_all(&fixtures_out).map_err(|e| format!("{}: {e}", fixtures_out.display()))?;
+    for path in json_files(&root.join("tests/fixtures"))? {
+        println!("cargo:rerun-if-changed=tests/fixtures/{}", file_name(&path));
+        if file_name(&path).ends_with(".ir.json") {
+            render_model(&path, "tests/fixtures", &fixtures_out)?;
+        }
     }
     let registry = render::ModelsTemplate { schema_version: ir::SCHEMA_VERSION, models: entries }
         .render()
@@ -89,7 +88,24 @@ fn run() -> Result<(), String> {
     render::write_if_changed(&target, &registry).map_err(|e| format!("writing {}: {e}", target.display()))
 }
 
-/// `generated/*.json`, sorted by name; none if the directory is absent.
+/// Renders the IR at `path` (in directory `dir`, for messages) into
+/// `out/<model>.rs`; returns its view and the model's name.
+fn render_model(path: &Path, dir: &str, out: &Path) -> Result<(view::ModelView, String), String> {
+    let label = format!("{dir}/{}", file_name(path));
+    let regenerate = |error: ir::IrError| match error.problem {
+        // The schema-version message already names the command.
+        ir::Problem::SchemaVersion { .. } => error.to_string(),
+        _ => format!("{error}\n  (regenerate with `{}`, see the README)", ir::REGENERATE_COMMAND),
+    };
+    let model = ir::load_ir(path).map_err(|e| regenerate(ir::IrError { file: label.clone(), ..e }))?;
+    let view = view::model_view(&model, &label).map_err(regenerate)?;
+    let text = render::ModelTemplate { m: &view }.render().map_err(|e| format!("rendering {label}: {e}"))?;
+    let target = out.join(format!("{}.rs", model.model));
+    render::write_if_changed(&target, &text).map_err(|e| format!("writing {}: {e}", target.display()))?;
+    Ok((view, model.model))
+}
+
+/// `<dir>/*.json`, sorted by name; none if the directory is absent.
 fn json_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
     let entries = match std::fs::read_dir(dir) {
         Ok(entries) => entries,

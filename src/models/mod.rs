@@ -8,6 +8,8 @@
 
 mod by_name;
 mod dimension_error;
+#[cfg(test)]
+mod emitter_ops;
 mod fixed_size;
 mod layout;
 mod registry;
