@@ -84,10 +84,8 @@ impl fmt::Display for IrError {
         }
         match &self.problem {
             Problem::Io(message) => write!(f, ": cannot read: {message}"),
-            Problem::Syntax { line, column, message } => {
-                let _ = (line, column);
-                write!(f, ": not valid JSON: {message}")
-            }
+            // serde_json's message ends with the line and column.
+            Problem::Syntax { message, .. } => write!(f, ": not valid JSON: {message}"),
             Problem::SchemaVersion { found } => write!(
                 f,
                 ": found schema version {found}, this build reads version {SCHEMA_VERSION}; \
