@@ -136,3 +136,54 @@ fn durations_within_15_percent_of_the_papers_poly_files() {
         }
     }
 }
+
+/// Largest body rate per axis over a fine grid, from the flatness references.
+fn max_rates(s: &PolySpline) -> Vector3<f64> {
+    let params = lolnmpc::traj::FlatnessParams::new(1.21).unwrap();
+    let n = 20_000;
+    (0..=n).fold(Vector3::zeros(), |m: Vector3<f64>, k| {
+        let t = s.duration() * k as f64 / n as f64;
+        let mut x = lolnmpc::traj::Sample::kinematic(
+            t,
+            s.derivative(t, 0),
+            s.derivative(t, 1),
+            s.derivative(t, 2),
+        );
+        x.jerk = Some(s.derivative(t, 3));
+        m.zip_map(&lolnmpc::traj::flat_state(&x, &params).w, |a, b| {
+            a.max(b.abs())
+        })
+    })
+}
+
+#[test]
+fn body_rate_limit_is_reached_and_respected() {
+    let w = Shape::Fig8Slanted.waypoints();
+    let opts = PolyOptions::new(3.5);
+    let free = generate_poly(&w, &opts).unwrap();
+    let free_rates = max_rates(&free);
+    // Ask for 60 % of the unconstrained peak rate on every axis.
+    let limit = free_rates * 0.6 + Vector3::repeat(1e-3);
+    let limited = lolnmpc::traj::generate_poly_rate_limited(&w, &opts, &limit).unwrap();
+    let rates = max_rates(&limited);
+    println!(
+        "free rates {free_rates:?} ({:.2} s), limited {rates:?} ({:.2} s)",
+        free.duration(),
+        limited.duration()
+    );
+    assert!(limited.duration() > free.duration());
+    assert!(
+        (0..3).all(|i| rates[i] <= limit[i] * 1.01),
+        "{rates:?} vs {limit:?}"
+    );
+    assert!(
+        (0..3).any(|i| rates[i] >= limit[i] * 0.97),
+        "{rates:?} vs {limit:?}"
+    );
+    let (peak, _) = peaks(&limited);
+    assert!(peak <= 3.5 * G * (1.0 + 1e-3));
+    // An unattainable limit fails cleanly.
+    assert!(
+        lolnmpc::traj::generate_poly_rate_limited(&w, &opts, &Vector3::new(0.0, 1.0, 1.0)).is_err()
+    );
+}

@@ -11,8 +11,8 @@ use nalgebra::Vector3;
 use super::CliError;
 use crate::sim::VehicleConfig;
 use crate::traj::{
-    generate_pmm, generate_poly, read_trajectory, write_native_csv, PmmOptions, PolyOptions, Shape,
-    ThrustLimit, TrajStats, Trajectory, G,
+    generate_pmm, generate_poly, generate_poly_rate_limited, read_trajectory, thrust_acceleration,
+    write_native_csv, PmmOptions, PolyOptions, Shape, ThrustLimit, TrajStats, Trajectory, G,
 };
 
 /// Arguments of this subcommand.
@@ -77,6 +77,9 @@ struct GenerateArgs {
     /// Loops (figure-8s; default 5, the paper's PMM files fly 4) or tips (hypotrochoid; default 7).
     #[arg(long)]
     count: Option<usize>,
+    /// Poly only: body-rate limits per body axis x y z (rad/s), e.g. `--max-body-rate 6 6 3`.
+    #[arg(long, num_args = 3, value_names = ["WX", "WY", "WZ"])]
+    max_body_rate: Option<Vec<f64>>,
     /// Poly only: how the limit bounds the acceleration.
     #[arg(long, value_enum, default_value = "thrust")]
     limit: Limit,
@@ -118,7 +121,7 @@ pub fn run(args: TrajArgs) -> Result<(), CliError> {
 fn generate(g: &GenerateArgs) -> Result<(), CliError> {
     let shape = Shape::parse(&g.shape)?;
     let waypoints = shape.waypoints_with(g.count.unwrap_or_else(|| shape.default_count()));
-    let traj = match g.method {
+    let (traj, drag) = match g.method {
         Method::Poly => {
             if g.vmax.is_some() || g.drag {
                 return Err("--vmax and --drag apply to --method pmm only".into());
@@ -128,18 +131,23 @@ fn generate(g: &GenerateArgs) -> Result<(), CliError> {
             } else {
                 ThrustLimit::ThrustNorm
             };
-            let spline = generate_poly(
-                &waypoints,
-                &PolyOptions {
-                    thrust_g: g.thrust_g,
-                    limit,
-                },
-            )?;
-            spline.to_trajectory(g.dt.unwrap_or(0.01))?
+            let options = PolyOptions {
+                thrust_g: g.thrust_g,
+                limit,
+            };
+            let spline = match &g.max_body_rate {
+                Some(w) => generate_poly_rate_limited(
+                    &waypoints,
+                    &options,
+                    &Vector3::new(w[0], w[1], w[2]),
+                )?,
+                None => generate_poly(&waypoints, &options)?,
+            };
+            (spline.to_trajectory(g.dt.unwrap_or(0.01))?, None)
         }
         Method::Pmm => {
-            if g.limit != Limit::Thrust {
-                return Err("--limit applies to --method poly only".into());
+            if g.limit != Limit::Thrust || g.max_body_rate.is_some() {
+                return Err("--limit and --max-body-rate apply to --method poly only".into());
             }
             let drag = if g.drag {
                 let body = VehicleConfig::paper().body;
@@ -155,7 +163,7 @@ fn generate(g: &GenerateArgs) -> Result<(), CliError> {
                     drag,
                 },
             )?;
-            plan.to_trajectory(g.dt.unwrap_or(0.001))?
+            (plan.to_trajectory(g.dt.unwrap_or(0.001))?, drag)
         }
     };
     write_native_csv(&traj, &g.out)?;
@@ -165,6 +173,17 @@ fn generate(g: &GenerateArgs) -> Result<(), CliError> {
         traj.samples().len()
     );
     print_stats(&traj);
+    if let Some(d) = drag {
+        let peak = traj
+            .samples()
+            .iter()
+            .map(|s| thrust_acceleration(&s.a, &s.v, &d).norm())
+            .fold(0.0, f64::max);
+        println!(
+            "peak thrust acceleration incl. drag {peak:.3} m/s^2 ({:.3} g)",
+            peak / G
+        );
+    }
     Ok(())
 }
 

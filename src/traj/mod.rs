@@ -11,6 +11,7 @@ mod error;
 mod flatness;
 mod pmm;
 mod pmm_axis;
+mod pmm_decompose;
 mod pmm_segment;
 mod poly;
 mod poly_spline;
@@ -30,7 +31,7 @@ pub use pmm_axis::{
     min_time as pmm_min_time, with_duration as pmm_with_duration, AxisLimits, AxisProfile,
 };
 pub use pmm_segment::PmmSegment;
-pub use poly::{generate_poly, PolyOptions, ThrustLimit};
+pub use poly::{generate_poly, generate_poly_rate_limited, PolyOptions, ThrustLimit};
 pub use poly_spline::PolySpline;
 pub use sample::{interpolate, Sample};
 pub use shapes::{

@@ -8,7 +8,8 @@
 use nalgebra::Vector3;
 
 use super::pmm_axis::{min_time, AxisLimits};
-use super::pmm_segment::{decompose, equal_limits, PmmSegment, SegmentBounds};
+use super::pmm_decompose::{decompose, equal_limits};
+use super::pmm_segment::{PmmSegment, SegmentBounds};
 use super::sample::Sample;
 use super::stats::G;
 use super::{TrajError, Trajectory};
@@ -99,12 +100,6 @@ pub fn generate_pmm(
         f64::INFINITY
     };
     let mut lims = vec![equal_limits(&bounds); m];
-    if !v_max.is_finite() {
-        // No cap: a cap far above anything the thrust allows keeps the profiles finite.
-        for l in lims.iter_mut().flat_map(|l| l.iter_mut()) {
-            l.v_max = f64::INFINITY;
-        }
-    }
     let mut vel: Vec<Vector3<f64>> = vec![Vector3::zeros(); m + 1];
     let mut segments = Vec::new();
     for _ in 0..ROUNDS {

@@ -7,10 +7,14 @@
 //! factor `lambda`. Uniform scaling keeps the path and scales acceleration by
 //! `1 / lambda^2`, so the limit fixes `lambda` in closed form per evaluation
 //! point (a quadratic in `1 / lambda^2`), and the smallest admissible
-//! `lambda` over a dense grid of points per segment is taken.
+//! `lambda` over a dense grid of points per segment is taken. With a
+//! body-rate limit, `lambda` is then increased (doubling, then bisection)
+//! until the flatness body rates (no drag, heading 0) respect it on a grid;
+//! body rates shrink monotonically as the path is flown slower.
 
 use nalgebra::Vector3;
 
+use super::flatness::{flat_state, FlatnessParams};
 use super::poly_spline::PolySpline;
 use super::sample::Sample;
 use super::stats::{gravity, G};
@@ -18,6 +22,10 @@ use super::{TrajError, Trajectory};
 
 /// Evaluation points per segment used to find the peak acceleration.
 const POINTS_PER_SEGMENT: usize = 400;
+/// Evaluation points per segment used to check the body rates.
+const RATE_POINTS_PER_SEGMENT: usize = 100;
+/// Doublings and bisection steps of the body-rate time scaling.
+const RATE_SEARCH_STEPS: usize = 40;
 
 /// How the thrust limit `n g` bounds the acceleration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -89,6 +97,72 @@ pub fn generate_poly(
         ));
     }
     Ok(base.time_scaled(1.0 / mu.sqrt()))
+}
+
+/// [`generate_poly`], then flown slower where needed so that the body rates
+/// (flatness, no drag, heading 0) stay within `max_body_rate` per body axis
+/// (rad/s, each > 0).
+pub fn generate_poly_rate_limited(
+    waypoints: &[Vector3<f64>],
+    options: &PolyOptions,
+    max_body_rate: &Vector3<f64>,
+) -> Result<PolySpline, TrajError> {
+    if max_body_rate.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
+        return Err(TrajError::invalid(
+            "max_body_rate",
+            format!("{max_body_rate:?}, expected positive rates in rad/s"),
+        ));
+    }
+    let thrust_limited = generate_poly(waypoints, options)?;
+    let unit = thrust_limited.time_scaled(1.0 / thrust_limited.duration());
+    let scale = rate_limited_scale(&unit, thrust_limited.duration(), max_body_rate)?;
+    Ok(unit.time_scaled(scale))
+}
+
+/// The smallest time scale at least `lambda` at which the body rates of
+/// `base` flown `scale` times slower stay within `limit` on the grid.
+fn rate_limited_scale(
+    base: &PolySpline,
+    lambda: f64,
+    limit: &Vector3<f64>,
+) -> Result<f64, TrajError> {
+    let params = FlatnessParams::new(1.0)?;
+    let within = |scale: f64| {
+        (0..base.segments()).all(|seg| {
+            (0..=RATE_POINTS_PER_SEGMENT).all(|k| {
+                let tau = k as f64 / RATE_POINTS_PER_SEGMENT as f64;
+                let d = |r: usize| base.segment_derivative(seg, tau, r) / scale.powi(r as i32);
+                let mut s = Sample::kinematic(0.0, d(0), d(1), d(2));
+                s.jerk = Some(d(3));
+                let w = flat_state(&s, &params).w;
+                (0..3).all(|i| w[i].abs() <= limit[i])
+            })
+        })
+    };
+    if within(lambda) {
+        return Ok(lambda);
+    }
+    let (mut lo, mut hi) = (lambda, 2.0 * lambda);
+    let mut steps = 0;
+    while !within(hi) {
+        (lo, hi) = (hi, 2.0 * hi);
+        steps += 1;
+        if steps == RATE_SEARCH_STEPS {
+            return Err(TrajError::invalid(
+                "max_body_rate",
+                format!("{limit:?} not met even {hi} times slower"),
+            ));
+        }
+    }
+    for _ in 0..RATE_SEARCH_STEPS {
+        let mid = 0.5 * (lo + hi);
+        if within(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(hi)
 }
 
 /// The largest `mu` with the limit holding for acceleration `mu a`.
