@@ -90,7 +90,9 @@ pub struct NmpcSettingsBuilder {
     integral_relaxation: Option<usize>,
     /// Parameter overrides by name. Default none (`M::PARAM_DEFAULTS`).
     params: Vec<(String, f64)>,
-    /// QP formulation. Default [`QpFormulation::FullCondensing`] (the fastest measured).
+    /// QP formulation. Default [`QpFormulation::PartialCondensing`] with blocks of 5
+    /// intervals (the fastest of full, partial-2/5/10 and sparse measured by
+    /// `lolnmpc bench-tick` for standard and lol at N = 20).
     formulation: QpFormulation,
     /// QP solver settings. Default [`SolverSettings::default`].
     solver: SolverSettings,
@@ -109,7 +111,7 @@ impl Default for NmpcSettingsBuilder {
             constraint_bounds: Vec::new(),
             integral_relaxation: None,
             params: Vec::new(),
-            formulation: QpFormulation::FullCondensing,
+            formulation: QpFormulation::PartialCondensing { block_size: 5 },
             solver: SolverSettings::default(),
         }
     }

@@ -43,7 +43,8 @@ impl QpAssembler {
         for (v, &src) in qp.p_values.iter_mut().zip(&l.p_src) {
             *v = c.hess[src];
         }
-        qp.q.copy_from_slice(&c.grad);
+        qp.q[..l.n_blocks].copy_from_slice(&c.grad);
+        qp.q[l.n_blocks..].fill(0.0);
         for (v, &(src, sign)) in qp.a_values.iter_mut().zip(&l.a_src) {
             *v = sign * c.coef[src];
         }
@@ -53,6 +54,8 @@ impl QpAssembler {
                 RowKind::Link => -off,
                 RowKind::Upper => l.rows[lr].upper - off,
                 RowKind::Lower => off - l.rows[lr].lower,
+                RowKind::SlackUpper => l.rows[lr].upper,
+                RowKind::SlackLower => -l.rows[lr].lower,
             };
         }
     }

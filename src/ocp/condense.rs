@@ -76,7 +76,7 @@ impl Condensed {
     pub fn new(layout: &QpLayout) -> Self {
         let mut coef = vec![0.0; layout.coef_len];
         coef[layout.coef_len - 1] = 1.0;
-        Self { hess: vec![0.0; layout.hess_len], grad: vec![0.0; layout.n], coef, offset: vec![0.0; layout.rows.len()] }
+        Self { hess: vec![0.0; layout.hess_len], grad: vec![0.0; layout.n_blocks], coef, offset: vec![0.0; layout.rows.len()] }
     }
 }
 

@@ -7,6 +7,12 @@
 //! (zero cone), then the inequality rows (nonnegative cone): an upper row
 //! `+a z <= upper - offset` and a lower row `-a z <= offset - lower` for every
 //! finite end of every bounded quantity.
+//!
+//! A dense row bounded on both sides (`lower <= a z + offset <= upper`) gets a
+//! slack variable `t` instead: one equality row `a z - t = -offset` and two
+//! one-entry rows `t <= upper`, `-t <= -lower`, so the dense coefficients
+//! enter the KKT matrix once rather than twice (about half the factorisation
+//! work of the condensed forms).
 
 use super::config::{is_active, OcpConfig};
 use crate::qp::CscPattern;
@@ -74,7 +80,8 @@ pub struct LogicalRow {
     pub width: usize,
     /// Where its coefficients start in the coefficient buffer.
     pub coef_start: usize,
-    /// For a link row: the global column of the next block's state that gets `-1`.
+    /// For a link row: the global column of the next block's state that gets
+    /// `-1`; for a two-sided dense row: its slack's column.
     pub link_col: Option<usize>,
     /// Lower end (`-inf` for links and one-sided rows).
     pub lower: f64,
@@ -87,8 +94,10 @@ pub struct LogicalRow {
 pub struct QpLayout {
     /// Condensing blocks in horizon order.
     pub blocks: Vec<Block>,
-    /// Number of variables.
+    /// Number of variables (block variables, then one slack per two-sided dense row).
     pub n: usize,
+    /// Number of block variables (the slacks follow them).
+    pub n_blocks: usize,
     /// Size of the Hessian buffer (sum of `nv^2`).
     pub hess_len: usize,
     /// Logical rows: links first (`n_links` of them), then bounded rows.
@@ -124,6 +133,10 @@ pub enum RowKind {
     Upper,
     /// `-a z <= offset - lower`.
     Lower,
+    /// `t <= upper` for the slack `t` of the logical row.
+    SlackUpper,
+    /// `-t <= -lower` for the slack `t` of the logical row.
+    SlackLower,
 }
 
 impl QpLayout {
@@ -181,9 +194,17 @@ impl QpLayout {
         }
         let one_slot = coef_len;
         coef_len += 1;
+        let n_blocks = n;
+        let mut n = n;
+        for row in rows[n_links..].iter_mut() {
+            if row.width > 1 && row.lower.is_finite() && row.upper.is_finite() {
+                row.link_col = Some(n);
+                n += 1;
+            }
+        }
         let (p_pattern, p_src) = hessian_pattern(&blocks, n);
         let (a_pattern, a_src, b_src, n_eq) = constraint_pattern(&rows, n_links, n, one_slot);
-        Self { blocks, n, hess_len, rows, n_links, node_rows, input_rows, coef_len, p_pattern, p_src, a_pattern, a_src, b_src, n_eq }
+        Self { blocks, n, n_blocks, hess_len, rows, n_links, node_rows, input_rows, coef_len, p_pattern, p_src, a_pattern, a_src, b_src, n_eq }
     }
 }
 
@@ -226,6 +247,10 @@ fn hessian_pattern(blocks: &[Block], n: usize) -> (CscPattern, Vec<usize>) {
             colptr.push(rowval.len());
         }
     }
+    // Slack columns carry no cost.
+    while colptr.len() < n + 1 {
+        colptr.push(rowval.len());
+    }
     (CscPattern { nrows: n, ncols: n, colptr, rowval }, src)
 }
 
@@ -236,9 +261,8 @@ fn constraint_pattern(
     n: usize,
     one_slot: usize,
 ) -> (CscPattern, Vec<(usize, f64)>, Vec<(usize, RowKind)>, usize) {
-    let mut b_src = Vec::new();
-    let mut entries: Vec<(usize, usize, usize, f64)> = Vec::new(); // (col, row, src, sign)
-    let mut emit = |b_src: &mut Vec<(usize, RowKind)>, lr: usize, kind: RowKind, sign: f64| {
+    type Entry = (usize, usize, usize, f64); // (col, row, src, sign)
+    fn emit(entries: &mut Vec<Entry>, b_src: &mut Vec<(usize, RowKind)>, rows: &[LogicalRow], lr: usize, kind: RowKind, sign: f64, one_slot: usize) {
         let r = b_src.len();
         b_src.push((lr, kind));
         let row = &rows[lr];
@@ -248,17 +272,29 @@ fn constraint_pattern(
         if let Some(col) = row.link_col {
             entries.push((col, r, one_slot, -1.0));
         }
-    };
-    for lr in 0..n_links {
-        emit(&mut b_src, lr, RowKind::Link, 1.0);
+    }
+    let mut b_src = Vec::new();
+    let mut entries: Vec<Entry> = Vec::new();
+    let has_slack = |lr: usize| lr >= n_links && rows[lr].link_col.is_some();
+    for lr in 0..rows.len() {
+        if lr < n_links || has_slack(lr) {
+            emit(&mut entries, &mut b_src, rows, lr, RowKind::Link, 1.0, one_slot);
+        }
     }
     let n_eq = b_src.len();
     for lr in n_links..rows.len() {
+        if let (true, Some(col)) = (has_slack(lr), rows[lr].link_col) {
+            for (kind, sign) in [(RowKind::SlackUpper, 1.0), (RowKind::SlackLower, -1.0)] {
+                entries.push((col, b_src.len(), one_slot, sign));
+                b_src.push((lr, kind));
+            }
+            continue;
+        }
         if rows[lr].upper.is_finite() {
-            emit(&mut b_src, lr, RowKind::Upper, 1.0);
+            emit(&mut entries, &mut b_src, rows, lr, RowKind::Upper, 1.0, one_slot);
         }
         if rows[lr].lower.is_finite() {
-            emit(&mut b_src, lr, RowKind::Lower, -1.0);
+            emit(&mut entries, &mut b_src, rows, lr, RowKind::Lower, -1.0, one_slot);
         }
     }
     entries.sort_unstable_by_key(|e| (e.0, e.1));
