@@ -69,6 +69,12 @@ fn resample_and_window() {
     for (a, b) in times.iter().zip(expected) {
         assert!((a - b).abs() < 1e-12, "{times:?}");
     }
+    let grid = [0.1, 0.15, 0.9, 1.95];
+    let g = traj.resample_at(&grid).unwrap();
+    for (s, t) in g.samples().iter().zip(grid) {
+        assert!(s.t == t && (s.p - cubic(t).p).norm() < 1e-13);
+    }
+    assert!(traj.resample_at(&[0.2, 0.1]).is_err());
     // The paper's horizon: 10 x 0.02, 5 x 0.04, 5 x 0.08 s.
     let mut offsets = vec![0.0];
     for (n, dt) in [(10, 0.02), (5, 0.04), (5, 0.08)] {

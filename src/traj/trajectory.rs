@@ -158,7 +158,12 @@ impl Trajectory {
         if t1 - times[times.len() - 1] > 1e-9 * dt {
             times.push(t1);
         }
-        Trajectory::new(self.sample_many(&times), self.fields.heading)
+        self.resample_at(&times)
+    }
+
+    /// This trajectory resampled at `times` (strictly increasing, any spacing).
+    pub fn resample_at(&self, times: &[f64]) -> Result<Trajectory, TrajError> {
+        Trajectory::new(self.sample_many(times), self.fields.heading)
     }
 }
 
