@@ -1,7 +1,9 @@
 //! The subcommands of the `lolnmpc` binary, one file each.
 
 pub mod bench_tick;
+pub mod fly;
 pub mod model;
+pub mod paper;
 pub mod step_response;
 pub mod traj;
 

@@ -1,1 +1,27 @@
-//! experiment (work in progress).
+//! The paper's simulation study: flights of any generated controller on the
+//! benchmark trajectories in the simulator, their metrics, batches over
+//! cases, controllers and seeds, and the reports.
+
+mod batch;
+mod case;
+mod crash;
+mod flight;
+mod log;
+mod metrics;
+mod paper_table;
+mod report;
+mod run;
+mod trajectories;
+mod tuning;
+
+pub use case::{Case, Method, SHAPES, THRUST_LIMITS};
+pub use crash::{Crash, CrashLimits};
+pub use flight::{fly, FlightSpec, Perturbation, CONTROL_DT};
+pub use log::{status_label, FlightLog, TickRecord, LOG_COLUMNS};
+pub use metrics::{percentile, thrust_prediction_rmse, FlightSummary, TimeStats, SATURATION_MARGIN};
+pub use run::fly_model;
+pub use trajectories::{case_trajectory, pmm_speed_cap, TrajectorySource, REFERENCE_DT};
+pub use tuning::{Tuning, LOL_INTEGRAL_RELAXATION_NODE};
+pub use batch::{flight_seed, run_study, FlightResult, StudySpec};
+pub use paper_table::{paper_row, PaperRow, PAPER_AVERAGE_GAIN, PAPER_MAX_GAIN, PAPER_TABLE};
+pub use report::{cell, compute_table, gain_percent, markdown_table, summary_json, CellStats};

@@ -1,0 +1,90 @@
+//! `lolnmpc fly`: one controller on one trajectory in the simulator.
+
+use std::path::PathBuf;
+
+use super::CliError;
+use crate::experiment::{
+    case_trajectory, fly_model, Case, CrashLimits, FlightSpec, FlightSummary, Perturbation, TrajectorySource, Tuning,
+};
+use crate::sim::VehicleConfig;
+use crate::traj::read_trajectory;
+
+/// Arguments of `lolnmpc fly`.
+#[derive(clap::Args, Debug)]
+pub struct FlyArgs {
+    /// Controller: any generated model (`lolnmpc model list`).
+    #[arg(long, default_value = "lol")]
+    pub model: String,
+    /// A case name (`<cpc|pmm|poly>_<fig8|fig8_slanted|hypotrochoid>_<n>g`, generated
+    /// by lolnmpc) or a trajectory CSV file (native or one of the paper's formats).
+    #[arg(long, default_value = "poly_fig8_2.5g")]
+    pub trajectory: String,
+    /// Seed of the plant noise and the initial perturbation.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Vehicle file (default: the paper's vehicle, config/vehicle/paper.toml).
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// Tuning overrides: `w.<residual>=<weight>`, `we.<residual>=<weight>`, `p.<param>=<value>`, `relax=<node|off>`.
+    #[arg(long = "set")]
+    pub overrides: Vec<String>,
+    /// Folder for the flight log (CSV).
+    #[arg(long, default_value = "results/fly")]
+    pub out: PathBuf,
+}
+
+/// Runs `lolnmpc fly`.
+pub fn run(args: FlyArgs) -> Result<(), CliError> {
+    let vehicle = match &args.vehicle {
+        Some(path) => VehicleConfig::from_file(path)?,
+        None => VehicleConfig::paper(),
+    };
+    let path = PathBuf::from(&args.trajectory);
+    let (trajectory, label) = if path.exists() {
+        let (trajectory, _) = read_trajectory(&path)?;
+        let label = path.file_stem().map_or("trajectory".into(), |s| s.to_string_lossy().into_owned());
+        (trajectory, label)
+    } else {
+        let case = Case::parse(&args.trajectory)
+            .map_err(|e| format!("--trajectory: no file `{}` and not a case name: {e}", args.trajectory))?;
+        (case_trajectory(&case, &TrajectorySource::generated(), &vehicle)?, case.name())
+    };
+    let tuning = Tuning::paper(&args.model).with_overrides(&args.overrides)?;
+    let spec = FlightSpec {
+        vehicle: &vehicle,
+        trajectory: &trajectory,
+        label: label.clone(),
+        seed: args.seed,
+        perturbation: Perturbation::default(),
+        crash: CrashLimits::default(),
+    };
+    let log = fly_model(&args.model, &spec, &tuning.settings()?)?;
+    let summary = FlightSummary::of(&log);
+    std::fs::create_dir_all(&args.out)?;
+    let log_path = args.out.join(format!("{}_{}_seed{}.csv", label, args.model, args.seed));
+    log.write_csv(&log_path)?;
+    println!("{}", tuning.describe());
+    println!("trajectory {label}: {:.2} s", log.reference_duration);
+    println!("rmse position   {:.4} m", summary.rmse_position_m);
+    println!("max speed       {:.2} m/s", summary.max_speed_m_s);
+    println!("crashed         {}", summary.crash.as_deref().unwrap_or("no"));
+    println!(
+        "tick time (us)  median {:.0}  p99 {:.0}  max {:.0}",
+        summary.tick_time.median_us, summary.tick_time.p99_us, summary.tick_time.max_us
+    );
+    println!(
+        "  linearise {:.0}  assemble {:.0}  solve {:.0} (medians)",
+        summary.linearise_time.median_us, summary.assemble_time.median_us, summary.solve_time.median_us
+    );
+    println!(
+        "fallback ticks  {} of {} (throttle clipped {}, motor saturated {})",
+        summary.fallback_ticks, summary.ticks, summary.throttle_clipped_ticks, summary.saturated_ticks
+    );
+    println!(
+        "thrust prediction rmse (N): node 1 {:.3}, last node {:.3}",
+        summary.thrust_prediction_rmse.get(1).copied().unwrap_or(0.0),
+        summary.thrust_prediction_rmse.last().copied().unwrap_or(0.0)
+    );
+    println!("flight log      {}", log_path.display());
+    Ok(())
+}

@@ -1,0 +1,106 @@
+//! `lolnmpc paper`: the paper's simulation study (18 cases x controllers x
+//! seeds) with a report laid out like its Table I.
+
+use std::path::PathBuf;
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::CliError;
+use crate::experiment::{
+    compute_table, markdown_table, run_study, summary_json, Case, StudySpec, TrajectorySource, Tuning,
+};
+use crate::sim::VehicleConfig;
+
+/// Arguments of `lolnmpc paper`.
+#[derive(clap::Args, Debug)]
+pub struct PaperArgs {
+    /// Seeds per case and controller (the paper used 10).
+    #[arg(long, default_value_t = 2)]
+    pub seeds: u64,
+    /// Also fly the motor_speed and motor_force models.
+    #[arg(long)]
+    pub all_models: bool,
+    /// Only these cases (comma-separated names such as `cpc_fig8_3.5g`); default all 18.
+    #[arg(long, value_delimiter = ',')]
+    pub cases: Vec<String>,
+    /// Fly the paper's own trajectory files from this folder instead of ours.
+    #[arg(long)]
+    pub paper_trajectories: Option<PathBuf>,
+    /// Vehicle file (default: the paper's vehicle).
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// Output folder: flight logs, summary.json, report.md.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+}
+
+/// Runs `lolnmpc paper`.
+pub fn run(args: PaperArgs) -> Result<(), CliError> {
+    let vehicle = match &args.vehicle {
+        Some(path) => VehicleConfig::from_file(path)?,
+        None => VehicleConfig::paper(),
+    };
+    let cases = if args.cases.is_empty() {
+        Case::paper_cases()
+    } else {
+        args.cases.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
+    };
+    let mut models = vec!["standard".to_string(), "lol".to_string()];
+    if args.all_models {
+        models.extend(["motor_speed".to_string(), "motor_force".to_string()]);
+    }
+    let source = match &args.paper_trajectories {
+        Some(dir) => TrajectorySource::PaperFiles { dir: dir.clone() },
+        None => TrajectorySource::generated(),
+    };
+    let spec = StudySpec {
+        cases: cases.clone(),
+        controllers: models.iter().map(|m| Tuning::paper(m)).collect(),
+        seeds: args.seeds,
+        source,
+        vehicle,
+        log_dir: Some(args.out.join("flights")),
+    };
+    let bar = ProgressBar::new((cases.len() * models.len()) as u64 * args.seeds);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} flights ({eta} left)")
+            .map_err(|e| e.to_string())?,
+    );
+    let results = run_study(&spec, &|done, _| bar.set_position(done as u64))?;
+    bar.finish_and_clear();
+
+    let mut report = String::new();
+    report.push_str(&format!(
+        "# lolnmpc paper study\n\nTrajectories: {}. Seeds per case: {}. Plant: the paper's vehicle under the PX4 1.13-style low-level controller (src/sim).\n\n",
+        spec.source.label(),
+        args.seeds
+    ));
+    report.push_str("## RMSE of position (m), mean ± std over seeds\n\n");
+    report.push_str(&markdown_table(&results, &cases, "standard", &models[1..]));
+    report.push_str("\n## Compute time per tick and robustness\n\n");
+    report.push_str(&compute_table(&results, &models));
+    report.push_str("\n## Tuning\n\n");
+    for tuning in &spec.controllers {
+        report.push_str(&format!("- {}\n", tuning.describe()));
+    }
+    report.push_str(MISMATCHES);
+    print!("{report}");
+    std::fs::create_dir_all(&args.out)?;
+    std::fs::write(args.out.join("report.md"), &report)?;
+    std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&summary_json(&results))?)?;
+    eprintln!("wrote {}/report.md, summary.json and flights/", args.out.display());
+    Ok(())
+}
+
+/// The plant/model mismatches every controller faces, stated in the report.
+const MISMATCHES: &str = "
+## Plant / model mismatches (the same for every controller)
+
+- Rotor positions: plant (+-0.095, +-0.117) m, NMPC models (+-0.15, +-0.15) m (the paper's NMPC configuration).
+- Thrust: plant f = 20.21 w|w| behind an ESC map w_ref = 0.15 + 0.85 u and asymmetric motor lag (48.6 / 54.5 ms);
+  models f_max = 17 N (lol, motor_speed), no ESC offset, symmetric first-order lag 50 ms (lol, motor models), none (standard).
+- Drag: plant body drag (0.28, 0.35, 0.70) N s/m plus rotor drag; models linear body drag (0.38, 0.47, 1.5).
+- Low-level controller: plant PX4 rate PID with D term, filters, integrator limits and airmode-2 mixer;
+  lol models a PI loop without D or filters; the other models assume the body rates follow the command.
+- Sensing: noise as configured in the vehicle file, rotor speeds from 65 Hz RPM telemetry.
+";

@@ -1,0 +1,106 @@
+//! A study: every (case, controller, seed) flight, in parallel on all cores.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+
+use crate::sim::VehicleConfig;
+use crate::traj::Trajectory;
+
+use super::case::Case;
+use super::crash::CrashLimits;
+use super::flight::{FlightSpec, Perturbation};
+use super::metrics::FlightSummary;
+use super::run::fly_model;
+use super::trajectories::{case_trajectory, TrajectorySource};
+use super::tuning::Tuning;
+
+/// What to fly.
+#[derive(Debug, Clone)]
+pub struct StudySpec {
+    /// The cases.
+    pub cases: Vec<Case>,
+    /// The controllers, each with its tuning.
+    pub controllers: Vec<Tuning>,
+    /// Seeds per case (the same seeds for every controller).
+    pub seeds: u64,
+    /// Where the trajectories come from.
+    pub source: TrajectorySource,
+    /// The plant.
+    pub vehicle: VehicleConfig,
+    /// Folder for every flight log (CSV), if any.
+    pub log_dir: Option<PathBuf>,
+}
+
+/// One flight of a study.
+#[derive(Debug, Clone)]
+pub struct FlightResult {
+    /// The case flown.
+    pub case: Case,
+    /// The controller (model name).
+    pub controller: String,
+    /// The seed.
+    pub seed: u64,
+    /// Its metrics.
+    pub summary: FlightSummary,
+    /// Every tick's total compute time (us), for distributions.
+    pub tick_times_us: Vec<f64>,
+    /// The true path flown (x, y, z per tick), for plots.
+    pub path: Vec<[f64; 3]>,
+}
+
+/// The seed of flight `index` of case `case_index`: distinct per case and per
+/// index, shared by every controller.
+pub fn flight_seed(case_index: usize, index: u64) -> u64 {
+    1000 * case_index as u64 + index
+}
+
+/// Runs the study; `progress` is called after each flight with (done, total).
+pub fn run_study(spec: &StudySpec, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Vec<FlightResult>, String> {
+    let trajectories: Vec<Trajectory> = spec
+        .cases
+        .par_iter()
+        .map(|case| case_trajectory(case, &spec.source, &spec.vehicle))
+        .collect::<Result<_, _>>()?;
+    let settings: Vec<_> = spec.controllers.iter().map(Tuning::settings).collect::<Result<_, _>>()?;
+    if let Some(dir) = &spec.log_dir {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let jobs: Vec<(usize, usize, u64)> = (0..spec.cases.len())
+        .flat_map(|c| (0..spec.controllers.len()).flat_map(move |k| (0..spec.seeds).map(move |s| (c, k, s))))
+        .collect();
+    let done = AtomicUsize::new(0);
+    let total = jobs.len();
+    let results = jobs
+        .par_iter()
+        .map(|&(c, k, s)| {
+            let case = spec.cases[c];
+            let seed = flight_seed(c, s);
+            let flight = FlightSpec {
+                vehicle: &spec.vehicle,
+                trajectory: &trajectories[c],
+                label: case.name(),
+                seed,
+                perturbation: Perturbation::default(),
+                crash: CrashLimits::default(),
+            };
+            let model = &spec.controllers[k].model;
+            let log = fly_model(model, &flight, &settings[k]).map_err(|e| format!("{case} {model} seed {seed}: {e}"))?;
+            if let Some(dir) = &spec.log_dir {
+                let path = dir.join(format!("{}_{}_seed{}.csv", case.name(), model, seed));
+                log.write_csv(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            }
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+            Ok(FlightResult {
+                case,
+                controller: model.clone(),
+                seed,
+                summary: FlightSummary::of(&log),
+                tick_times_us: log.ticks.iter().map(|t| t.timing.total.as_secs_f64() * 1e6).collect(),
+                path: log.ticks.iter().map(|t| [t.position.x, t.position.y, t.position.z]).collect(),
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok(results)
+}

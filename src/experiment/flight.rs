@@ -1,0 +1,148 @@
+//! One closed-loop flight: an NMPC for model `M` tracking a reference
+//! trajectory in the simulator, at 100 Hz, with seeded noise and initial
+//! perturbation.
+
+use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+use crate::controller::{Nmpc, NmpcSettings};
+use crate::models::{Model, NREF, NROTORS};
+use crate::sim::{Simulator, ThrottleModel, VehicleConfig, VehicleState};
+use crate::traj::{full_state_reference, FlatnessParams, Trajectory};
+
+use super::crash::CrashLimits;
+use super::log::{FlightLog, TickRecord};
+
+/// The control period (s): the paper's 100 Hz.
+pub const CONTROL_DT: f64 = 0.01;
+
+/// Seeded deviation of the start state from the reference's first sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perturbation {
+    /// Standard deviation of the initial position offset per axis (m); default 0.05.
+    pub position_std_m: f64,
+    /// Standard deviation of the initial yaw offset (rad); default 0.03.
+    pub yaw_std_rad: f64,
+}
+
+impl Default for Perturbation {
+    fn default() -> Self {
+        Self { position_std_m: 0.05, yaw_std_rad: 0.03 }
+    }
+}
+
+/// What a flight is: the plant, the reference, the seed and the limits.
+#[derive(Debug, Clone)]
+pub struct FlightSpec<'a> {
+    /// The plant (and its sensing noise).
+    pub vehicle: &'a VehicleConfig,
+    /// The reference to track.
+    pub trajectory: &'a Trajectory,
+    /// A label for the log (case name or file).
+    pub label: String,
+    /// Seed of the plant's noise and of the initial perturbation.
+    pub seed: u64,
+    /// Initial perturbation.
+    pub perturbation: Perturbation,
+    /// When the flight counts as crashed.
+    pub crash: CrashLimits,
+}
+
+/// Flies `spec` with an NMPC for `M` built from `settings`; `Err` for a setup
+/// that cannot fly (bad settings or vehicle), never for what happens in flight.
+pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<FlightLog, String> {
+    let mut nmpc = Nmpc::<M>::new(settings).map_err(|e| format!("{}: controller settings: {e}", M::NAME))?;
+    let params = nmpc.config().params.clone();
+    let node_times = settings.grid().node_times().to_vec();
+    let nodes = node_times.len();
+    let flatness = FlatnessParams::new(spec.vehicle.body.mass_kg)
+        .and_then(|f| f.with_drag(Vector3::from(spec.vehicle.body.drag_n_s_m)))
+        .map_err(|e| format!("flatness parameters: {e}"))?;
+    let throttle_model = ThrottleModel::new(spec.vehicle);
+    let mut sim = Simulator::new(spec.vehicle, spec.seed, initial_state(spec)?).map_err(|e| e.to_string())?;
+
+    let t0 = spec.trajectory.start_time();
+    let ticks = (spec.trajectory.duration() / CONTROL_DT).round() as usize;
+    let mut log = FlightLog {
+        controller: M::NAME.to_string(),
+        trajectory: spec.label.clone(),
+        seed: spec.seed,
+        ticks: Vec::with_capacity(ticks),
+        node_times: node_times.clone(),
+        predicted_thrusts: Vec::with_capacity(ticks * nodes * NROTORS),
+        crash: None,
+        stats: Default::default(),
+        throttle_clipped: 0,
+        reference_duration: spec.trajectory.duration(),
+    };
+    let mut x = vec![0.0; M::NX];
+    let mut reference = vec![0.0; nodes * NREF];
+    let mut thrusts = [0.0; NROTORS];
+    for i in 0..ticks {
+        let t = i as f64 * CONTROL_DT;
+        M::state_from_measurement(sim.measurement(), &params, &mut x).map_err(|e| e.to_string())?;
+        for (k, tk) in node_times.iter().enumerate() {
+            reference[k * NREF..(k + 1) * NREF].copy_from_slice(&full_state_reference(spec.trajectory, t0 + t + tk, &flatness));
+        }
+        let out = nmpc.tick(&x, &reference, if i == 0 { 0.0 } else { CONTROL_DT }).map_err(|e| e.to_string())?;
+        let [thrust, wx, wy, wz] = out.command;
+        let raw_throttle = throttle_model.throttle(thrust.max(0.0));
+        let throttle = raw_throttle.clamp(0.0, 1.0);
+        if throttle != raw_throttle || !raw_throttle.is_finite() {
+            log.throttle_clipped += 1;
+        }
+        let throttle = if throttle.is_finite() { throttle } else { 0.0 };
+        sim.set_command(throttle, [wx, wy, wz]).map_err(|e| format!("tick {i}: {e}"))?;
+
+        let (xs, us) = (nmpc.planned_states(), nmpc.planned_inputs());
+        for k in 0..nodes {
+            let u = &us[k.min(nodes - 2) * M::NU..][..M::NU];
+            M::rotor_thrusts(&xs[k * M::NX..(k + 1) * M::NX], u, nmpc.config().stage_params(k), &mut thrusts)
+                .map_err(|e| e.to_string())?;
+            log.predicted_thrusts.extend_from_slice(&thrusts);
+        }
+        let state = *sim.true_state();
+        let here = spec.trajectory.sample(t0 + t);
+        log.ticks.push(TickRecord {
+            t,
+            position: state.position,
+            attitude: Vector4::new(state.attitude.w, state.attitude.i, state.attitude.j, state.attitude.k),
+            velocity: state.velocity,
+            body_rate: state.body_rate,
+            reference_position: here.p,
+            reference_velocity: here.v,
+            command: out.command,
+            throttle,
+            rotor_thrusts: sim.rotor_thrusts(),
+            motor_outputs: sim.motor_outputs(),
+            status: out.status,
+            iterations: out.iterations,
+            timing: out.timing,
+        });
+        if let Some(crash) = spec.crash.check(&state, &here.p) {
+            log.crash = Some(crash);
+            break;
+        }
+        sim.advance(CONTROL_DT).map_err(|e| format!("tick {i}: {e}"))?;
+    }
+    log.stats = *nmpc.stats();
+    Ok(log)
+}
+
+/// Hover at the reference's first position and heading, offset by the seeded perturbation.
+fn initial_state(spec: &FlightSpec) -> Result<VehicleState, String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed ^ 0x5eed_0f_f1_1e);
+    let position_noise = Normal::new(0.0, spec.perturbation.position_std_m).map_err(|e| format!("position_std_m: {e}"))?;
+    let yaw_noise = Normal::new(0.0, spec.perturbation.yaw_std_rad).map_err(|e| format!("yaw_std_rad: {e}"))?;
+    let start = spec.trajectory.sample(spec.trajectory.start_time());
+    let offset = Vector3::from_fn(|_, _| position_noise.sample(&mut rng));
+    let mut state = VehicleState::hover(spec.vehicle, start.p + offset, start.heading + yaw_noise.sample(&mut rng));
+    if let Some(q) = start.q {
+        let reference = UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]));
+        let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw_noise.sample(&mut rng));
+        state.attitude = yaw * reference;
+    }
+    Ok(state)
+}

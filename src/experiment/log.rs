@@ -1,0 +1,138 @@
+//! What a flight records, tick by tick, and its CSV form.
+
+use std::fmt::Write as _;
+use std::io;
+use std::path::Path;
+
+use nalgebra::{Vector3, Vector4};
+
+use crate::controller::{TickStats, TickStatus, TickTiming};
+use crate::models::{NCMD, NROTORS};
+
+use super::crash::Crash;
+
+/// One control tick of a flight.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TickRecord {
+    /// Simulated time at the tick (s).
+    pub t: f64,
+    /// True position (world ENU, m).
+    pub position: Vector3<f64>,
+    /// True attitude quaternion (w, x, y, z).
+    pub attitude: Vector4<f64>,
+    /// True velocity (world, m/s).
+    pub velocity: Vector3<f64>,
+    /// True body rates (FLU, rad/s).
+    pub body_rate: Vector3<f64>,
+    /// Reference position at `t` (m).
+    pub reference_position: Vector3<f64>,
+    /// Reference velocity at `t` (m/s).
+    pub reference_velocity: Vector3<f64>,
+    /// The controller's command: collective thrust (N), body rates (rad/s).
+    pub command: [f64; NCMD],
+    /// The collective throttle sent to the low-level controller.
+    pub throttle: f64,
+    /// True rotor thrusts at `t` (N, PX4 order).
+    pub rotor_thrusts: Vector4<f64>,
+    /// The mixer's motor outputs in [0, 1] at `t`.
+    pub motor_outputs: [f64; NROTORS],
+    /// The tick's status.
+    pub status: TickStatus,
+    /// QP iterations.
+    pub iterations: u32,
+    /// Time spent in each phase of the tick.
+    pub timing: TickTiming,
+}
+
+/// Everything a flight produced.
+#[derive(Debug, Clone)]
+pub struct FlightLog {
+    /// Controller (model) name.
+    pub controller: String,
+    /// Case or trajectory label.
+    pub trajectory: String,
+    /// The seed of plant noise and initial perturbation.
+    pub seed: u64,
+    /// The ticks flown.
+    pub ticks: Vec<TickRecord>,
+    /// Horizon node times (s from the tick), `N + 1`.
+    pub node_times: Vec<f64>,
+    /// Predicted rotor thrusts per tick and node: `ticks x (N + 1) x 4` (N).
+    pub predicted_thrusts: Vec<f64>,
+    /// Why the flight ended early, if it did.
+    pub crash: Option<Crash>,
+    /// The controller's tick counters.
+    pub stats: TickStats,
+    /// Ticks whose throttle fell outside [0, 1] and was clipped to it before
+    /// reaching the low-level controller.
+    pub throttle_clipped: u64,
+    /// Duration of the reference trajectory (s).
+    pub reference_duration: f64,
+}
+
+/// The CSV header of [`FlightLog::write_csv`].
+pub const LOG_COLUMNS: &str = "t,p_x,p_y,p_z,q_w,q_x,q_y,q_z,v_x,v_y,v_z,w_x,w_y,w_z,\
+ref_p_x,ref_p_y,ref_p_z,ref_v_x,ref_v_y,ref_v_z,cmd_thrust,cmd_w_x,cmd_w_y,cmd_w_z,throttle,\
+f_1,f_2,f_3,f_4,f_pred1_1,f_pred1_2,f_pred1_3,f_pred1_4,motor_1,motor_2,motor_3,motor_4,\
+status,qp_iterations,t_linearise_us,t_assemble_us,t_solve_us,t_total_us";
+
+impl FlightLog {
+    /// Predicted rotor thrusts of tick `i` at node `k`.
+    pub fn prediction(&self, i: usize, k: usize) -> &[f64] {
+        let start = (i * self.node_times.len() + k) * NROTORS;
+        &self.predicted_thrusts[start..start + NROTORS]
+    }
+
+    /// The log as CSV text with the columns of [`LOG_COLUMNS`]; the predicted
+    /// thrusts are those for node 1 (one grid step ahead).
+    pub fn to_csv(&self) -> String {
+        let mut out = String::with_capacity(self.ticks.len() * 400);
+        out.push_str(LOG_COLUMNS);
+        out.push('\n');
+        for (i, tick) in self.ticks.iter().enumerate() {
+            let node = 1.min(self.node_times.len() - 1);
+            let mut values: Vec<f64> = vec![tick.t];
+            values.extend(tick.position.iter());
+            values.extend(tick.attitude.iter());
+            values.extend(tick.velocity.iter());
+            values.extend(tick.body_rate.iter());
+            values.extend(tick.reference_position.iter());
+            values.extend(tick.reference_velocity.iter());
+            values.extend(tick.command.iter());
+            values.push(tick.throttle);
+            values.extend(tick.rotor_thrusts.iter());
+            values.extend(self.prediction(i, node).iter());
+            values.extend(tick.motor_outputs.iter());
+            for v in values {
+                let _ = write!(out, "{v},");
+            }
+            let us = |d: std::time::Duration| d.as_secs_f64() * 1e6;
+            let _ = writeln!(
+                out,
+                "{},{},{:.3},{:.3},{:.3},{:.3}",
+                status_label(tick.status),
+                tick.iterations,
+                us(tick.timing.linearise),
+                us(tick.timing.assemble),
+                us(tick.timing.solve),
+                us(tick.timing.total)
+            );
+        }
+        out
+    }
+
+    /// Writes [`FlightLog::to_csv`] to `path`.
+    pub fn write_csv(&self, path: &Path) -> io::Result<()> {
+        std::fs::write(path, self.to_csv())
+    }
+}
+
+/// A short, comma-free label of a tick status.
+pub fn status_label(status: TickStatus) -> String {
+    match status {
+        TickStatus::Solved => "solved".into(),
+        TickStatus::AlmostSolved => "almost_solved".into(),
+        TickStatus::PreviousPlan(failure) => format!("previous_plan:{failure:?}").replace([',', ' '], ""),
+        TickStatus::SafeCommand(failure) => format!("safe_command:{failure:?}").replace([',', ' '], ""),
+    }
+}

@@ -1,0 +1,197 @@
+//! The study's report: a Markdown table laid out like the paper's Table I,
+//! compute-time statistics per controller, and the JSON summary.
+
+use std::fmt::Write as _;
+
+use serde_json::{json, Value};
+
+use super::batch::FlightResult;
+use super::case::{Case, Method};
+use super::metrics::percentile;
+use super::paper_table::{paper_row, PAPER_AVERAGE_GAIN, PAPER_MAX_GAIN};
+use crate::traj::Shape;
+
+/// The statistics of one controller on one case over its seeds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellStats {
+    /// Mean RMSE (m).
+    pub mean: f64,
+    /// Sample standard deviation of the RMSE (m); 0 for one seed.
+    pub std: f64,
+    /// Flights that crashed.
+    pub crashes: usize,
+    /// Flights.
+    pub flights: usize,
+    /// Mean of the flights' max speeds (m/s).
+    pub max_speed: f64,
+}
+
+/// The cell of `controller` on `case`, if it was flown.
+pub fn cell(results: &[FlightResult], case: &Case, controller: &str) -> Option<CellStats> {
+    let rmse: Vec<f64> = results
+        .iter()
+        .filter(|r| r.case == *case && r.controller == controller)
+        .map(|r| r.summary.rmse_position_m)
+        .collect();
+    if rmse.is_empty() {
+        return None;
+    }
+    let flights: Vec<&FlightResult> = results.iter().filter(|r| r.case == *case && r.controller == controller).collect();
+    let n = rmse.len() as f64;
+    let mean = rmse.iter().sum::<f64>() / n;
+    let std = if rmse.len() > 1 { (rmse.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() } else { 0.0 };
+    Some(CellStats {
+        mean,
+        std,
+        crashes: flights.iter().filter(|r| r.summary.crash.is_some()).count(),
+        flights: flights.len(),
+        max_speed: flights.iter().map(|r| r.summary.max_speed_m_s).sum::<f64>() / n,
+    })
+}
+
+/// Gain of `ours` over `baseline` (%): positive when ours tracks better.
+pub fn gain_percent(baseline: f64, ours: f64) -> f64 {
+    100.0 * (baseline - ours) / baseline
+}
+
+fn shape_label(shape: Shape) -> &'static str {
+    match shape {
+        Shape::Fig8 => "fig 8",
+        Shape::Fig8Slanted => "sl. fig 8",
+        Shape::Hypotrochoid => "hyp.",
+    }
+}
+
+fn method_label(method: Method) -> &'static str {
+    match method {
+        Method::Cpc => "CPC",
+        Method::Pmm => "PMM",
+        Method::Poly => "Poly",
+    }
+}
+
+fn cell_text(stats: &CellStats) -> String {
+    let crashed = if stats.crashes > 0 { format!(" ({} of {} crashed)", stats.crashes, stats.flights) } else { String::new() };
+    format!("{:.3} ± {:.3}{crashed}", stats.mean, stats.std)
+}
+
+/// The Markdown table of RMSE per case: `baseline` first, then each other
+/// controller with its gain over the baseline, the max speed, and the paper's
+/// numbers where the paper has the case.
+pub fn markdown_table(results: &[FlightResult], cases: &[Case], baseline: &str, others: &[String]) -> String {
+    let mut out = String::new();
+    let mut header = format!("| type | trajectory | acc. | {baseline} (m) |");
+    let mut rule = String::from("|---|---|---:|---:|");
+    for other in others {
+        let _ = write!(header, " {other} (m) | gain (%) |");
+        rule.push_str("---:|---:|");
+    }
+    header.push_str(" max v (m/s) | paper standard (m) | paper ours (m) | paper gain (%) |");
+    rule.push_str("---:|---:|---:|---:|");
+    let _ = writeln!(out, "{header}\n{rule}");
+    let mut gains: Vec<Vec<f64>> = vec![Vec::new(); others.len()];
+    for case in cases {
+        let Some(base) = cell(results, case, baseline) else { continue };
+        let mut line = format!(
+            "| {} | {} | {}g | {} |",
+            method_label(case.method),
+            shape_label(case.shape),
+            case.thrust_g,
+            cell_text(&base)
+        );
+        let mut max_speed = base.max_speed;
+        for (i, other) in others.iter().enumerate() {
+            match cell(results, case, other) {
+                Some(stats) => {
+                    let gain = gain_percent(base.mean, stats.mean);
+                    gains[i].push(gain);
+                    max_speed = max_speed.max(stats.max_speed);
+                    let _ = write!(line, " {} | {gain:.2} |", cell_text(&stats));
+                }
+                None => line.push_str(" - | - |"),
+            }
+        }
+        let _ = write!(line, " {max_speed:.2} |");
+        match paper_row(&case.name()) {
+            Some(p) => {
+                let _ = write!(
+                    line,
+                    " {:.3} ± {:.3} | {:.3} ± {:.3} | {:.2} |",
+                    p.standard_mean, p.standard_std, p.lol_mean, p.lol_std, p.gain_percent
+                );
+            }
+            None => line.push_str(" - | - | - |"),
+        }
+        let _ = writeln!(out, "{line}");
+    }
+    let _ = writeln!(out);
+    for (other, gains) in others.iter().zip(&gains) {
+        if gains.is_empty() {
+            continue;
+        }
+        let average = gains.iter().sum::<f64>() / gains.len() as f64;
+        let max = gains.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let _ = writeln!(
+            out,
+            "{other} vs {baseline}: average gain {average:.2} %, max {max:.2} % over {} cases (paper, lol vs standard: average {PAPER_AVERAGE_GAIN} %, max {PAPER_MAX_GAIN} %)",
+            gains.len()
+        );
+    }
+    out
+}
+
+/// Compute time and robustness per controller over every tick of the study.
+pub fn compute_table(results: &[FlightResult], controllers: &[String]) -> String {
+    let mut out = String::from(
+        "| controller | ticks | median (ms) | p99 (ms) | max (ms) | fallback ticks | crashed flights | motor-saturated ticks |\n|---|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for controller in controllers {
+        let flights: Vec<&FlightResult> = results.iter().filter(|r| &r.controller == controller).collect();
+        let mut times: Vec<f64> = flights.iter().flat_map(|r| r.tick_times_us.iter().copied()).collect();
+        if times.is_empty() {
+            continue;
+        }
+        times.sort_by(f64::total_cmp);
+        let _ = writeln!(
+            out,
+            "| {controller} | {} | {:.2} | {:.2} | {:.2} | {} | {} | {} |",
+            times.len(),
+            percentile(&times, 0.5) / 1e3,
+            percentile(&times, 0.99) / 1e3,
+            times[times.len() - 1] / 1e3,
+            flights.iter().map(|r| r.summary.fallback_ticks).sum::<u64>(),
+            flights.iter().filter(|r| r.summary.crash.is_some()).count(),
+            flights.iter().map(|r| r.summary.saturated_ticks).sum::<u64>(),
+        );
+    }
+    out
+}
+
+/// The JSON summary: one record per flight.
+pub fn summary_json(results: &[FlightResult]) -> Value {
+    let flights: Vec<Value> = results
+        .iter()
+        .map(|r| {
+            let s = &r.summary;
+            json!({
+                "case": r.case.name(),
+                "controller": r.controller,
+                "seed": r.seed,
+                "rmse_position_m": s.rmse_position_m,
+                "max_speed_m_s": s.max_speed_m_s,
+                "crash": s.crash,
+                "completed_fraction": s.completed_fraction,
+                "ticks": s.ticks,
+                "tick_time_us": {"median": s.tick_time.median_us, "p99": s.tick_time.p99_us, "max": s.tick_time.max_us},
+                "linearise_median_us": s.linearise_time.median_us,
+                "assemble_median_us": s.assemble_time.median_us,
+                "solve_median_us": s.solve_time.median_us,
+                "fallback_ticks": s.fallback_ticks,
+                "throttle_clipped_ticks": s.throttle_clipped_ticks,
+                "motor_saturated_ticks": s.saturated_ticks,
+                "thrust_prediction_rmse_n": s.thrust_prediction_rmse,
+            })
+        })
+        .collect();
+    json!({ "flights": flights })
+}

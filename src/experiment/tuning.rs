@@ -1,0 +1,103 @@
+//! How each controller is tuned for the experiments, stated once so reports
+//! can print it.
+
+use crate::controller::{NmpcSettings, NmpcSettingsBuilder};
+
+/// The paper code's integral relaxation node for lol (ki = 0 and z bounds
+/// opened from this shooting node on; PARAMETERS.md section 3).
+pub const LOL_INTEGRAL_RELAXATION_NODE: usize = 3;
+
+/// A controller as the experiments fly it: a model and its settings overrides.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tuning {
+    /// The model's name.
+    pub model: String,
+    /// Integral relaxation node, if used.
+    pub integral_relaxation: Option<usize>,
+    /// Stage weight overrides (residual name, weight).
+    pub stage_weights: Vec<(String, f64)>,
+    /// Terminal weight overrides (terminal residual name, weight).
+    pub terminal_weights: Vec<(String, f64)>,
+    /// Parameter overrides (name, value).
+    pub params: Vec<(String, f64)>,
+}
+
+impl Tuning {
+    /// The documented default tuning of `model`: the paper's horizon (10 x
+    /// 0.02 s, 5 x 0.04 s, 5 x 0.08 s), the paper's weights and bounds as
+    /// declared in the model (codegen), the paper's NMPC model parameters;
+    /// lol additionally uses the paper code's integral relaxation.
+    pub fn paper(model: &str) -> Self {
+        Self {
+            model: model.to_string(),
+            integral_relaxation: (model == "lol").then_some(LOL_INTEGRAL_RELAXATION_NODE),
+            stage_weights: Vec::new(),
+            terminal_weights: Vec::new(),
+            params: Vec::new(),
+        }
+    }
+
+    /// Parses `name=value` overrides: `w.<residual>=<weight>` for a stage
+    /// weight, `we.<residual>=<weight>` for a terminal weight,
+    /// `p.<param>=<value>` for a parameter, `relax=<node|off>`.
+    pub fn with_overrides(mut self, overrides: &[String]) -> Result<Self, String> {
+        for item in overrides {
+            let (key, value) = item
+                .split_once('=')
+                .ok_or_else(|| format!("--set `{item}`: expected w.<residual>=<weight>, we.<residual>=<weight>, p.<param>=<value> or relax=<node|off>"))?;
+            if key == "relax" {
+                self.integral_relaxation = if value == "off" {
+                    None
+                } else {
+                    Some(value.parse().map_err(|_| format!("--set `{item}`: relax expects a node index or `off`"))?)
+                };
+                continue;
+            }
+            let number: f64 = value.parse().map_err(|_| format!("--set `{item}`: `{value}` is not a number"))?;
+            match key.split_once('.') {
+                Some(("w", name)) => self.stage_weights.push((name.to_string(), number)),
+                Some(("we", name)) => self.terminal_weights.push((name.to_string(), number)),
+                Some(("p", name)) => self.params.push((name.to_string(), number)),
+                _ => return Err(format!("--set `{item}`: key must start with `w.`, `we.` or `p.`, or be `relax`")),
+            }
+        }
+        Ok(self)
+    }
+
+    /// The controller settings of this tuning (names are checked against the
+    /// model when the controller is built).
+    pub fn settings(&self) -> Result<NmpcSettings, String> {
+        let mut builder: NmpcSettingsBuilder = NmpcSettings::builder();
+        if let Some(node) = self.integral_relaxation {
+            builder = builder.integral_relaxation(node);
+        }
+        for (name, weight) in &self.stage_weights {
+            builder = builder.stage_weight(name, *weight);
+        }
+        for (name, weight) in &self.terminal_weights {
+            builder = builder.terminal_weight(name, *weight);
+        }
+        for (name, value) in &self.params {
+            builder = builder.param(name, *value);
+        }
+        builder.build().map_err(|e| format!("{}: {e}", self.model))
+    }
+
+    /// One line stating the tuning, for reports.
+    pub fn describe(&self) -> String {
+        let mut parts = vec!["paper horizon, weights, bounds and model parameters (codegen defaults)".to_string()];
+        if let Some(node) = self.integral_relaxation {
+            parts.push(format!("integral relaxation from node {node}"));
+        }
+        for (name, weight) in &self.stage_weights {
+            parts.push(format!("stage weight {name} = {weight}"));
+        }
+        for (name, weight) in &self.terminal_weights {
+            parts.push(format!("terminal weight {name} = {weight}"));
+        }
+        for (name, value) in &self.params {
+            parts.push(format!("param {name} = {value}"));
+        }
+        format!("{}: {}", self.model, parts.join("; "))
+    }
+}
