@@ -214,3 +214,11 @@ fn flat_reference_vector_layout() {
     assert_eq!(r.to_vec(), expected);
     assert!((r[3] * r[3] + r[4] * r[4] + r[5] * r[5] + r[6] * r[6] - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn free_fall_gives_a_finite_level_reference() {
+    let params = FlatnessParams::new(MASS).unwrap();
+    let f = flat_state(&Sample::kinematic(0.0, Vector3::zeros(), Vector3::new(1.0, 0.0, -3.0), gravity()), &params);
+    assert!(f.thrust == 0.0 && f.w.norm() == 0.0, "{f:?}");
+    assert!((f.q - nalgebra::Vector4::new(1.0, 0.0, 0.0, 0.0)).norm() < 1e-15, "{:?}", f.q);
+}

@@ -12,7 +12,8 @@
 //! found by fixed-point iteration (exact at convergence; without drag one
 //! pass is exact). Where the source has no jerk (PMM: piecewise-constant
 //! acceleration) the jerk is taken as zero, so the body rates are those of
-//! the heading rate alone. Rotor thrusts are the hover-like equal split
+//! the heading rate alone. In free fall (`c = 0`) the body z axis is taken
+//! vertical. Rotor thrusts are the hover-like equal split
 //! `T / 4` (no torque feed-forward).
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3, Vector4};
@@ -22,6 +23,8 @@ use super::stats::gravity;
 use super::{TrajError, Trajectory};
 use crate::models::NREF;
 
+/// Thrust (N) below which the thrust direction is taken as vertical.
+const MIN_THRUST: f64 = 1e-9;
 /// Most fixed-point passes for the drag coupling (it stops once converged).
 const MAX_DRAG_PASSES: usize = 100;
 
@@ -156,8 +159,13 @@ pub fn flat_state(s: &Sample, params: &FlatnessParams) -> FullState {
                 break;
             }
         }
-        let z = c / c.norm();
-        let dz = (dc - z * z.dot(&dc)) / c.norm();
+        // Free fall (no thrust) leaves the thrust direction free: keep it vertical.
+        let (z, dz) = if c.norm() > MIN_THRUST {
+            let z = c / c.norm();
+            (z, (dc - z * z.dot(&dc)) / c.norm())
+        } else {
+            (Vector3::z(), Vector3::zeros())
+        };
         let (r, dr) = attitude(&z, &dz, s.heading, s.heading_rate);
         rot = r;
         omega_hat = r.transpose() * dr;
