@@ -16,20 +16,20 @@ from .csv_writer import node_table, write_report, write_trajectory_csv
 from .dynamics import vehicle_dynamics
 from .metrics import max_speed, passing_errors
 from .problem import POSITION, VELOCITY
-from .solve import solve_case
+from .solve import WINDOW_EDGE_LIMIT, solve_case
 
 DEFAULT_OUT = Path(__file__).resolve().parents[3] / "generated" / "trajectories"
 
 CONVERGED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 """IPOPT statuses whose solution is written as a trajectory."""
 
-WINDOW_EDGE_LIMIT = 1e-3
-"""Progress above this at a window's edge means the window constrained the solution."""
+CONSTRAINT_SLACK = 1e-6
+"""IPOPT's constraint tolerance: a waypoint passed at the tolerance may read a hair beyond it."""
 
 
 def report_entry(case, solution, seconds_total):
     """The case's figures: solver outcome, final time, peak speed, passing errors."""
-    errors = passing_errors(solution.states[:, POSITION], case.waypoints, WAYPOINT_TOLERANCE)
+    errors = passing_errors(solution.states[:, POSITION], case.waypoints, WAYPOINT_TOLERANCE + CONSTRAINT_SLACK)
     return {
         "ipopt_status": solution.status,
         "iterations": solution.iterations,

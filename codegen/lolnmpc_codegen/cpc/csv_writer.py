@@ -35,10 +35,17 @@ def node_table(solution, xdot):
 
 
 def write_trajectory_csv(path, table):
-    """Write ``table`` (rows of COLUMNS) with a header, floats round-trip exact."""
+    """Write ``table`` (rows of COLUMNS) with a header; numbers in Python's
+    shortest round-trip form (``repr``), so reading gives the same floats."""
     if table.shape[1] != len(COLUMNS):
         raise ValueError(f"trajectory table has {table.shape[1]} columns, expected {len(COLUMNS)} ({COLUMNS})")
-    np.savetxt(path, table, delimiter=",", header=",".join(COLUMNS), comments="", fmt="%.17g")
+    bad = np.argwhere(~np.isfinite(table))
+    if bad.size:
+        row, column = bad[0]
+        raise ValueError(f"{path}: row {row + 1} column {COLUMNS[column]} is {table[row, column]}, expected a finite number")
+    lines = [",".join(COLUMNS)] + [",".join(repr(float(x)) for x in row) for row in table]
+    with open(path, "w") as handle:
+        handle.write("\n".join(lines) + "\n")
 
 
 def read_trajectory_csv(path):
