@@ -35,9 +35,6 @@ LOL_PARAMETERS = (
     Parameter("f_max", "N", F_MAX, "model thrust per rotor at normalised speed 1"),
 )
 
-INTEGRAL_BOUND = 1.0
-"""Bound on the modelled PID integral z (rad), per axis."""
-
 INTEGRAL_WEIGHT = 0.02
 COLLECTIVE_WEIGHT = 0.2
 RATE_COMMAND_WEIGHT = 12.0
@@ -109,9 +106,11 @@ def lol_model():
     reference_speeds = ca.sqrt(reference_thrusts / f_max)
     reference_throttle = ca.sqrt(ca.sum1(reference_thrusts) / (4 * f_max))
 
+    # No bounds on z: it is estimated as PX4's integrator over the model's ki
+    # (z = I / ki), so the paper configuration's |z| <= 1 would bound PX4's
+    # integral torque to |ki| (0.0044) and make the QP infeasible whenever the
+    # measured integrator exceeds it; PX4 limits its integrator itself (INT_LIM).
     state_bounds = rate_bounds(states)
-    for axis in XYZ:
-        state_bounds[f"z_{axis}"] = Bound(-INTEGRAL_BOUND, INTEGRAL_BOUND)
     min_speed = (F_MIN / F_MAX) ** 0.5
     return Model(
         name="lol",
