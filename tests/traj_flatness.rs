@@ -218,7 +218,19 @@ fn flat_reference_vector_layout() {
 #[test]
 fn free_fall_gives_a_finite_level_reference() {
     let params = FlatnessParams::new(MASS).unwrap();
-    let f = flat_state(&Sample::kinematic(0.0, Vector3::zeros(), Vector3::new(1.0, 0.0, -3.0), gravity()), &params);
+    let f = flat_state(
+        &Sample::kinematic(
+            0.0,
+            Vector3::zeros(),
+            Vector3::new(1.0, 0.0, -3.0),
+            gravity(),
+        ),
+        &params,
+    );
     assert!(f.thrust == 0.0 && f.w.norm() == 0.0, "{f:?}");
-    assert!((f.q - nalgebra::Vector4::new(1.0, 0.0, 0.0, 0.0)).norm() < 1e-15, "{:?}", f.q);
+    assert!(
+        (f.q - nalgebra::Vector4::new(1.0, 0.0, 0.0, 0.0)).norm() < 1e-15,
+        "{:?}",
+        f.q
+    );
 }
