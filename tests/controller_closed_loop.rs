@@ -97,7 +97,14 @@ fn lol_planned_mixer_rows_and_inputs_stay_within_bounds() {
 
 #[test]
 fn lol_integral_relaxation_zeroes_ki_and_opens_z_bounds_from_its_node() {
-    let settings = NmpcSettings::builder().integral_relaxation(3).build().unwrap();
+    // The model declares no z bounds; give it the paper's +-1 so their removal shows.
+    let settings = NmpcSettings::builder()
+        .state_bound("z_x", -1.0, 1.0)
+        .state_bound("z_y", -1.0, 1.0)
+        .state_bound("z_z", -1.0, 1.0)
+        .integral_relaxation(3)
+        .build()
+        .unwrap();
     let nmpc = lolnmpc::controller::Nmpc::<Lol>::new(&settings).unwrap();
     let cfg = nmpc.config();
     let ki: Vec<usize> = ["ki_x", "ki_y", "ki_z"].iter().map(|n| Lol::PARAM_NAMES.iter().position(|p| p == n).unwrap()).collect();

@@ -29,8 +29,8 @@ impl Plan {
 pub(crate) fn shift(grid: &TimeGrid, from: &Plan, tau: f64, nx: usize, nu: usize, to: &mut Plan) {
     let n = grid.len();
     let times = grid.node_times();
-    for k in 0..=n {
-        let (j, theta) = grid.locate(times[k] + tau);
+    for (k, &tk) in times.iter().enumerate() {
+        let (j, theta) = grid.locate(tk + tau);
         lerp(&from.xs[j * nx..(j + 1) * nx], &from.xs[(j + 1) * nx..(j + 2) * nx], theta, &mut to.xs[k * nx..(k + 1) * nx]);
         if k < n {
             let out = &mut to.us[k * nu..(k + 1) * nu];

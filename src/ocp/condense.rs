@@ -89,6 +89,10 @@ pub fn condense(cfg: &OcpConfig, layout: &QpLayout, data: &OcpData, out: &mut Co
         out.coef[layout.rows[lr].coef_start] = 1.0;
         out.offset[lr] = data.ubar_k(k)[i];
     }
+    for &(lr, k, i) in &layout.start_state_rows {
+        out.coef[layout.rows[lr].coef_start] = 1.0;
+        out.offset[lr] = data.xbar_k(k)[i];
+    }
 }
 
 fn condense_block(cfg: &OcpConfig, layout: &QpLayout, bi: usize, b: &Block, data: &OcpData, out: &mut Condensed, w: &mut CondenseWork) {

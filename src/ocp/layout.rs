@@ -108,6 +108,9 @@ pub struct QpLayout {
     pub node_rows: Vec<NodeRows>,
     /// Input bound rows: `(logical row, stage, input index)`.
     pub input_rows: Vec<(usize, usize, usize)>,
+    /// Bounds on a free block's first state, a variable itself (one coefficient
+    /// each): `(logical row, node, state index)`.
+    pub start_state_rows: Vec<(usize, usize, usize)>,
     /// Size of the coefficient buffer (its last slot holds the constant `1`).
     pub coef_len: usize,
     /// Pattern of the upper triangle of `P`.
@@ -163,15 +166,26 @@ impl QpLayout {
         let active_paths: Vec<usize> = (0..cfg.nh).filter(|&i| is_active(&cfg.constraint_bounds[i])).collect();
         let mut node_rows = Vec::new();
         let mut input_rows = Vec::new();
+        let mut start_state_rows = Vec::new();
         for (bi, b) in blocks.iter().enumerate() {
             for k in b.start..b.nodes_end() {
-                let states: Vec<usize> =
-                    if k == 0 { Vec::new() } else { cfg.node_state_bounds[k].iter().map(|&(i, _)| i).collect() };
+                let at_free_start = b.free_start && k == b.start;
+                if at_free_start {
+                    for &(i, bound) in &cfg.node_state_bounds[k] {
+                        start_state_rows.push((rows.len(), k, i));
+                        push(&mut rows, b.var_offset + i, 1, None, bound.lower, bound.upper);
+                    }
+                }
+                let states: Vec<usize> = if k == 0 || at_free_start {
+                    Vec::new()
+                } else {
+                    cfg.node_state_bounds[k].iter().map(|&(i, _)| i).collect()
+                };
                 let paths = if k < n_int { active_paths.clone() } else { Vec::new() };
                 if !states.is_empty() || !paths.is_empty() {
                     let width = if k < n_int { b.input_col(k, nx, nu) + nu } else { b.input_col(k, nx, nu) };
                     let first_row = rows.len();
-                    if k != 0 {
+                    if !states.is_empty() {
                         for &(_, bound) in &cfg.node_state_bounds[k] {
                             push(&mut rows, b.var_offset, width, None, bound.lower, bound.upper);
                         }
@@ -204,7 +218,7 @@ impl QpLayout {
         }
         let (p_pattern, p_src) = hessian_pattern(&blocks, n);
         let (a_pattern, a_src, b_src, n_eq) = constraint_pattern(&rows, n_links, n, one_slot);
-        Self { blocks, n, n_blocks, hess_len, rows, n_links, node_rows, input_rows, coef_len, p_pattern, p_src, a_pattern, a_src, b_src, n_eq }
+        Self { blocks, n, n_blocks, hess_len, rows, n_links, node_rows, input_rows, start_state_rows, coef_len, p_pattern, p_src, a_pattern, a_src, b_src, n_eq }
     }
 }
 
@@ -254,13 +268,12 @@ fn hessian_pattern(blocks: &[Block], n: usize) -> (CscPattern, Vec<usize>) {
     (CscPattern { nrows: n, ncols: n, colptr, rowval }, src)
 }
 
+/// `A`'s pattern, the source of each nonzero, the source of each `b` entry and
+/// the number of equality rows.
+type ConstraintPattern = (CscPattern, Vec<(usize, f64)>, Vec<(usize, RowKind)>, usize);
+
 /// `A` from the logical rows: entries sorted by column then row.
-fn constraint_pattern(
-    rows: &[LogicalRow],
-    n_links: usize,
-    n: usize,
-    one_slot: usize,
-) -> (CscPattern, Vec<(usize, f64)>, Vec<(usize, RowKind)>, usize) {
+fn constraint_pattern(rows: &[LogicalRow], n_links: usize, n: usize, one_slot: usize) -> ConstraintPattern {
     type Entry = (usize, usize, usize, f64); // (col, row, src, sign)
     fn emit(entries: &mut Vec<Entry>, b_src: &mut Vec<(usize, RowKind)>, rows: &[LogicalRow], lr: usize, kind: RowKind, sign: f64, one_slot: usize) {
         let r = b_src.len();
