@@ -11,6 +11,8 @@ pub mod ocp;
 pub mod qp;
 
 #[cfg(feature = "sim")]
+pub mod ident;
+#[cfg(feature = "sim")]
 pub mod sim;
 #[cfg(feature = "sim")]
 pub mod traj;

@@ -24,6 +24,8 @@ enum Command {
     StepResponse(cli::step_response::StepResponseArgs),
     /// Time the controller tick on closed-loop data; prints JSON.
     BenchTick(cli::bench_tick::BenchTickArgs),
+    /// Identify the lol model's low-level parameters against the plant; writes config/tuning/lol.toml.
+    Identify(cli::identify::IdentifyArgs),
     /// Fly one controller on one trajectory in the simulator.
     Fly(cli::fly::FlyArgs),
     /// The paper's simulation study: 18 cases, standard vs lol, seeds; Table I.
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
         Command::Traj(args) => cli::traj::run(args),
         Command::StepResponse(args) => cli::step_response::run(args),
         Command::BenchTick(args) => cli::bench_tick::run(args),
+        Command::Identify(args) => cli::identify::run(args),
         Command::Fly(args) => cli::fly::run(args),
         Command::Paper(args) => cli::paper::run(args),
     };

@@ -2,6 +2,7 @@
 
 pub mod bench_tick;
 pub mod fly;
+pub mod identify;
 pub mod model;
 pub mod paper;
 pub mod step_response;

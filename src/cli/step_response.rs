@@ -16,13 +16,13 @@ use std::path::PathBuf;
 
 use clap::ValueEnum;
 
-mod metrics;
-mod prediction;
+pub(crate) mod metrics;
 
 use metrics::StepMetrics;
-use prediction::LolPrediction;
 
 use super::CliError;
+use crate::ident::LolPrediction;
+use crate::models::{lol::Lol, Model};
 use crate::sim::{Simulator, ThrottleModel, VehicleConfig, VehicleState};
 
 /// Sample interval of the CSV and of the model integration (s).
@@ -107,7 +107,7 @@ fn fly(
             [0.0; 3]
         };
         if k == lead {
-            lol = Some(LolPrediction::new(sim.measurement(), thrust)?);
+            lol = Some(LolPrediction::new(sim.measurement(), thrust, Lol::PARAM_DEFAULTS)?);
         }
         let plant: [f64; 3] = sim.true_state().body_rate.into();
         rows.push(Row {

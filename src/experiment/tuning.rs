@@ -2,6 +2,24 @@
 //! can print it.
 
 use crate::controller::{NmpcSettings, NmpcSettingsBuilder};
+use crate::ident::parse_tuning_file;
+
+/// Parameter override files shipped in the repository, compiled in:
+/// `(model, path relative to the repository, text)`. `lolnmpc identify`
+/// writes `config/tuning/lol.toml`; add a row here for another model's file.
+pub const TUNING_FILES: &[(&str, &str, &str)] =
+    &[("lol", "config/tuning/lol.toml", include_str!("../../config/tuning/lol.toml"))];
+
+/// The parameter overrides of `model`'s shipped tuning file, with the file's
+/// path; `None` when it has none; an error naming the file and key when the
+/// file is bad.
+pub fn shipped_params(model: &str) -> Result<Option<(&'static str, Vec<(String, f64)>)>, String> {
+    TUNING_FILES
+        .iter()
+        .find(|(name, _, _)| *name == model)
+        .map(|(_, path, text)| parse_tuning_file(path, text).map(|params| (*path, params)))
+        .transpose()
+}
 
 /// The paper code's integral relaxation node for lol (ki = 0 and z bounds
 /// opened from this shooting node on; PARAMETERS.md section 3).
@@ -20,20 +38,34 @@ pub struct Tuning {
     pub terminal_weights: Vec<(String, f64)>,
     /// Parameter overrides (name, value).
     pub params: Vec<(String, f64)>,
+    /// The tuning file the first parameter overrides came from, if any.
+    pub params_file: Option<&'static str>,
 }
 
 impl Tuning {
     /// The documented default tuning of `model`: the paper's horizon (10 x
     /// 0.02 s, 5 x 0.04 s, 5 x 0.08 s), the paper's weights and bounds as
     /// declared in the model (codegen), the paper's NMPC model parameters;
-    /// lol additionally uses the paper code's integral relaxation.
+    /// lol additionally uses the paper code's integral relaxation. The
+    /// parameters of the model's shipped tuning file ([`TUNING_FILES`], e.g.
+    /// the identified `config/tuning/lol.toml`) override the defaults.
+    ///
+    /// # Panics
+    /// If a shipped tuning file is bad (the message names the file and key);
+    /// `tests/ident_tuning_file.rs` checks that every shipped file parses.
     pub fn paper(model: &str) -> Self {
+        let (params_file, params) = match shipped_params(model) {
+            Ok(Some((file, params))) => (Some(file), params),
+            Ok(None) => (None, Vec::new()),
+            Err(message) => panic!("{message}"),
+        };
         Self {
             model: model.to_string(),
             integral_relaxation: (model == "lol").then_some(LOL_INTEGRAL_RELAXATION_NODE),
             stage_weights: Vec::new(),
             terminal_weights: Vec::new(),
-            params: Vec::new(),
+            params,
+            params_file,
         }
     }
 
@@ -85,7 +117,12 @@ impl Tuning {
 
     /// One line stating the tuning, for reports.
     pub fn describe(&self) -> String {
-        let mut parts = vec!["paper horizon, weights, bounds and model parameters (codegen defaults)".to_string()];
+        let mut parts = vec![match self.params_file {
+            Some(file) => format!(
+                "paper horizon, weights and bounds (codegen defaults); low-level model parameters identified against the plant ({file}, `lolnmpc identify`)"
+            ),
+            None => "paper horizon, weights, bounds and model parameters (codegen defaults)".to_string(),
+        }];
         if let Some(node) = self.integral_relaxation {
             parts.push(format!("integral relaxation from node {node}"));
         }

@@ -2,17 +2,17 @@
 
 /// Rise time (10 % to 90 %) and overshoot of one response to a step of size `target`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct StepMetrics {
+pub(crate) struct StepMetrics {
     /// Time from the first sample at 10 % of the step to the first at 90 % (s);
     /// `None` if 90 % is never reached.
-    pub(super) rise_s: Option<f64>,
+    pub(crate) rise_s: Option<f64>,
     /// Peak beyond the step, in % of the step (0 if it never exceeds it).
-    pub(super) overshoot_pct: f64,
+    pub(crate) overshoot_pct: f64,
 }
 
 impl StepMetrics {
     /// From samples `(t, y)` taken while the step is held, in time order.
-    pub(super) fn of(samples: &[(f64, f64)], target: f64) -> Self {
+    pub(crate) fn of(samples: &[(f64, f64)], target: f64) -> Self {
         let crossing = |level: f64| {
             samples
                 .iter()
@@ -31,7 +31,7 @@ impl StepMetrics {
     }
 
     /// One line for the summary.
-    pub(super) fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         let rise = self
             .rise_s
             .map_or("90 % not reached".to_string(), |r| format!("rise {r:.3} s"));

@@ -1,0 +1,115 @@
+//! The fitted low-level parameters of the lol model and the prediction error
+//! they leave on a set of recordings.
+
+use super::excitation::Recording;
+use super::prediction::{lol_param_index, LolPrediction};
+use crate::models::{lol::Lol, Model};
+
+/// The lol parameters the identification fits. `f_max` is held: with
+/// `t_c = sqrt(T / (4 f_max))` the predicted rotor speeds scale as
+/// `1 / sqrt(f_max)` and the thrusts `f_max r^2` do not depend on it once the
+/// gains are rescaled by `sqrt(f_max)`, so responses cannot identify it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LowLevelParams {
+    /// Rate P gain, roll and pitch (kp_x = kp_y).
+    pub kp_xy: f64,
+    /// Rate P gain, yaw.
+    pub kp_z: f64,
+    /// Rate I gain, roll and pitch (ki_x = ki_y).
+    pub ki_xy: f64,
+    /// Rate I gain, yaw.
+    pub ki_z: f64,
+    /// Rotor speed time constant (s).
+    pub k_mot: f64,
+    /// Thrust per rotor at normalised speed 1 (N), held during the fit.
+    pub f_max: f64,
+}
+
+/// Names of the fitted parameters as `LowLevelParams::to_vector` orders them.
+pub const FITTED_NAMES: [&str; 5] = ["kp_xy", "kp_z", "ki_xy", "ki_z", "k_mot"];
+
+impl LowLevelParams {
+    /// The lol model's defaults (the paper's NMPC values).
+    pub fn paper() -> Result<Self, String> {
+        let get = |name: &str| lol_param_index(name).map(|i| Lol::PARAM_DEFAULTS[i]);
+        Ok(Self {
+            kp_xy: get("kp_x")?,
+            kp_z: get("kp_z")?,
+            ki_xy: get("ki_x")?,
+            ki_z: get("ki_z")?,
+            k_mot: get("k_mot")?,
+            f_max: get("f_max")?,
+        })
+    }
+
+    /// The fitted parameters as a vector (see [`FITTED_NAMES`]).
+    pub fn to_vector(&self) -> [f64; 5] {
+        [self.kp_xy, self.kp_z, self.ki_xy, self.ki_z, self.k_mot]
+    }
+
+    /// The fitted parameters from a vector (see [`FITTED_NAMES`]), `f_max` from `self`.
+    pub fn with_vector(&self, v: &[f64; 5]) -> Self {
+        Self { kp_xy: v[0], kp_z: v[1], ki_xy: v[2], ki_z: v[3], k_mot: v[4], f_max: self.f_max }
+    }
+
+    /// Overrides as lol parameter names and values (kp_x and kp_y both set, ...).
+    pub fn overrides(&self) -> [(&'static str, f64); 8] {
+        [
+            ("kp_x", self.kp_xy),
+            ("kp_y", self.kp_xy),
+            ("kp_z", self.kp_z),
+            ("ki_x", self.ki_xy),
+            ("ki_y", self.ki_xy),
+            ("ki_z", self.ki_z),
+            ("k_mot", self.k_mot),
+            ("f_max", self.f_max),
+        ]
+    }
+
+    /// The full lol parameter vector: defaults with these parameters applied.
+    pub fn model_params(&self) -> Result<Vec<f64>, String> {
+        let mut params = Lol::PARAM_DEFAULTS.to_vec();
+        for (name, value) in self.overrides() {
+            params[lol_param_index(name)?] = value;
+        }
+        Ok(params)
+    }
+}
+
+/// The lol model's open-loop prediction of one recording: body rates and
+/// rotor thrusts at the end of every interval.
+pub fn predict(recording: &Recording, params: &[f64]) -> Result<(Vec<[f64; 3]>, Vec<[f64; 4]>), String> {
+    let mut model = LolPrediction::new(&recording.measurement, recording.excitation.thrust_n, params)?;
+    let (mut rates, mut thrusts) = (Vec::new(), Vec::new());
+    for command in &recording.commands {
+        model.step(*command, super::excitation::SAMPLE_DT)?;
+        rates.push(model.rates());
+        thrusts.push(model.rotor_thrusts(*command)?);
+    }
+    Ok((rates, thrusts))
+}
+
+/// Mean squared prediction error over `recordings`: body-rate errors in units
+/// of each experiment's command magnitude and rotor-thrust errors in units of
+/// its mean rotor thrust, every component weighted equally. Infinite when the
+/// prediction is not finite (an unstable parameter set).
+pub fn fit_error(recordings: &[Recording], params: &LowLevelParams) -> Result<f64, String> {
+    let model_params = params.model_params()?;
+    let (mut sum, mut count) = (0.0, 0usize);
+    for recording in recordings {
+        let (rates, thrusts) = predict(recording, &model_params)?;
+        let rate_scale = recording.excitation.magnitude.abs();
+        let thrust_scale = recording.excitation.thrust_n / 4.0;
+        for k in 0..rates.len() {
+            for i in 0..3 {
+                sum += ((rates[k][i] - recording.rates[k][i]) / rate_scale).powi(2);
+            }
+            for i in 0..4 {
+                sum += ((thrusts[k][i] - recording.thrusts[k][i]) / thrust_scale).powi(2);
+            }
+            count += 7;
+        }
+    }
+    let mean = sum / count.max(1) as f64;
+    Ok(if mean.is_finite() { mean } else { f64::INFINITY })
+}
