@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use super::CliError;
+use crate::experiment::plots::{plot_flight_error, plot_paths, ErrorSeries, FlownPath};
 use crate::experiment::{
     case_trajectory, fly_model, Case, CrashLimits, FlightSpec, FlightSummary, Perturbation, TrajectorySource, Tuning,
 };
@@ -28,7 +29,7 @@ pub struct FlyArgs {
     /// Tuning overrides: `w.<residual>=<weight>`, `we.<residual>=<weight>`, `p.<param>=<value>`, `relax=<node|off>`.
     #[arg(long = "set")]
     pub overrides: Vec<String>,
-    /// Folder for the flight log (CSV).
+    /// Folder for the flight log (CSV) and its figures (`<log>_path.png`, `<log>_error.png`).
     #[arg(long, default_value = "results/fly")]
     pub out: PathBuf,
 }
@@ -63,6 +64,15 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     std::fs::create_dir_all(&args.out)?;
     let log_path = args.out.join(format!("{}_{}_seed{}.csv", label, args.model, args.seed));
     log.write_csv(&log_path)?;
+    let stem = format!("{}_{}_seed{}", label, args.model, args.seed);
+    let reference: Vec<[f64; 3]> = trajectory.samples().iter().map(|x| [x.p.x, x.p.y, x.p.z]).collect();
+    let flown: Vec<[f64; 3]> = log.ticks.iter().map(|t| [t.position.x, t.position.y, t.position.z]).collect();
+    let path_png = args.out.join(format!("{stem}_path.png"));
+    let title = format!("{label}: {} seed {}, flown vs reference", args.model, args.seed);
+    plot_paths(&path_png, &title, &reference, &[FlownPath { label: &args.model, points: &flown }])?;
+    let error_png = args.out.join(format!("{stem}_error.png"));
+    let title = format!("{label}: {} seed {}, tracking error and thrust", args.model, args.seed);
+    plot_flight_error(&error_png, &title, &ErrorSeries::of(&log))?;
     println!("{}", tuning.describe());
     println!("trajectory {label}: {:.2} s", log.reference_duration);
     println!("rmse position   {:.4} m", summary.rmse_position_m);
@@ -86,5 +96,6 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
         summary.thrust_prediction_rmse.last().copied().unwrap_or(0.0)
     );
     println!("flight log      {}", log_path.display());
+    println!("figures         {}, {}", path_png.display(), error_png.display());
     Ok(())
 }

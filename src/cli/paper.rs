@@ -5,8 +5,14 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use super::step_response::{step_series, Axis};
 use super::CliError;
+use crate::experiment::plots::{
+    mean_curve, plot_compute_time, plot_paths, plot_rmse_bars, plot_step_response, plot_thrust_prediction, FlownPath,
+    MeanStd, PredictionCurve, TickTimes,
+};
 use crate::experiment::{
+    cell, FlightResult,
     compute_table, markdown_table, run_study, summary_json, Case, StudySpec, TrajectorySource, Tuning,
 };
 use crate::sim::VehicleConfig;
@@ -29,7 +35,7 @@ pub struct PaperArgs {
     /// Vehicle file (default: the paper's vehicle).
     #[arg(long)]
     pub vehicle: Option<PathBuf>,
-    /// Output folder: flight logs, summary.json, report.md.
+    /// Output folder: flight logs, summary.json, report.md, plots/.
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
 }
@@ -88,7 +94,70 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
     std::fs::create_dir_all(&args.out)?;
     std::fs::write(args.out.join("report.md"), &report)?;
     std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&summary_json(&results))?)?;
-    eprintln!("wrote {}/report.md, summary.json and flights/", args.out.display());
+    let started = std::time::Instant::now();
+    write_plots(&args.out.join("plots"), &results, &cases, &models, &spec.vehicle)?;
+    eprintln!(
+        "wrote {}/report.md, summary.json, flights/ and plots/ (plots took {:.2} s)",
+        args.out.display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// The study's figures into `dir`: a path per case, the RMSE bars, the
+/// compute-time violins, the thrust prediction RMSE (Fig. 6) and the roll
+/// step response (Fig. 7).
+fn write_plots(
+    dir: &std::path::Path,
+    results: &[FlightResult],
+    cases: &[Case],
+    models: &[String],
+    vehicle: &VehicleConfig,
+) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir)?;
+    for case in cases {
+        let first: Vec<&FlightResult> =
+            results.iter().filter(|r| r.case == *case && !r.reference_path.is_empty()).collect();
+        let Some(reference) = first.first().map(|r| &r.reference_path) else { continue };
+        let flown: Vec<FlownPath> = first.iter().map(|r| FlownPath { label: &r.controller, points: &r.path }).collect();
+        let title = format!("{}: flown paths (first seed) vs reference", case.name());
+        plot_paths(&dir.join(format!("path_{}.png", case.name())), &title, reference, &flown)?;
+    }
+    let names: Vec<String> = cases.iter().map(Case::name).collect();
+    let cells: Vec<Vec<MeanStd>> = cases
+        .iter()
+        .map(|case| models.iter().map(|m| cell(results, case, m).map(|c| (c.mean, c.std))).collect())
+        .collect();
+    plot_rmse_bars(&dir.join("rmse_bars.png"), "Position RMSE per case", &names, models, &cells)?;
+    let times: Vec<Vec<f64>> = models
+        .iter()
+        .map(|m| results.iter().filter(|r| &r.controller == m).flat_map(|r| r.tick_times_us.iter().copied()).collect())
+        .collect();
+    let violins: Vec<TickTimes> =
+        models.iter().zip(&times).map(|(m, t)| TickTimes { label: m, times_us: t }).collect();
+    plot_compute_time(&dir.join("compute_time.png"), "Compute time per tick, all flights", &violins)?;
+    let mut means = Vec::new();
+    for m in models {
+        // Flights with a prediction at every node (a crash on the first tick has none).
+        let flights: Vec<&FlightResult> = results
+            .iter()
+            .filter(|r| &r.controller == m && r.summary.thrust_prediction_rmse.len() == r.node_times.len())
+            .collect();
+        let rmse: Vec<&[f64]> = flights.iter().map(|r| r.summary.thrust_prediction_rmse.as_slice()).collect();
+        match mean_curve(&rmse) {
+            Some(mean) => means.push((m, flights[0].node_times.clone(), mean)),
+            None => eprintln!("thrust_prediction.png: {m} left out (no flight with a prediction at every node)"),
+        }
+    }
+    let curves: Vec<PredictionCurve> = means
+        .iter()
+        .map(|(m, t, rmse)| PredictionCurve { label: m, node_times: t, rmse_n: rmse })
+        .collect();
+    let title = "Rotor thrust prediction RMSE over the horizon (mean over flights)";
+    plot_thrust_prediction(&dir.join("thrust_prediction.png"), title, &curves)?;
+    let step = step_series(vehicle, 0, Axis::Roll, 3.0, (0.1, 0.5, 0.5))?;
+    let title = "Roll-rate step of 3 rad/s from hover: plant vs model predictions";
+    plot_step_response(&dir.join("step_response.png"), title, "roll", &step)?;
     Ok(())
 }
 

@@ -21,6 +21,7 @@ pub(crate) mod metrics;
 use metrics::StepMetrics;
 
 use super::CliError;
+use crate::experiment::plots::StepSeries;
 use crate::ident::LolPrediction;
 use crate::models::{lol::Lol, Model};
 use crate::sim::{Simulator, ThrottleModel, VehicleConfig, VehicleState};
@@ -145,6 +146,30 @@ fn write_csv(path: &std::path::Path, rows: &[Row]) -> Result<(), CliError> {
     }
     csv.flush()?;
     Ok(())
+}
+
+/// The response on `axis` to a step of `magnitude` (rad/s) held for `hold`
+/// seconds after `lead` seconds of hover and followed by `tail` seconds of
+/// zero rates, as the series of the paper's Fig. 7 (`lolnmpc paper`).
+pub(crate) fn step_series(
+    config: &VehicleConfig,
+    seed: u64,
+    axis: Axis,
+    magnitude: f64,
+    (lead, hold, tail): (f64, f64, f64),
+) -> Result<StepSeries, CliError> {
+    let mut step = [0.0; 3];
+    step[axis as usize] = magnitude;
+    let counts = (samples("lead", lead)?, samples("duration", hold)?, samples("tail", tail)?);
+    let rows = fly(config, seed, step, counts)?;
+    let pick = |f: fn(&Row) -> [f64; 3]| rows.iter().map(|r| f(r)[axis as usize]).collect();
+    Ok(StepSeries {
+        t: rows.iter().map(|r| r.t).collect(),
+        command: pick(|r| r.command),
+        plant: pick(|r| r.plant),
+        lol: pick(|r| r.lol),
+        standard: pick(|r| r.standard),
+    })
 }
 
 /// Runs the subcommand.

@@ -48,6 +48,12 @@ pub struct FlightResult {
     pub tick_times_us: Vec<f64>,
     /// The true path flown (x, y, z per tick), for plots.
     pub path: Vec<[f64; 3]>,
+    /// The reference path (x, y, z per trajectory sample) for the first seed
+    /// of each (case, controller) only, empty otherwise (for plots).
+    pub reference_path: Vec<[f64; 3]>,
+    /// Horizon node times (s from the tick), the abscissa of
+    /// `summary.thrust_prediction_rmse`.
+    pub node_times: Vec<f64>,
 }
 
 /// The seed of flight `index` of case `case_index`: distinct per case and per
@@ -99,6 +105,12 @@ pub fn run_study(spec: &StudySpec, progress: &(dyn Fn(usize, usize) + Sync)) -> 
                 summary: FlightSummary::of(&log),
                 tick_times_us: log.ticks.iter().map(|t| t.timing.total.as_secs_f64() * 1e6).collect(),
                 path: log.ticks.iter().map(|t| [t.position.x, t.position.y, t.position.z]).collect(),
+                reference_path: if s == 0 {
+                    trajectories[c].samples().iter().map(|x| [x.p.x, x.p.y, x.p.z]).collect()
+                } else {
+                    Vec::new()
+                },
+                node_times: log.node_times.clone(),
             })
         })
         .collect::<Result<Vec<_>, String>>()?;

@@ -9,6 +9,7 @@ mod flight;
 mod log;
 mod metrics;
 mod paper_table;
+pub mod plots;
 mod report;
 mod run;
 mod trajectories;

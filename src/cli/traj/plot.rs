@@ -6,28 +6,8 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use crate::cli::CliError;
+use crate::experiment::plots::register_system_font;
 use crate::traj::Trajectory;
-
-/// System fonts tried, in order (nothing is downloaded).
-const FONT_CANDIDATES: [&str; 4] = [
-    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/TTF/DejaVuSans.ttf",
-    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-    "/System/Library/Fonts/Supplemental/Arial.ttf",
-];
-
-/// Registers the first loadable candidate font as `sans-serif`; true if one was.
-fn register_system_font() -> bool {
-    for path in FONT_CANDIDATES {
-        if let Ok(bytes) = std::fs::read(path) {
-            let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-            if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
-                return true;
-            }
-        }
-    }
-    false
-}
 
 /// The range of `values` padded by 5 % (at least 1 m).
 fn padded(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
