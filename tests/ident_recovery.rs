@@ -25,8 +25,15 @@ fn model_recordings(truth: &LowLevelParams) -> Vec<Recording> {
     for thrust_n in [12.0, 30.0] {
         for (axis, magnitude) in [(0, 3.0), (1, -2.0), (2, 1.5)] {
             for shape in [Shape::Step, Shape::Doublet] {
-                let excitation = Excitation { axis, magnitude, thrust_n, shape };
-                let commands: Vec<[f64; 3]> = (0..80).map(|k| excitation.command(k as f64 * 0.01)).collect();
+                let excitation = Excitation {
+                    axis,
+                    magnitude,
+                    thrust_n,
+                    shape,
+                };
+                let commands: Vec<[f64; 3]> = (0..80)
+                    .map(|k| excitation.command(k as f64 * 0.01))
+                    .collect();
                 let mut recording = Recording {
                     excitation,
                     measurement: hover_measurement(thrust_n, [0.002, -0.001, 0.003]),
@@ -47,27 +54,71 @@ fn model_recordings(truth: &LowLevelParams) -> Vec<Recording> {
 #[test]
 fn fit_recovers_the_generating_parameters() {
     let paper = LowLevelParams::paper().unwrap();
-    let truth = LowLevelParams { kp_xy: 0.03, kp_z: 0.2, ki_xy: 0.012, ki_z: 0.06, k_mot: 0.035, f_max: paper.f_max };
+    let truth = LowLevelParams {
+        kp_xy: 0.03,
+        kp_z: 0.2,
+        ki_xy: 0.012,
+        ki_z: 0.06,
+        k_mot: 0.035,
+        f_max: paper.f_max,
+    };
     let recordings = model_recordings(&truth);
     let result = identify(&recordings, paper, [true; 5]).unwrap();
-    assert!(result.start_error > 1e-3, "the paper's values should not fit: {}", result.start_error);
-    assert!(result.fitted_error < 1e-10, "fit error {}", result.fitted_error);
-    for (name, (fitted, true_value)) in
-        ["kp_xy", "kp_z", "ki_xy", "ki_z", "k_mot"].iter().zip(result.fitted.to_vector().iter().zip(truth.to_vector()))
+    assert!(
+        result.start_error > 1e-3,
+        "the paper's values should not fit: {}",
+        result.start_error
+    );
+    assert!(
+        result.fitted_error < 1e-10,
+        "fit error {}",
+        result.fitted_error
+    );
+    for (name, (fitted, true_value)) in ["kp_xy", "kp_z", "ki_xy", "ki_z", "k_mot"]
+        .iter()
+        .zip(result.fitted.to_vector().iter().zip(truth.to_vector()))
     {
-        assert!((fitted / true_value - 1.0).abs() < 1e-3, "{name}: fitted {fitted}, true {true_value}");
+        assert!(
+            (fitted / true_value - 1.0).abs() < 1e-3,
+            "{name}: fitted {fitted}, true {true_value}"
+        );
     }
 }
 
 #[test]
 fn held_parameters_stay_and_the_free_ones_are_recovered() {
     let paper = LowLevelParams::paper().unwrap();
-    let truth = LowLevelParams { kp_xy: 0.025, kp_z: 0.1, k_mot: 0.06, ..paper };
-    let result = identify(&model_recordings(&truth), paper, [true, true, false, false, true]).unwrap();
-    assert_eq!((result.fitted.ki_xy, result.fitted.ki_z), (paper.ki_xy, paper.ki_z));
-    assert!((result.fitted.kp_xy / 0.025 - 1.0).abs() < 1e-3, "{:?}", result.fitted);
-    assert!((result.fitted.kp_z / 0.1 - 1.0).abs() < 1e-3, "{:?}", result.fitted);
-    assert!((result.fitted.k_mot / 0.06 - 1.0).abs() < 1e-3, "{:?}", result.fitted);
+    let truth = LowLevelParams {
+        kp_xy: 0.025,
+        kp_z: 0.1,
+        k_mot: 0.06,
+        ..paper
+    };
+    let result = identify(
+        &model_recordings(&truth),
+        paper,
+        [true, true, false, false, true],
+    )
+    .unwrap();
+    assert_eq!(
+        (result.fitted.ki_xy, result.fitted.ki_z),
+        (paper.ki_xy, paper.ki_z)
+    );
+    assert!(
+        (result.fitted.kp_xy / 0.025 - 1.0).abs() < 1e-3,
+        "{:?}",
+        result.fitted
+    );
+    assert!(
+        (result.fitted.kp_z / 0.1 - 1.0).abs() < 1e-3,
+        "{:?}",
+        result.fitted
+    );
+    assert!(
+        (result.fitted.k_mot / 0.06 - 1.0).abs() < 1e-3,
+        "{:?}",
+        result.fitted
+    );
 }
 
 #[test]
@@ -75,7 +126,12 @@ fn zero_command_from_trimmed_hover_predicts_hover() {
     // No rate command, no integrator: the mixer holds t_c on every rotor, so
     // each rotor keeps T/4 and the rates stay zero (hand-derived trim).
     let paper = LowLevelParams::paper().unwrap();
-    let excitation = Excitation { axis: 0, magnitude: 1.0, thrust_n: 20.0, shape: Shape::Step };
+    let excitation = Excitation {
+        axis: 0,
+        magnitude: 1.0,
+        thrust_n: 20.0,
+        shape: Shape::Step,
+    };
     let recording = Recording {
         excitation,
         measurement: hover_measurement(20.0, [0.0; 3]),

@@ -7,37 +7,63 @@ use lolnmpc::models::{lol::Lol, Model};
 
 #[test]
 fn unknown_key_is_an_error_naming_file_and_key() {
-    let err = parse_tuning_file("config/tuning/x.toml", "[params]\nkp_x = 1.0\n[weights]\nz = 2.0\n").unwrap_err();
-    assert!(err.contains("config/tuning/x.toml") && err.contains("weights"), "{err}");
+    let err = parse_tuning_file(
+        "config/tuning/x.toml",
+        "[params]\nkp_x = 1.0\n[weights]\nz = 2.0\n",
+    )
+    .unwrap_err();
+    assert!(
+        err.contains("config/tuning/x.toml") && err.contains("weights"),
+        "{err}"
+    );
     let err = parse_tuning_file("a.toml", "kp_x = 1.0\n").unwrap_err();
     assert!(err.contains("a.toml") && err.contains("kp_x"), "{err}");
 }
 
 #[test]
 fn non_numeric_value_is_an_error_naming_file_and_key() {
-    let err = parse_tuning_file("config/tuning/lol.toml", "[params]\nk_mot = \"fast\"\n").unwrap_err();
-    assert!(err.contains("config/tuning/lol.toml") && err.contains("params.k_mot"), "{err}");
+    let err =
+        parse_tuning_file("config/tuning/lol.toml", "[params]\nk_mot = \"fast\"\n").unwrap_err();
+    assert!(
+        err.contains("config/tuning/lol.toml") && err.contains("params.k_mot"),
+        "{err}"
+    );
     let err = parse_tuning_file("f.toml", "[params]\nkp_z = nan\n").unwrap_err();
-    assert!(err.contains("f.toml") && err.contains("params.kp_z"), "{err}");
+    assert!(
+        err.contains("f.toml") && err.contains("params.kp_z"),
+        "{err}"
+    );
 }
 
 #[test]
 fn good_file_parses_integers_and_floats() {
-    let params = parse_tuning_file("f.toml", "# header\n[params]\nkp_x = 2\nk_mot = 4.5e-2\n").unwrap();
-    assert_eq!(params, vec![("k_mot".to_string(), 0.045), ("kp_x".to_string(), 2.0)]);
+    let params =
+        parse_tuning_file("f.toml", "# header\n[params]\nkp_x = 2\nk_mot = 4.5e-2\n").unwrap();
+    assert_eq!(
+        params,
+        vec![("k_mot".to_string(), 0.045), ("kp_x".to_string(), 2.0)]
+    );
 }
 
 #[test]
 fn shipped_lol_file_names_lol_parameters_and_is_applied() {
     let path = "config/tuning/lol.toml";
-    let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).unwrap();
+    let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
+        .unwrap();
     let params = parse_tuning_file(path, &text).unwrap();
     for (name, _) in &params {
-        assert!(Lol::PARAM_NAMES.contains(&name.as_str()), "{path}: {name} is not a lol parameter");
+        assert!(
+            Lol::PARAM_NAMES.contains(&name.as_str()),
+            "{path}: {name} is not a lol parameter"
+        );
     }
     let tuning = Tuning::paper("lol");
     assert_eq!(tuning.params, params);
-    assert!(tuning.describe().contains("identified"), "{}", tuning.describe());
+    assert!(
+        tuning.describe().contains("identified"),
+        "{}",
+        tuning.describe()
+    );
     assert!(tuning.settings().is_ok());
     assert!(Tuning::paper("standard").params.is_empty());
 }

@@ -55,10 +55,19 @@ impl Excitation {
         let mut set = Vec::new();
         for thrust_n in [10.0, 20.0, 30.0, 40.0] {
             for axis in 0..3 {
-                let magnitudes = if axis == 2 { [0.5, 1.5, 3.0] } else { [1.0, 3.0, 6.0] };
+                let magnitudes = if axis == 2 {
+                    [0.5, 1.5, 3.0]
+                } else {
+                    [1.0, 3.0, 6.0]
+                };
                 for magnitude in magnitudes {
                     for shape in [Shape::Step, Shape::Doublet] {
-                        set.push(Self { axis, magnitude, thrust_n, shape });
+                        set.push(Self {
+                            axis,
+                            magnitude,
+                            thrust_n,
+                            shape,
+                        });
                     }
                 }
             }
@@ -83,7 +92,11 @@ pub struct Recording {
 }
 
 /// Flies `excitation` on the plant (`seed` for its sensing noise) and records it.
-pub fn record(config: &VehicleConfig, seed: u64, excitation: Excitation) -> Result<Recording, SimError> {
+pub fn record(
+    config: &VehicleConfig,
+    seed: u64,
+    excitation: Excitation,
+) -> Result<Recording, SimError> {
     let throttle = ThrottleModel::new(config).throttle(excitation.thrust_n);
     let initial = VehicleState::hover(config, [0.0, 0.0, 50.0].into(), 0.0);
     let mut sim = Simulator::new(config, seed, initial)?;
@@ -94,7 +107,11 @@ pub fn record(config: &VehicleConfig, seed: u64, excitation: Excitation) -> Resu
     }
     let measurement = *sim.measurement();
     let n = steps(WINDOW_S);
-    let (mut commands, mut rates, mut thrusts) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut commands, mut rates, mut thrusts) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
     for k in 0..n {
         let command = excitation.command(k as f64 * SAMPLE_DT);
         sim.set_command(throttle, command)?;
@@ -103,5 +120,11 @@ pub fn record(config: &VehicleConfig, seed: u64, excitation: Excitation) -> Resu
         rates.push(sim.true_state().body_rate.into());
         thrusts.push(sim.rotor_thrusts().into());
     }
-    Ok(Recording { excitation, measurement, commands, rates, thrusts })
+    Ok(Recording {
+        excitation,
+        measurement,
+        commands,
+        rates,
+        thrusts,
+    })
 }

@@ -49,7 +49,14 @@ impl LowLevelParams {
 
     /// The fitted parameters from a vector (see [`FITTED_NAMES`]), `f_max` from `self`.
     pub fn with_vector(&self, v: &[f64; 5]) -> Self {
-        Self { kp_xy: v[0], kp_z: v[1], ki_xy: v[2], ki_z: v[3], k_mot: v[4], f_max: self.f_max }
+        Self {
+            kp_xy: v[0],
+            kp_z: v[1],
+            ki_xy: v[2],
+            ki_z: v[3],
+            k_mot: v[4],
+            f_max: self.f_max,
+        }
     }
 
     /// Overrides as lol parameter names and values (kp_x and kp_y both set, ...).
@@ -78,8 +85,15 @@ impl LowLevelParams {
 
 /// The lol model's open-loop prediction of one recording: body rates and
 /// rotor thrusts at the end of every interval.
-pub fn predict(recording: &Recording, params: &[f64]) -> Result<(Vec<[f64; 3]>, Vec<[f64; 4]>), String> {
-    let mut model = LolPrediction::new(&recording.measurement, recording.excitation.thrust_n, params)?;
+pub fn predict(
+    recording: &Recording,
+    params: &[f64],
+) -> Result<(Vec<[f64; 3]>, Vec<[f64; 4]>), String> {
+    let mut model = LolPrediction::new(
+        &recording.measurement,
+        recording.excitation.thrust_n,
+        params,
+    )?;
     let (mut rates, mut thrusts) = (Vec::new(), Vec::new());
     for command in &recording.commands {
         model.step(*command, super::excitation::SAMPLE_DT)?;
@@ -111,5 +125,9 @@ pub fn fit_error(recordings: &[Recording], params: &LowLevelParams) -> Result<f6
         }
     }
     let mean = sum / count.max(1) as f64;
-    Ok(if mean.is_finite() { mean } else { f64::INFINITY })
+    Ok(if mean.is_finite() {
+        mean
+    } else {
+        f64::INFINITY
+    })
 }

@@ -28,7 +28,11 @@ const EVALUATIONS_PER_RUN: usize = 1500;
 
 /// Fits the low-level parameters marked `free` (see `FITTED_NAMES`) to
 /// `recordings` from `start`; the others and `f_max` stay at `start`.
-pub fn identify(recordings: &[Recording], start: LowLevelParams, free: [bool; 5]) -> Result<Identification, String> {
+pub fn identify(
+    recordings: &[Recording],
+    start: LowLevelParams,
+    free: [bool; 5],
+) -> Result<Identification, String> {
     let indices: Vec<usize> = (0..5).filter(|&i| free[i]).collect();
     let params_at = |z: &[f64]| {
         let mut v = start.to_vector();
@@ -44,7 +48,13 @@ pub fn identify(recordings: &[Recording], start: LowLevelParams, free: [bool; 5]
     let mut evaluations = 0;
     for _ in 0..MAX_RESTARTS {
         // Initial steps of a factor e^0.5 ~ 1.65 on every parameter.
-        let m = minimise(objective, &point, &vec![0.5; point.len()], 1e-12, EVALUATIONS_PER_RUN)?;
+        let m = minimise(
+            objective,
+            &point,
+            &vec![0.5; point.len()],
+            1e-12,
+            EVALUATIONS_PER_RUN,
+        )?;
         evaluations += m.evaluations;
         let improved = m.value < best * (1.0 - 1e-6);
         if m.value < best {
@@ -56,5 +66,11 @@ pub fn identify(recordings: &[Recording], start: LowLevelParams, free: [bool; 5]
         }
     }
     let fitted = params_at(&point);
-    Ok(Identification { start, start_error, fitted, fitted_error: best, evaluations })
+    Ok(Identification {
+        start,
+        start_error,
+        fitted,
+        fitted_error: best,
+        evaluations,
+    })
 }

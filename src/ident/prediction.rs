@@ -8,7 +8,12 @@ pub fn lol_param_index(name: &str) -> Result<usize, String> {
     Lol::PARAM_NAMES
         .iter()
         .position(|n| *n == name)
-        .ok_or_else(|| format!("the lol model has no parameter `{name}` (it has {})", Lol::PARAM_NAMES.join(", ")))
+        .ok_or_else(|| {
+            format!(
+                "the lol model has no parameter `{name}` (it has {})",
+                Lol::PARAM_NAMES.join(", ")
+            )
+        })
 }
 
 /// The lol model integrated open loop from a measured state.
@@ -52,13 +57,21 @@ impl LolPrediction {
     /// Predicted rotor thrusts now (N, declared rotor order) under `command`.
     pub fn rotor_thrusts(&self, command: [f64; 3]) -> Result<[f64; NROTORS], String> {
         let mut f = [0.0; NROTORS];
-        Lol::rotor_thrusts(&self.state, &self.input(command), &self.params, &mut f).map_err(|e| e.to_string())?;
+        Lol::rotor_thrusts(&self.state, &self.input(command), &self.params, &mut f)
+            .map_err(|e| e.to_string())?;
         Ok(f)
     }
 
     /// Advances the prediction by `dt` under the rate command `command` (FLU, rad/s).
     pub fn step(&mut self, command: [f64; 3], dt: f64) -> Result<(), String> {
-        Lol::step(&self.state, &self.input(command), &self.params, dt, &mut self.next).map_err(|e| e.to_string())?;
+        Lol::step(
+            &self.state,
+            &self.input(command),
+            &self.params,
+            dt,
+            &mut self.next,
+        )
+        .map_err(|e| e.to_string())?;
         std::mem::swap(&mut self.state, &mut self.next);
         Ok(())
     }

@@ -6,23 +6,36 @@
 /// Parses a tuning file's text; `file` names it in errors. Unknown tables or
 /// keys and non-numeric values are errors naming the file and the key.
 pub fn parse_tuning_file(file: &str, text: &str) -> Result<Vec<(String, f64)>, String> {
-    let table: toml::Table = text.parse().map_err(|e| format!("{file}: not valid TOML: {e}"))?;
+    let table: toml::Table = text
+        .parse()
+        .map_err(|e| format!("{file}: not valid TOML: {e}"))?;
     let mut params = Vec::new();
     for (key, value) in &table {
         if key != "params" {
-            return Err(format!("{file}: unknown key `{key}` (expected only the table [params])"));
+            return Err(format!(
+                "{file}: unknown key `{key}` (expected only the table [params])"
+            ));
         }
-        let entries = value
-            .as_table()
-            .ok_or_else(|| format!("{file}: `params` must be a table [params], found {}", value.type_str()))?;
+        let entries = value.as_table().ok_or_else(|| {
+            format!(
+                "{file}: `params` must be a table [params], found {}",
+                value.type_str()
+            )
+        })?;
         for (name, value) in entries {
             let number = match value {
                 toml::Value::Float(v) => *v,
                 toml::Value::Integer(v) => *v as f64,
-                other => return Err(format!("{file}: params.{name} = {other}: expected a number")),
+                other => {
+                    return Err(format!(
+                        "{file}: params.{name} = {other}: expected a number"
+                    ))
+                }
             };
             if !number.is_finite() {
-                return Err(format!("{file}: params.{name} = {number}: expected a finite number"));
+                return Err(format!(
+                    "{file}: params.{name} = {number}: expected a finite number"
+                ));
             }
             params.push((name.clone(), number));
         }
