@@ -6,6 +6,7 @@
 
 mod clarabel_backend;
 mod settings;
+pub mod riccati;
 
 pub use clarabel_backend::ClarabelBackend;
 pub use settings::SolverSettings;

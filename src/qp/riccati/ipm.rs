@@ -1,0 +1,132 @@
+//! Mehrotra predictor-corrector interior-point method on [`OcpQp`], every
+//! Newton step a Riccati recursion ([`super::riccati`]).
+//!
+//! Each finite row end `i` gets a slack and a multiplier: `Cw - lower = s_l`,
+//! `upper - Cw = s_u`, `s, lam > 0`. The Newton system is reduced to an LQ
+//! problem with Hessian `H + C' diag(lam_l/s_l + lam_u/s_u) C`.
+//!
+//! Status: `Solved` at the requested tolerances; `AlmostSolved` if the
+//! iteration or time limit stops it within the reduced tolerances
+//! ([`REDUCED_FEAS`], [`REDUCED_GAP`]); `PrimalInfeasible` if a multiplier
+//! grows past [`INFEASIBLE_DUAL`] times the cost scale while the rows stay
+//! violated, or a limit stops it with the rows violated beyond the reduced
+//! tolerance; `MaxIterations` / `MaxTime` otherwise; `NumericalError` if the
+//! reduced Hessian loses positive definiteness or a step is not finite.
+
+use std::time::Instant;
+
+use super::kkt::{Kkt, Residuals};
+use super::OcpQp;
+use crate::qp::{QpOutcome, QpStatus, SolverSettings};
+
+/// Reduced feasibility tolerance (relative) accepted as `AlmostSolved`.
+pub const REDUCED_FEAS: f64 = 1e-4;
+/// Reduced complementarity tolerance (relative) accepted as `AlmostSolved`.
+pub const REDUCED_GAP: f64 = 5e-5;
+/// Multiplier size (relative to the cost scale) taken as a certificate of infeasibility.
+pub const INFEASIBLE_DUAL: f64 = 1e9;
+/// Fraction of the distance to the boundary a step may go.
+const STEP_FRACTION: f64 = 0.995;
+
+/// The structured solver: every buffer allocated by [`RiccatiSolver::new`].
+#[derive(Debug, Clone)]
+pub struct RiccatiSolver {
+    settings: SolverSettings,
+    kkt: Kkt,
+}
+
+impl RiccatiSolver {
+    /// A solver for problems shaped like `qp`.
+    pub fn new(qp: &OcpQp, settings: &SolverSettings) -> Self {
+        Self { settings: settings.clone(), kkt: Kkt::new(qp) }
+    }
+
+    /// Solves `qp` (same shape as at construction) from a cold start at
+    /// `u = 0` rolled out through the dynamics, slacks and multipliers at 1.
+    pub fn solve(&mut self, qp: &OcpQp) -> QpOutcome {
+        let start = Instant::now();
+        let s = &self.settings;
+        let k = &mut self.kkt;
+        k.cold_start(qp);
+        let scale = k.scales(qp);
+        let mut it = 0;
+        loop {
+            let res = k.residuals(qp);
+            if !res.is_finite() {
+                return QpOutcome { status: QpStatus::NumericalError, iterations: it };
+            }
+            if converged(&res, &scale, s.tol_feas, s.tol_gap_abs.max(s.tol_gap_rel * scale.cost)) {
+                return QpOutcome { status: QpStatus::Solved, iterations: it };
+            }
+            if k.max_dual() > INFEASIBLE_DUAL * scale.cost && res.ineq > s.tol_feas * scale.primal {
+                return QpOutcome { status: QpStatus::PrimalInfeasible, iterations: it };
+            }
+            let limit = if it >= s.max_iter {
+                Some(QpStatus::MaxIterations)
+            } else if start.elapsed().as_secs_f64() > s.time_limit {
+                Some(QpStatus::MaxTime)
+            } else {
+                None
+            };
+            if let Some(limit) = limit {
+                let status = if converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP * scale.cost) {
+                    QpStatus::AlmostSolved
+                } else if res.ineq > REDUCED_FEAS * scale.primal {
+                    QpStatus::PrimalInfeasible
+                } else {
+                    limit
+                };
+                return QpOutcome { status, iterations: it };
+            }
+            if !k.factorise(qp) {
+                return QpOutcome { status: QpStatus::NumericalError, iterations: it };
+            }
+            // Predictor (affine) step.
+            k.direction(qp, 0.0, false);
+            let alpha_aff = k.max_step();
+            let mu_aff = k.mu_after(alpha_aff);
+            let sigma = if res.mu > 0.0 { (mu_aff / res.mu).clamp(0.0, 1.0).powi(3) } else { 0.0 };
+            k.keep_affine();
+            // Corrector step.
+            k.direction(qp, sigma * res.mu, true);
+            let alpha = (STEP_FRACTION * k.max_step()).min(1.0);
+            if !k.take_step(alpha) {
+                return QpOutcome { status: QpStatus::NumericalError, iterations: it + 1 };
+            }
+            it += 1;
+        }
+    }
+
+    /// States of the last solve, `(N+1) x NX`.
+    pub fn states(&self) -> &[f64] {
+        self.kkt.states()
+    }
+
+    /// Inputs of the last solve, `N x NU`.
+    pub fn inputs(&self) -> &[f64] {
+        self.kkt.inputs()
+    }
+
+    /// Dynamics multipliers of the last solve, `N x NX` (`pi_k` for `x_{k+1} = A_k x_k + ...`).
+    pub fn dynamics_multipliers(&self) -> &[f64] {
+        self.kkt.multipliers()
+    }
+
+    /// Row multipliers of the last solve (lower and upper ends; zero for infinite ends).
+    pub fn row_multipliers(&self) -> (&[f64], &[f64]) {
+        self.kkt.row_multipliers()
+    }
+}
+
+/// Scales of the tolerances of one problem.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Scales {
+    /// `1 + max |linear cost|`.
+    pub cost: f64,
+    /// `1 + max(|c|, |x0|, |finite bounds|)`.
+    pub primal: f64,
+}
+
+fn converged(r: &Residuals, s: &Scales, tol: f64, tol_mu: f64) -> bool {
+    r.stat <= tol * s.cost && r.dyn_ <= tol * s.primal && r.ineq <= tol * s.primal && r.mu <= tol_mu
+}

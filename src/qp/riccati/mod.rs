@@ -1,0 +1,16 @@
+//! A QP solver that exploits the OCP structure: a primal-dual interior-point
+//! method (Mehrotra predictor-corrector) whose Newton steps are Riccati
+//! recursions over the stages (the HPIPM approach; Rao, Wright & Rawlings 1998;
+//! Frison & Diehl 2020), so one iteration costs `O(N (NX^3 + NX^2 NU))`
+//! instead of a sparse factorisation of the whole KKT matrix.
+//!
+//! [`OcpQp`] holds the stage-wise data, [`RiccatiSolver`] every buffer; after
+//! [`RiccatiSolver::new`] a solve allocates nothing.
+
+mod ipm;
+mod kkt;
+mod problem;
+mod riccati;
+
+pub use ipm::{RiccatiSolver, INFEASIBLE_DUAL, REDUCED_FEAS, REDUCED_GAP};
+pub use problem::OcpQp;

@@ -1,0 +1,204 @@
+//! The Riccati recursion that solves the equality-constrained LQ subproblem of
+//! one interior-point step: factorise once per iteration, then solve for any
+//! number of right-hand sides (predictor and corrector).
+//!
+//! With stage Hessian `[Q S; S' R]` and `P_N = Q_N`, backwards:
+//! `Rbar = R + B' P B = L L'`, `M = S + A' P B`, `Y = M L^-T`,
+//! `P_k = Q + A' P A - Y Y'`. The step is `du = -Rbar^-1 (M' dx + rbar)`.
+
+use crate::ocp::dense::{axpy, gemm_nn, gemm_tn, gemv_n, gemv_t};
+
+/// Factor storage of one horizon, allocated once.
+#[derive(Debug, Clone)]
+pub(crate) struct Riccati {
+    n: usize,
+    nx: usize,
+    nu: usize,
+    p: Vec<f64>,
+    l: Vec<f64>,
+    m: Vec<f64>,
+    y: Vec<f64>,
+    pa: Vec<f64>,
+    pb: Vec<f64>,
+    plin: Vec<f64>,
+    rbar: Vec<f64>,
+    t: Vec<f64>,
+    v: Vec<f64>,
+}
+
+/// The stage Hessians and dynamics the recursion reads.
+pub(crate) struct LqData<'a> {
+    pub a: &'a [f64],
+    pub b: &'a [f64],
+    pub hq: &'a [f64],
+    pub hs: &'a [f64],
+    pub hr: &'a [f64],
+}
+
+impl Riccati {
+    pub fn new(n: usize, nx: usize, nu: usize) -> Self {
+        Self {
+            n,
+            nx,
+            nu,
+            p: vec![0.0; (n + 1) * nx * nx],
+            l: vec![0.0; n * nu * nu],
+            m: vec![0.0; n * nx * nu],
+            y: vec![0.0; n * nx * nu],
+            pa: vec![0.0; nx * nx],
+            pb: vec![0.0; nx * nu],
+            plin: vec![0.0; (n + 1) * nx],
+            rbar: vec![0.0; n * nu],
+            t: vec![0.0; nx],
+            v: vec![0.0; nu],
+        }
+    }
+
+    /// Factorises; false if some `Rbar_k` is not positive definite.
+    pub fn factorise(&mut self, d: &LqData) -> bool {
+        let (n, nx, nu) = (self.n, self.nx, self.nu);
+        let (xx, xu, uu) = (nx * nx, nx * nu, nu * nu);
+        self.p[n * xx..].copy_from_slice(&d.hq[n * xx..(n + 1) * xx]);
+        for k in (0..n).rev() {
+            let (head, tail) = self.p.split_at_mut((k + 1) * xx);
+            let p_next = &tail[..xx];
+            let (a, b) = (&d.a[k * xx..(k + 1) * xx], &d.b[k * xu..(k + 1) * xu]);
+            gemm_nn(nx, nu, nx, 1.0, p_next, b, 0.0, &mut self.pb);
+            let l = &mut self.l[k * uu..(k + 1) * uu];
+            l.copy_from_slice(&d.hr[k * uu..(k + 1) * uu]);
+            gemm_tn(nu, nu, nx, 1.0, b, &self.pb, 1.0, l);
+            if !cholesky(nu, l) {
+                return false;
+            }
+            let m = &mut self.m[k * xu..(k + 1) * xu];
+            m.copy_from_slice(&d.hs[k * xu..(k + 1) * xu]);
+            gemm_tn(nx, nu, nx, 1.0, a, &self.pb, 1.0, m);
+            let y = &mut self.y[k * xu..(k + 1) * xu];
+            y.copy_from_slice(m);
+            solve_right_lt(nx, nu, l, y);
+            if k == 0 {
+                break;
+            }
+            gemm_nn(nx, nx, nx, 1.0, p_next, a, 0.0, &mut self.pa);
+            let p = &mut head[k * xx..];
+            p.copy_from_slice(&d.hq[k * xx..(k + 1) * xx]);
+            gemm_tn(nx, nx, nx, 1.0, a, &self.pa, 1.0, p);
+            for j in 0..nx {
+                for c in 0..nu {
+                    let yjc = y[c * nx + j];
+                    if yjc != 0.0 {
+                        axpy(-yjc, &y[c * nx..(c + 1) * nx], &mut p[j * nx..(j + 1) * nx]);
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// Solves the LQ step for gradients `(gx, gu)` and dynamics offsets `e`
+    /// (`dx_{k+1} = A dx_k + B du_k + e_k`, `dx_0 = 0`), giving `dx`, `du` and
+    /// the dynamics multipliers `dpi_k = P_{k+1} dx_{k+1} + p_{k+1}`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve(&mut self, d: &LqData, gx: &[f64], gu: &[f64], e: &[f64], dx: &mut [f64], du: &mut [f64], dpi: &mut [f64]) {
+        let (n, nx, nu) = (self.n, self.nx, self.nu);
+        let (xx, xu, uu) = (nx * nx, nx * nu, nu * nu);
+        self.plin[n * nx..].copy_from_slice(&gx[n * nx..(n + 1) * nx]);
+        for k in (0..n).rev() {
+            let (head, tail) = self.plin.split_at_mut((k + 1) * nx);
+            self.t.copy_from_slice(&tail[..nx]);
+            gemv_n(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], &e[k * nx..(k + 1) * nx], 1.0, &mut self.t);
+            let rb = &mut self.rbar[k * nu..(k + 1) * nu];
+            rb.copy_from_slice(&gu[k * nu..(k + 1) * nu]);
+            gemv_t(nx, nu, 1.0, &d.b[k * xu..(k + 1) * xu], &self.t, 1.0, rb);
+            if k == 0 {
+                break;
+            }
+            self.v.copy_from_slice(rb);
+            solve_lower(nu, &self.l[k * uu..(k + 1) * uu], &mut self.v);
+            let p = &mut head[k * nx..];
+            p.copy_from_slice(&gx[k * nx..(k + 1) * nx]);
+            gemv_t(nx, nx, 1.0, &d.a[k * xx..(k + 1) * xx], &self.t, 1.0, p);
+            gemv_n(nx, nu, -1.0, &self.y[k * xu..(k + 1) * xu], &self.v, 1.0, p);
+        }
+        dx[..nx].fill(0.0);
+        for k in 0..n {
+            let (prev, next) = dx.split_at_mut((k + 1) * nx);
+            let dxk = &prev[k * nx..];
+            let duk = &mut du[k * nu..(k + 1) * nu];
+            duk.copy_from_slice(&self.rbar[k * nu..(k + 1) * nu]);
+            gemv_t(nx, nu, 1.0, &self.m[k * xu..(k + 1) * xu], dxk, 1.0, duk);
+            let l = &self.l[k * uu..(k + 1) * uu];
+            solve_lower(nu, l, duk);
+            solve_upper_lt(nu, l, duk);
+            duk.iter_mut().for_each(|v| *v = -*v);
+            let xn = &mut next[..nx];
+            xn.copy_from_slice(&e[k * nx..(k + 1) * nx]);
+            gemv_n(nx, nx, 1.0, &d.a[k * xx..(k + 1) * xx], dxk, 1.0, xn);
+            gemv_n(nx, nu, 1.0, &d.b[k * xu..(k + 1) * xu], duk, 1.0, xn);
+            let pik = &mut dpi[k * nx..(k + 1) * nx];
+            pik.copy_from_slice(&self.plin[(k + 1) * nx..(k + 2) * nx]);
+            gemv_n(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], xn, 1.0, pik);
+        }
+    }
+}
+
+/// In-place lower Cholesky factor of the `n x n` column-major `a` (upper part
+/// left as is); false if `a` is not numerically positive definite.
+pub(crate) fn cholesky(n: usize, a: &mut [f64]) -> bool {
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for k in 0..j {
+            d -= a[k * n + j] * a[k * n + j];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j * n + j] = d;
+        for i in j + 1..n {
+            let mut s = a[j * n + i];
+            for k in 0..j {
+                s -= a[k * n + i] * a[k * n + j];
+            }
+            a[j * n + i] = s / d;
+        }
+    }
+    true
+}
+
+/// `x <- L^-1 x` for the lower factor in `l`.
+fn solve_lower(n: usize, l: &[f64], x: &mut [f64]) {
+    for j in 0..n {
+        x[j] /= l[j * n + j];
+        let xj = x[j];
+        for i in j + 1..n {
+            x[i] -= l[j * n + i] * xj;
+        }
+    }
+}
+
+/// `x <- L^-T x` for the lower factor in `l`.
+fn solve_upper_lt(n: usize, l: &[f64], x: &mut [f64]) {
+    for j in (0..n).rev() {
+        let mut s = x[j];
+        for i in j + 1..n {
+            s -= l[j * n + i] * x[i];
+        }
+        x[j] = s / l[j * n + j];
+    }
+}
+
+/// `Y <- Y L^-T` for `Y: rows x n`.
+fn solve_right_lt(rows: usize, n: usize, l: &[f64], y: &mut [f64]) {
+    for j in 0..n {
+        for i in 0..j {
+            let lji = l[i * n + j];
+            if lji != 0.0 {
+                let (a, b) = y.split_at_mut(j * rows);
+                axpy(-lji, &a[i * rows..(i + 1) * rows], &mut b[..rows]);
+            }
+        }
+        let d = 1.0 / l[j * n + j];
+        y[j * rows..(j + 1) * rows].iter_mut().for_each(|v| *v *= d);
+    }
+}
