@@ -20,7 +20,9 @@ fn kde_of_two_points_matches_the_formula_by_hand() {
 fn kde_integrates_to_one() {
     let samples = [0.3, 1.7, 2.0, 2.2, 5.0];
     let h = 0.4;
-    let grid: Vec<f64> = (0..=20_000).map(|i| -5.0 + 15.0 * i as f64 / 20_000.0).collect();
+    let grid: Vec<f64> = (0..=20_000)
+        .map(|i| -5.0 + 15.0 * i as f64 / 20_000.0)
+        .collect();
     let d = gaussian_kde(&samples, h, &grid);
     let dx = grid[1] - grid[0];
     let integral: f64 = d.windows(2).map(|w| 0.5 * (w[0] + w[1]) * dx).sum();

@@ -26,6 +26,11 @@ pub fn silverman_bandwidth(samples: &[f64]) -> Option<f64> {
 pub fn gaussian_kde(samples: &[f64], bandwidth: f64, at: &[f64]) -> Vec<f64> {
     let norm = 1.0 / (samples.len() as f64 * bandwidth * (2.0 * std::f64::consts::PI).sqrt());
     at.iter()
-        .map(|x| norm * samples.iter().map(|xi| (-0.5 * ((x - xi) / bandwidth).powi(2)).exp()).sum::<f64>())
+        .map(|x| {
+            norm * samples
+                .iter()
+                .map(|xi| (-0.5 * ((x - xi) / bandwidth).powi(2)).exp())
+                .sum::<f64>()
+        })
         .collect()
 }

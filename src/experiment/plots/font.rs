@@ -19,12 +19,14 @@ const FONT_CANDIDATES: [&str; 4] = [
 pub fn register_system_font() -> bool {
     static LOADED: OnceLock<bool> = OnceLock::new();
     *LOADED.get_or_init(|| {
-        FONT_CANDIDATES.iter().any(|path| match std::fs::read(path) {
-            Ok(bytes) => {
-                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok()
-            }
-            Err(_) => false,
-        })
+        FONT_CANDIDATES
+            .iter()
+            .any(|path| match std::fs::read(path) {
+                Ok(bytes) => {
+                    let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                    plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok()
+                }
+                Err(_) => false,
+            })
     })
 }

@@ -16,16 +16,34 @@ pub struct FlownPath<'a> {
 }
 
 /// Draws the `reference` path (m) and every `flown` path as x-y and x-z
-/// panels into the PNG `out` (1400 x 700); returns whether text was drawn.
-pub fn plot_paths(out: &Path, title: &str, reference: &[[f64; 3]], flown: &[FlownPath]) -> Result<bool, PlotError> {
+/// panels into the PNG `out` (1400 x 700), the legend in the x-z panel
+/// (where the height leaves room); returns whether text was drawn.
+pub fn plot_paths(
+    out: &Path,
+    title: &str,
+    reference: &[[f64; 3]],
+    flown: &[FlownPath],
+) -> Result<bool, PlotError> {
     let labelled = register_system_font();
     let root = BitMapBackend::new(out, WIDE).into_drawing_area();
     root.fill(&WHITE)?;
-    let root = if labelled { root.titled(title, ("sans-serif", 28))? } else { root };
+    let root = if labelled {
+        root.titled(title, ("sans-serif", 28))?
+    } else {
+        root
+    };
     let panels = root.split_evenly((1, 2));
-    let all = || reference.iter().chain(flown.iter().flat_map(|f| f.points.iter()));
+    let all = || {
+        reference
+            .iter()
+            .chain(flown.iter().flat_map(|f| f.points.iter()))
+    };
     let xr = padded(all().map(|p| p[0]), 0.05, 0.5);
-    for (index, (panel, (axis, name))) in panels.iter().zip([(1usize, "y"), (2usize, "z")]).enumerate() {
+    for (index, (panel, (axis, name))) in panels
+        .iter()
+        .zip([(1usize, "y"), (2usize, "z")])
+        .enumerate()
+    {
         let yr = padded(all().map(|p| p[axis]), 0.05, 0.5);
         let mut builder = ChartBuilder::on(panel);
         builder.margin(20);
@@ -37,7 +55,8 @@ pub fn plot_paths(out: &Path, title: &str, reference: &[[f64; 3]], flown: &[Flow
         }
         let mut chart = builder.build_cartesian_2d(xr.clone(), yr)?;
         let mut mesh = chart.configure_mesh();
-        mesh.label_style(("sans-serif", 16)).axis_desc_style(("sans-serif", 18));
+        mesh.label_style(("sans-serif", 16))
+            .axis_desc_style(("sans-serif", 18));
         if labelled {
             mesh.x_desc("x (m)").y_desc(format!("{name} (m)"));
         } else {
@@ -45,17 +64,25 @@ pub fn plot_paths(out: &Path, title: &str, reference: &[[f64; 3]], flown: &[Flow
         }
         mesh.draw()?;
         chart
-            .draw_series(LineSeries::new(reference.iter().map(|p| (p[0], p[axis])), REFERENCE.stroke_width(3)))?
+            .draw_series(LineSeries::new(
+                reference.iter().map(|p| (p[0], p[axis])),
+                REFERENCE.stroke_width(3),
+            ))?
             .label("reference")
             .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], REFERENCE.stroke_width(3)));
         for (k, path) in flown.iter().enumerate() {
             let color = series_color(k);
             chart
-                .draw_series(LineSeries::new(path.points.iter().map(|p| (p[0], p[axis])), color.stroke_width(2)))?
+                .draw_series(LineSeries::new(
+                    path.points.iter().map(|p| (p[0], p[axis])),
+                    color.stroke_width(2),
+                ))?
                 .label(path.label)
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2))
+                });
         }
-        if labelled && index == 0 {
+        if labelled && index == 1 {
             chart
                 .configure_series_labels()
                 .background_style(WHITE.mix(0.85))

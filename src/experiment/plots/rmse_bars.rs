@@ -44,7 +44,11 @@ pub fn plot_rmse_bars(
     let size = rmse_bars_size(cases.len());
     let root = BitMapBackend::new(out, size).into_drawing_area();
     root.fill(&WHITE)?;
-    let titled = if labelled { root.titled(title, ("sans-serif", 26))? } else { root.clone() };
+    let titled = if labelled {
+        root.titled(title, ("sans-serif", 26))?
+    } else {
+        root.clone()
+    };
     // Headroom on the right for the legend.
     let xr = from_zero(cells.iter().flatten().flatten().map(|(m, s)| m + s), 0.3);
     let yr = -0.1..cases.len() as f64 + 0.1;
@@ -55,7 +59,8 @@ pub fn plot_rmse_bars(
     }
     let mut chart = builder.build_cartesian_2d(xr.clone(), yr)?;
     let mut mesh = chart.configure_mesh();
-        mesh.label_style(("sans-serif", 16)).axis_desc_style(("sans-serif", 18));
+    mesh.label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18));
     mesh.disable_y_mesh().y_labels(0);
     if labelled {
         mesh.x_desc("position RMSE (m), mean +- std over seeds");
@@ -71,7 +76,10 @@ pub fn plot_rmse_bars(
             let Some((mean, std)) = *cell else { continue };
             let (y0, y1) = (top - bar * (k as f64 + 1.0), top - bar * k as f64);
             let color = series_color(k);
-            chart.draw_series([Rectangle::new([(0.0, y0), (mean, y1)], color.mix(0.8).filled())])?;
+            chart.draw_series([Rectangle::new(
+                [(0.0, y0), (mean, y1)],
+                color.mix(0.8).filled(),
+            )])?;
             let mid = 0.5 * (y0 + y1);
             let cap = 0.3 * bar;
             let (lo, hi) = ((mean - std).max(xr.start), mean + std);
@@ -83,7 +91,10 @@ pub fn plot_rmse_bars(
         }
         if labelled {
             let (px, py) = chart.backend_coord(&(0.0, top - 0.4));
-            let style = ("sans-serif", 17).into_font().color(&BLACK).pos(Pos::new(HPos::Right, VPos::Center));
+            let style = ("sans-serif", 17)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Right, VPos::Center));
             root.draw(&Text::new(cases[c].clone(), (px - 8, py), style))?;
         }
     }
@@ -93,7 +104,9 @@ pub fn plot_rmse_bars(
             chart
                 .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())?
                 .label(name.as_str())
-                .legend(move |(x, y)| Rectangle::new([(x, y - 7), (x + 18, y + 7)], color.mix(0.8).filled()));
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 7), (x + 18, y + 7)], color.mix(0.8).filled())
+                });
         }
         chart
             .configure_series_labels()

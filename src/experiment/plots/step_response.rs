@@ -25,17 +25,38 @@ pub struct StepSeries {
 
 /// Draws the four curves into the PNG `out` (1000 x 620); `axis` names the
 /// body axis (e.g. "roll"). Returns whether text was drawn.
-pub fn plot_step_response(out: &Path, title: &str, axis: &str, s: &StepSeries) -> Result<bool, PlotError> {
+pub fn plot_step_response(
+    out: &Path,
+    title: &str,
+    axis: &str,
+    s: &StepSeries,
+) -> Result<bool, PlotError> {
     let n = s.t.len();
-    if [&s.command, &s.plant, &s.lol, &s.standard].iter().any(|v| v.len() != n) {
-        return Err(format!("step response: every series must have {n} samples, as many as t").into());
+    if [&s.command, &s.plant, &s.lol, &s.standard]
+        .iter()
+        .any(|v| v.len() != n)
+    {
+        return Err(
+            format!("step response: every series must have {n} samples, as many as t").into(),
+        );
     }
     let labelled = register_system_font();
     let root = BitMapBackend::new(out, SINGLE).into_drawing_area();
     root.fill(&WHITE)?;
-    let root = if labelled { root.titled(title, ("sans-serif", 26))? } else { root };
+    let root = if labelled {
+        root.titled(title, ("sans-serif", 26))?
+    } else {
+        root
+    };
     let xr = padded(s.t.iter().copied(), 0.0, 0.01);
-    let yr = padded([&s.command, &s.plant, &s.lol, &s.standard].into_iter().flatten().copied(), 0.08, 0.1);
+    let yr = padded(
+        [&s.command, &s.plant, &s.lol, &s.standard]
+            .into_iter()
+            .flatten()
+            .copied(),
+        0.08,
+        0.1,
+    );
     let mut builder = ChartBuilder::on(&root);
     builder.margin(20);
     if labelled {
@@ -43,9 +64,11 @@ pub fn plot_step_response(out: &Path, title: &str, axis: &str, s: &StepSeries) -
     }
     let mut chart = builder.build_cartesian_2d(xr, yr)?;
     let mut mesh = chart.configure_mesh();
-        mesh.label_style(("sans-serif", 16)).axis_desc_style(("sans-serif", 18));
+    mesh.label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18));
     if labelled {
-        mesh.x_desc("time (s)").y_desc(format!("{axis} rate (rad/s)"));
+        mesh.x_desc("time (s)")
+            .y_desc(format!("{axis} rate (rad/s)"));
     } else {
         mesh.x_labels(0).y_labels(0);
     }
@@ -58,9 +81,14 @@ pub fn plot_step_response(out: &Path, title: &str, axis: &str, s: &StepSeries) -
     ];
     for (label, values, color, width) in lines {
         chart
-            .draw_series(LineSeries::new(s.t.iter().copied().zip(values.iter().copied()), color.stroke_width(width)))?
+            .draw_series(LineSeries::new(
+                s.t.iter().copied().zip(values.iter().copied()),
+                color.stroke_width(width),
+            ))?
             .label(label)
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(width)));
+            .legend(move |(x, y)| {
+                PathElement::new([(x, y), (x + 20, y)], color.stroke_width(width))
+            });
     }
     if labelled {
         chart

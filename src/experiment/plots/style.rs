@@ -33,10 +33,16 @@ pub fn series_color(index: usize) -> RGBColor {
 
 /// The range of `values` padded by `fraction` of its span on both sides (at
 /// least `min_pad`); `0..1` if there are no finite values.
-pub fn padded(values: impl Iterator<Item = f64>, fraction: f64, min_pad: f64) -> std::ops::Range<f64> {
+pub fn padded(
+    values: impl Iterator<Item = f64>,
+    fraction: f64,
+    min_pad: f64,
+) -> std::ops::Range<f64> {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+            (l.min(v), h.max(v))
+        });
     if lo > hi {
         return 0.0..1.0;
     }

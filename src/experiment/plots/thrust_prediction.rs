@@ -25,23 +25,43 @@ pub fn mean_curve(curves: &[&[f64]]) -> Option<Vec<f64>> {
     if curves.iter().any(|c| c.len() != n) {
         return None;
     }
-    Some((0..n).map(|i| curves.iter().map(|c| c[i]).sum::<f64>() / curves.len() as f64).collect())
+    Some(
+        (0..n)
+            .map(|i| curves.iter().map(|c| c[i]).sum::<f64>() / curves.len() as f64)
+            .collect(),
+    )
 }
 
 /// Draws one line per controller into the PNG `out` (1000 x 620); returns
 /// whether text was drawn.
-pub fn plot_thrust_prediction(out: &Path, title: &str, curves: &[PredictionCurve]) -> Result<bool, PlotError> {
+pub fn plot_thrust_prediction(
+    out: &Path,
+    title: &str,
+    curves: &[PredictionCurve],
+) -> Result<bool, PlotError> {
     for c in curves {
         if c.node_times.len() != c.rmse_n.len() {
             let (t, r) = (c.node_times.len(), c.rmse_n.len());
-            return Err(format!("thrust prediction of {}: {t} node times but {r} RMSE values", c.label).into());
+            return Err(format!(
+                "thrust prediction of {}: {t} node times but {r} RMSE values",
+                c.label
+            )
+            .into());
         }
     }
     let labelled = register_system_font();
     let root = BitMapBackend::new(out, SINGLE).into_drawing_area();
     root.fill(&WHITE)?;
-    let root = if labelled { root.titled(title, ("sans-serif", 26))? } else { root };
-    let xr = padded(curves.iter().flat_map(|c| c.node_times.iter().copied()), 0.02, 0.005);
+    let root = if labelled {
+        root.titled(title, ("sans-serif", 26))?
+    } else {
+        root
+    };
+    let xr = padded(
+        curves.iter().flat_map(|c| c.node_times.iter().copied()),
+        0.02,
+        0.005,
+    );
     let yr = from_zero(curves.iter().flat_map(|c| c.rmse_n.iter().copied()), 0.1);
     let mut builder = ChartBuilder::on(&root);
     builder.margin(20);
@@ -50,21 +70,32 @@ pub fn plot_thrust_prediction(out: &Path, title: &str, curves: &[PredictionCurve
     }
     let mut chart = builder.build_cartesian_2d(xr, yr)?;
     let mut mesh = chart.configure_mesh();
-        mesh.label_style(("sans-serif", 16)).axis_desc_style(("sans-serif", 18));
+    mesh.label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18));
     if labelled {
-        mesh.x_desc("time ahead in the horizon (s)").y_desc("rotor thrust prediction RMSE (N)");
+        mesh.x_desc("time ahead in the horizon (s)")
+            .y_desc("rotor thrust prediction RMSE (N)");
     } else {
         mesh.x_labels(0).y_labels(0);
     }
     mesh.draw()?;
     for (k, curve) in curves.iter().enumerate() {
         let color = series_color(k);
-        let points: Vec<(f64, f64)> = curve.node_times.iter().copied().zip(curve.rmse_n.iter().copied()).collect();
+        let points: Vec<(f64, f64)> = curve
+            .node_times
+            .iter()
+            .copied()
+            .zip(curve.rmse_n.iter().copied())
+            .collect();
         chart
             .draw_series(LineSeries::new(points.clone(), color.stroke_width(2)))?
             .label(curve.label)
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2)));
-        chart.draw_series(points.into_iter().map(|p| Circle::new(p, 3, color.filled())))?;
+        chart.draw_series(
+            points
+                .into_iter()
+                .map(|p| Circle::new(p, 3, color.filled())),
+        )?;
     }
     if labelled {
         chart
