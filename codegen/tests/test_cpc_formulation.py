@@ -19,7 +19,7 @@ import pytest
 
 from lolnmpc_codegen.cpc.cases import RATE_LIMITS, VEHICLE, WAYPOINT_TOLERANCE, Case
 from lolnmpc_codegen.cpc.dynamics import rk4_step, vehicle_dynamics
-from lolnmpc_codegen.cpc.guess import initial_guess
+from lolnmpc_codegen.cpc.guess import ACCELERATION_MARGINS, initial_guess
 from lolnmpc_codegen.cpc.metrics import passing_errors
 from lolnmpc_codegen.cpc.solve import IPOPT_OPTIONS, START, solve_stage
 
@@ -29,7 +29,7 @@ INTERVALS_PER_WAYPOINT = 12
 @pytest.fixture(scope="module")
 def beside():
     case = Case("beside", 3.5, np.array([[4.0, 0.25, 0.0], [8.0, 0.0, 0.0]]))
-    guess = initial_guess(case, START, INTERVALS_PER_WAYPOINT * 2)
+    guess = initial_guess(case, START, INTERVALS_PER_WAYPOINT * 2, ACCELERATION_MARGINS[1])
     step = rk4_step(vehicle_dynamics())
     solution = solve_stage(case, step, guess, INTERVALS_PER_WAYPOINT, IPOPT_OPTIONS, log=lambda line: None)
     return case, solution

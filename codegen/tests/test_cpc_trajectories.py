@@ -5,10 +5,10 @@ CVODES (tolerances 1e-10) from the stored node state and compares with the
 next stored node. The stored trajectory satisfies the NLP's RK4 steps to
 IPOPT's 1e-6; what remains is RK4's local truncation error, O(dt^5), at the
 20-35 ms steps. Measured over the six stored cases it is at most 8e-6 m in
-position, 1e-5 in the quaternion, 2.4e-4 m/s in velocity and 7e-7 rad/s in
-the body rates (the slanted fig-8s, the longest steps). STEP_TOLERANCE is
+position, 3e-6 in the quaternion, 2.4e-4 m/s in velocity and 4e-7 rad/s in
+the body rates (fig-8 slanted at 2.5 g, the longest step). STEP_TOLERANCE is
 about ten times that, and still three to five orders of magnitude below the
-smallest largest-change-per-step of any case (0.57 m, 0.07, 0.83 m/s,
+smallest largest-change-per-step of any case (0.54 m, 0.06, 0.80 m/s,
 4.4 rad/s), which is what a mistake in time, columns or inputs
 would show.
 """

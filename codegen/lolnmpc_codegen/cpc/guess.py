@@ -11,8 +11,10 @@ import numpy as np
 
 from .cases import VEHICLE
 
-ACCELERATION_MARGIN = 0.8
-"""Fraction of the hover-compensated thrust acceleration sqrt(n^2 - 1) g the guess may use."""
+ACCELERATION_MARGINS = (0.6, 0.8, 1.0)
+"""Fractions of the hover-compensated thrust acceleration sqrt(n^2 - 1) g a
+guess may use; the coarse stage starts from each (the problem has several
+local optima and which one IPOPT finds depends on the start)."""
 
 SPEED_CAP = 30.0
 """Speed cap (m/s) of the guess (drag, ignored by the guess, limits the real speed)."""
@@ -76,10 +78,11 @@ def speed_profile(arc, curve, acceleration, speed_cap):
     return speed
 
 
-def initial_guess(case, start, intervals):
-    """Guess for ``intervals`` RK4 steps from rest at ``start`` through ``case.waypoints``."""
+def initial_guess(case, start, intervals, margin):
+    """Guess for ``intervals`` RK4 steps from rest at ``start`` through
+    ``case.waypoints``, using ``margin`` of the thrust's horizontal acceleration."""
     gravity = VEHICLE["gravity"]
-    acceleration = ACCELERATION_MARGIN * math.sqrt(case.thrust_to_weight**2 - 1.0) * gravity
+    acceleration = margin * math.sqrt(case.thrust_to_weight**2 - 1.0) * gravity
 
     curve, knots = catmull_rom(np.vstack([start, case.waypoints]))
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(curve, axis=0), axis=1))])

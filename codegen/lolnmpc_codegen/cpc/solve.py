@@ -8,7 +8,7 @@ import numpy as np
 
 from .cases import NODES_PER_WAYPOINT
 from .dynamics import rk4_step, vehicle_dynamics
-from .guess import Guess, initial_guess
+from .guess import ACCELERATION_MARGINS, Guess, initial_guess
 from .problem import build_program
 
 IPOPT_OPTIONS = {
@@ -131,17 +131,26 @@ def solve_stage(case, step, guess, half_width, options, log):
 
 
 def solve_case(case, nodes_per_waypoint=NODES_PER_WAYPOINT, ipopt_options=None, verbose=False, log=print):
-    """Coarse stage from the waypoint guess, then the fine stage from the coarse
-    solution; returns the fine Solution (solve time and iterations summed over
-    both stages) whatever IPOPT's status."""
+    """Coarse stage from the waypoint guess at each acceleration margin, then
+    the fine stage from the fastest converged coarse solution; returns the
+    fine Solution (solve time and iterations summed over every solve) whatever
+    IPOPT's status."""
     options = dict(IPOPT_OPTIONS, **(ipopt_options or {}))
     if verbose:
         options["print_level"] = 5
     step = rk4_step(vehicle_dynamics())
     coarse_intervals = COARSE_NODES_PER_WAYPOINT * len(case.waypoints)
-    coarse = solve_stage(case, step, initial_guess(case, START, coarse_intervals), COARSE_WINDOW, options, log)
-    if not coarse.success:
-        return coarse
+    starts = []
+    for margin in ACCELERATION_MARGINS:
+        log(f"  coarse start, guess acceleration margin {margin}")
+        guess = initial_guess(case, START, coarse_intervals, margin)
+        starts.append(solve_stage(case, step, guess, COARSE_WINDOW, options, log))
+    converged = [s for s in starts if s.success and s.window_edge_progress <= WINDOW_EDGE_LIMIT]
+    if not converged:
+        return starts[-1]
+    coarse = min(converged, key=lambda s: s.total_time)
+    coarse.solve_seconds = sum(s.solve_seconds for s in starts)
+    coarse.iterations = sum(s.iterations for s in starts)
     fine_intervals = nodes_per_waypoint * len(case.waypoints)
     fine = solve_stage(case, step, resampled_guess(coarse, fine_intervals), FINE_WINDOW, options, log)
     fine.solve_seconds += coarse.solve_seconds
