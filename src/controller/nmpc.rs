@@ -96,6 +96,11 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
         &self.qp
     }
 
+    /// The linearisation of the last tick (for inspection, tests and other QP solvers).
+    pub fn last_linearisation(&self) -> &OcpData {
+        &self.data
+    }
+
     /// Drops the plan: the next tick starts from the measurement and the reference inputs.
     pub fn reset(&mut self) {
         self.plan.valid = false;

@@ -11,6 +11,7 @@ mod grid;
 mod layout;
 mod linearise;
 mod stage_data;
+mod stage_qp;
 
 pub use assemble::QpAssembler;
 pub use config::OcpConfig;
@@ -19,3 +20,4 @@ pub use grid::TimeGrid;
 pub use layout::{Block, QpLayout};
 pub use linearise::{linearise, LineariseWork};
 pub use stage_data::OcpData;
+pub use stage_qp::{fill_stage_qp, stage_qp};

@@ -5,6 +5,11 @@
 //! `upper - Cw = s_u`, `s, lam > 0`. The Newton system is reduced to an LQ
 //! problem with Hessian `H + C' diag(lam_l/s_l + lam_u/s_u) C`.
 //!
+//! Convergence: stationarity within `tol_feas` times `1 + max |linear cost|`,
+//! dynamics and rows within `tol_feas` times `1 + max |data|`, and the duality
+//! gap `sum s * lam` within `tol_gap_abs` (`tol_gap_rel` is not used: the RTI QPs
+//! are flat, and a relative gap leaves input deltas visibly unconverged).
+//!
 //! Status: `Solved` at the requested tolerances; `AlmostSolved` if the
 //! iteration or time limit stops it within the reduced tolerances
 //! ([`REDUCED_FEAS`], [`REDUCED_GAP`]); `PrimalInfeasible` if a multiplier
@@ -21,7 +26,7 @@ use crate::qp::{QpOutcome, QpStatus, SolverSettings};
 
 /// Reduced feasibility tolerance (relative) accepted as `AlmostSolved`.
 pub const REDUCED_FEAS: f64 = 1e-4;
-/// Reduced complementarity tolerance (relative) accepted as `AlmostSolved`.
+/// Reduced duality-gap tolerance (absolute, `sum s * lam`) accepted as `AlmostSolved`.
 pub const REDUCED_GAP: f64 = 5e-5;
 /// Multiplier size (relative to the cost scale) taken as a certificate of infeasibility.
 pub const INFEASIBLE_DUAL: f64 = 1e9;
@@ -55,7 +60,7 @@ impl RiccatiSolver {
             if !res.is_finite() {
                 return QpOutcome { status: QpStatus::NumericalError, iterations: it };
             }
-            if converged(&res, &scale, s.tol_feas, s.tol_gap_abs.max(s.tol_gap_rel * scale.cost)) {
+            if converged(&res, &scale, s.tol_feas, s.tol_gap_abs) {
                 return QpOutcome { status: QpStatus::Solved, iterations: it };
             }
             if k.max_dual() > INFEASIBLE_DUAL * scale.cost && res.ineq > s.tol_feas * scale.primal {
@@ -69,7 +74,7 @@ impl RiccatiSolver {
                 None
             };
             if let Some(limit) = limit {
-                let status = if converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP * scale.cost) {
+                let status = if converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP) {
                     QpStatus::AlmostSolved
                 } else if res.ineq > REDUCED_FEAS * scale.primal {
                     QpStatus::PrimalInfeasible
@@ -128,5 +133,5 @@ pub(crate) struct Scales {
 }
 
 fn converged(r: &Residuals, s: &Scales, tol: f64, tol_mu: f64) -> bool {
-    r.stat <= tol * s.cost && r.dyn_ <= tol * s.primal && r.ineq <= tol * s.primal && r.mu <= tol_mu
+    r.stat <= tol * s.cost && r.dyn_ <= tol * s.primal && r.ineq <= tol * s.primal && r.gap <= tol_mu
 }

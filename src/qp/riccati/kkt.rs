@@ -18,6 +18,8 @@ pub(crate) struct Residuals {
     pub ineq: f64,
     /// Mean `s * lam` over the finite row ends.
     pub mu: f64,
+    /// Duality gap `sum s * lam`.
+    pub gap: f64,
 }
 
 impl Residuals {
@@ -228,7 +230,7 @@ impl Kkt {
             }
         }
         let mu = if self.active > 0 { comp / self.active as f64 } else { 0.0 };
-        Residuals { stat, dyn_, ineq, mu }
+        Residuals { stat, dyn_, ineq, mu, gap: comp }
     }
 
     /// Reduced Hessian `H + C' diag(lam/s) C` and its Riccati factorisation;

@@ -1,0 +1,108 @@
+//! Equivalence on closed-loop data: lol and standard fly (the generated model
+//! as its own plant, Clarabel in the loop); at every tick the same
+//! linearisation is handed stage-wise to the Riccati solver, whose input
+//! deltas must match Clarabel's and whose status must agree on usability.
+
+mod common;
+
+use std::time::Instant;
+
+use common::closed_loop::{group, hover_reference, hover_state, PERIOD};
+use lolnmpc::controller::{Failure, Nmpc, NmpcSettings, TickStatus};
+use lolnmpc::models::lol::Lol;
+use lolnmpc::models::standard::Standard;
+use lolnmpc::models::Model;
+use lolnmpc::ocp::{fill_stage_qp, stage_qp};
+use lolnmpc::qp::riccati::RiccatiSolver;
+
+/// Counters of one comparison run.
+#[derive(Default)]
+struct Tally {
+    compared: usize,
+    active: usize,
+    worst: f64,
+    solve_us: Vec<f64>,
+}
+
+/// Flies `seconds` from `x0` towards hover at `target`, comparing every tick.
+fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tally) {
+    let settings = NmpcSettings::default();
+    let mut nmpc = Nmpc::<M>::new(&settings).unwrap();
+    let cfg = nmpc.config().clone();
+    let (n, nu) = (cfg.horizon(), cfg.nu);
+    let mut sqp = stage_qp(&cfg).unwrap();
+    let mut solver = RiccatiSolver::new(&sqp, settings.solver());
+    let r = hover_reference::<M>(target);
+    let window: Vec<f64> = (0..=n).flat_map(|_| r.iter().copied()).collect();
+    let q = group::<M>("q");
+    let (mut x, mut next) = (x0.to_vec(), vec![0.0; M::NX]);
+    for i in 0..(seconds / PERIOD).round() as usize {
+        let out = nmpc.tick(&x, &window, if i == 0 { 0.0 } else { PERIOD }).unwrap();
+        let data = nmpc.last_linearisation();
+        fill_stage_qp(&cfg, data, &mut sqp);
+        let t = Instant::now();
+        let ours = solver.solve(&sqp);
+        tally.solve_us.push(t.elapsed().as_secs_f64() * 1e6);
+        match out.status {
+            TickStatus::Solved | TickStatus::AlmostSolved => {
+                assert!(ours.status.is_usable(), "{}: tick {i}: Clarabel solved, Riccati {:?}", M::NAME, ours);
+                let scale = 1.0 + solver.inputs().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for k in 0..n * nu {
+                    let clarabel = nmpc.planned_inputs()[k] - data.ubar[k];
+                    let diff = (solver.inputs()[k] - clarabel).abs() / scale;
+                    tally.worst = tally.worst.max(diff);
+                    assert!(diff < 1e-4, "{}: tick {i}, du[{k}]: Riccati {} vs Clarabel {clarabel}", M::NAME, solver.inputs()[k]);
+                }
+                let (l, u) = solver.row_multipliers();
+                tally.active += usize::from(l.iter().chain(u).any(|v| *v > 1e-3));
+                tally.compared += 1;
+            }
+            TickStatus::PreviousPlan(Failure::Solver(s)) | TickStatus::SafeCommand(Failure::Solver(s)) => {
+                assert!(!ours.status.is_usable(), "{}: tick {i}: Clarabel {s:?}, Riccati {:?}", M::NAME, ours);
+            }
+            _ => {}
+        }
+        let u = nmpc.planned_inputs()[..M::NU].to_vec();
+        for _ in 0..2 {
+            M::step(&x, &u, &cfg.params, PERIOD / 2.0, &mut next).unwrap();
+            x.copy_from_slice(&next);
+        }
+        let norm = x[q..q + 4].iter().map(|v| v * v).sum::<f64>().sqrt();
+        x[q..q + 4].iter_mut().for_each(|v| *v /= norm);
+    }
+}
+
+/// Three flights: a 2 m step, a 45 degree tilt recovery and a hover with a lateral offset.
+fn flights<M: Model>() {
+    let mut tally = Tally::default();
+    let start = [0.0, 0.0, 2.0];
+    compare::<M>(&hover_state::<M>(start), [2.0, 0.0, 2.0], 2.0, &mut tally);
+    let mut tilted = hover_state::<M>(start);
+    let qi = group::<M>("q");
+    let a = std::f64::consts::FRAC_PI_8;
+    tilted[qi] = a.cos();
+    tilted[qi + 1] = a.sin();
+    compare::<M>(&tilted, start, 2.0, &mut tally);
+    compare::<M>(&hover_state::<M>(start), [0.0, -1.0, 2.5], 1.0, &mut tally);
+    tally.solve_us.sort_by(f64::total_cmp);
+    let med = tally.solve_us[tally.solve_us.len() / 2];
+    println!(
+        "{}: {} ticks compared, {} with active rows, worst relative du difference {:.2e}, Riccati solve median {med:.0} us",
+        M::NAME,
+        tally.compared,
+        tally.active,
+        tally.worst
+    );
+    assert!(tally.compared >= 250, "only {} ticks compared", tally.compared);
+    assert!(tally.active >= 10, "only {} ticks with active rows", tally.active);
+}
+
+#[test]
+fn lol_closed_loop_inputs_match_clarabel() {
+    flights::<Lol>();
+}
+
+#[test]
+fn standard_closed_loop_inputs_match_clarabel() {
+    flights::<Standard>();
+}
