@@ -1,0 +1,68 @@
+//! The Riccati solver and the stage-wise QP fill allocate nothing after
+//! setup: a counting global allocator watches both on closed-loop data of lol
+//! (the generated model as its own plant, the controller flying it).
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use common::closed_loop::{hover_reference, hover_state, PERIOD};
+use lolnmpc::controller::{Nmpc, NmpcSettings};
+use lolnmpc::models::lol::Lol;
+use lolnmpc::models::Model;
+use lolnmpc::ocp::{fill_stage_qp, stage_qp};
+use lolnmpc::qp::riccati::RiccatiSolver;
+
+struct Counting;
+
+static COUNTING: AtomicBool = AtomicBool::new(false);
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        System.realloc(ptr, layout, new_size)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn fill_and_solve_allocate_nothing() {
+    let settings = NmpcSettings::default();
+    let mut nmpc = Nmpc::<Lol>::new(&settings).unwrap();
+    let cfg = nmpc.config().clone();
+    let n = cfg.horizon();
+    let mut sqp = stage_qp(&cfg).unwrap();
+    let mut solver = RiccatiSolver::new(&sqp, settings.solver());
+    let r = hover_reference::<Lol>([1.0, 0.0, 2.0]);
+    let window: Vec<f64> = (0..=n).flat_map(|_| r.iter().copied()).collect();
+    let (mut x, mut next) = (hover_state::<Lol>([0.0, 0.0, 2.0]), vec![0.0; Lol::NX]);
+    let mut solved = 0;
+    for i in 0..30 {
+        nmpc.tick(&x, &window, if i == 0 { 0.0 } else { PERIOD }).unwrap();
+        COUNTING.store(true, Ordering::SeqCst);
+        fill_stage_qp(&cfg, nmpc.last_linearisation(), &mut sqp);
+        let out = solver.solve(&sqp);
+        COUNTING.store(false, Ordering::SeqCst);
+        solved += usize::from(out.status.is_usable());
+        let u = nmpc.planned_inputs()[..Lol::NU].to_vec();
+        Lol::step(&x, &u, &cfg.params, PERIOD, &mut next).unwrap();
+        x.copy_from_slice(&next);
+    }
+    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), 0);
+    assert_eq!(solved, 30);
+}
