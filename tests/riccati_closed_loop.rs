@@ -22,6 +22,7 @@ struct Tally {
     active: usize,
     worst: f64,
     solve_us: Vec<f64>,
+    iterations: Vec<u32>,
 }
 
 /// Flies `seconds` from `x0` towards hover at `target`, comparing every tick.
@@ -43,6 +44,7 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
         let t = Instant::now();
         let ours = solver.solve(&sqp);
         tally.solve_us.push(t.elapsed().as_secs_f64() * 1e6);
+        tally.iterations.push(ours.iterations);
         match out.status {
             TickStatus::Solved | TickStatus::AlmostSolved => {
                 assert!(ours.status.is_usable(), "{}: tick {i}: Clarabel solved, Riccati {:?}", M::NAME, ours);
@@ -86,8 +88,10 @@ fn flights<M: Model>() {
     compare::<M>(&hover_state::<M>(start), [0.0, -1.0, 2.5], 1.0, &mut tally);
     tally.solve_us.sort_by(f64::total_cmp);
     let med = tally.solve_us[tally.solve_us.len() / 2];
+    tally.iterations.sort();
+    let med_it = tally.iterations[tally.iterations.len() / 2];
     println!(
-        "{}: {} ticks compared, {} with active rows, worst relative du difference {:.2e}, Riccati solve median {med:.0} us",
+        "{}: {} ticks compared, {} with active rows, worst relative du difference {:.2e}, Riccati solve median {med:.0} us, {med_it} iterations",
         M::NAME,
         tally.compared,
         tally.active,

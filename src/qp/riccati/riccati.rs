@@ -19,6 +19,7 @@ pub(crate) struct Riccati {
     m: Vec<f64>,
     y: Vec<f64>,
     pa: Vec<f64>,
+    pat: Vec<f64>,
     pb: Vec<f64>,
     plin: Vec<f64>,
     rbar: Vec<f64>,
@@ -46,6 +47,7 @@ impl Riccati {
             m: vec![0.0; n * nx * nu],
             y: vec![0.0; n * nx * nu],
             pa: vec![0.0; nx * nx],
+            pat: vec![0.0; nx * nx],
             pb: vec![0.0; nx * nu],
             plin: vec![0.0; (n + 1) * nx],
             rbar: vec![0.0; n * nu],
@@ -72,17 +74,23 @@ impl Riccati {
             }
             let m = &mut self.m[k * xu..(k + 1) * xu];
             m.copy_from_slice(&d.hs[k * xu..(k + 1) * xu]);
-            gemm_tn(nx, nu, nx, 1.0, a, &self.pb, 1.0, m);
+            if k == 0 {
+                gemm_tn(nx, nu, nx, 1.0, a, &self.pb, 1.0, m);
+            } else {
+                // (P A)' = A' P: products with it skip the zeros of the sparse A and B.
+                gemm_nn(nx, nx, nx, 1.0, p_next, a, 0.0, &mut self.pa);
+                transpose(nx, &self.pa, &mut self.pat);
+                gemm_nn(nx, nu, nx, 1.0, &self.pat, b, 1.0, m);
+            }
             let y = &mut self.y[k * xu..(k + 1) * xu];
             y.copy_from_slice(m);
             solve_right_lt(nx, nu, l, y);
             if k == 0 {
                 break;
             }
-            gemm_nn(nx, nx, nx, 1.0, p_next, a, 0.0, &mut self.pa);
             let p = &mut head[k * xx..];
             p.copy_from_slice(&d.hq[k * xx..(k + 1) * xx]);
-            gemm_tn(nx, nx, nx, 1.0, a, &self.pa, 1.0, p);
+            gemm_nn(nx, nx, nx, 1.0, &self.pat, a, 1.0, p);
             for j in 0..nx {
                 for c in 0..nu {
                     let yjc = y[c * nx + j];
@@ -138,6 +146,15 @@ impl Riccati {
             let pik = &mut dpi[k * nx..(k + 1) * nx];
             pik.copy_from_slice(&self.plin[(k + 1) * nx..(k + 2) * nx]);
             gemv_n(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], xn, 1.0, pik);
+        }
+    }
+}
+
+/// `out = a'` for the `n x n` `a`.
+fn transpose(n: usize, a: &[f64], out: &mut [f64]) {
+    for j in 0..n {
+        for i in 0..n {
+            out[i * n + j] = a[j * n + i];
         }
     }
 }
