@@ -46,7 +46,7 @@ fn bench_model<M: Model>(c: &mut Criterion) {
     let window: Vec<f64> = (0..21).flat_map(|_| target.iter().copied()).collect();
     let states = recorded_states::<M>(&window);
     let mut group = c.benchmark_group(format!("tick/{}", M::NAME));
-    for f in [QpFormulation::FullCondensing, QpFormulation::PartialCondensing { block_size: 5 }, QpFormulation::Sparse] {
+    for f in [QpFormulation::FullCondensing, QpFormulation::PartialCondensing { block_size: 5 }, QpFormulation::Sparse, QpFormulation::Riccati] {
         let settings = NmpcSettings::builder().formulation(f).build().unwrap();
         let mut nmpc = Nmpc::<M>::new(&settings).unwrap();
         let mut i = 0;

@@ -110,3 +110,44 @@ fn lol_closed_loop_inputs_match_clarabel() {
 fn standard_closed_loop_inputs_match_clarabel() {
     flights::<Standard>();
 }
+
+/// A controller with [`QpFormulation::Riccati`] and one with Clarabel see the
+/// same measurements (the Clarabel one flies); their commands must agree.
+fn controllers_agree<M: Model>() {
+    use lolnmpc::ocp::QpFormulation;
+    let clarabel = NmpcSettings::default();
+    let riccati = NmpcSettings::builder().formulation(QpFormulation::Riccati).build().unwrap();
+    let (mut a, mut b) = (Nmpc::<M>::new(&clarabel).unwrap(), Nmpc::<M>::new(&riccati).unwrap());
+    let n = a.config().horizon();
+    let r = hover_reference::<M>([1.5, -0.5, 2.5]);
+    let window: Vec<f64> = (0..=n).flat_map(|_| r.iter().copied()).collect();
+    let p = a.config().params.clone();
+    let q = group::<M>("q");
+    let (mut x, mut next) = (hover_state::<M>([0.0, 0.0, 2.0]), vec![0.0; M::NX]);
+    for i in 0..150 {
+        let dt = if i == 0 { 0.0 } else { PERIOD };
+        let (oa, ob) = (a.tick(&x, &window, dt).unwrap(), b.tick(&x, &window, dt).unwrap());
+        assert_eq!(oa.status, ob.status, "{}: tick {i}", M::NAME);
+        for j in 0..M::NU {
+            let (ua, ub) = (a.planned_inputs()[j], b.planned_inputs()[j]);
+            assert!((ua - ub).abs() < 1e-4 * (1.0 + ua.abs()), "{}: tick {i}, u0[{j}]: {ua} vs {ub}", M::NAME);
+        }
+        let u = a.planned_inputs()[..M::NU].to_vec();
+        for _ in 0..2 {
+            M::step(&x, &u, &p, PERIOD / 2.0, &mut next).unwrap();
+            x.copy_from_slice(&next);
+        }
+        let norm = x[q..q + 4].iter().map(|v| v * v).sum::<f64>().sqrt();
+        x[q..q + 4].iter_mut().for_each(|v| *v /= norm);
+    }
+}
+
+#[test]
+fn lol_controller_with_the_riccati_formulation_matches_clarabel() {
+    controllers_agree::<Lol>();
+}
+
+#[test]
+fn standard_controller_with_the_riccati_formulation_matches_clarabel() {
+    controllers_agree::<Standard>();
+}

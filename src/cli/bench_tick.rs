@@ -75,9 +75,10 @@ fn parse_formulations(s: &str) -> Result<Vec<QpFormulation>, CliError> {
         match s {
             "full" => Ok(QpFormulation::FullCondensing),
             "sparse" => Ok(QpFormulation::Sparse),
+            "riccati" => Ok(QpFormulation::Riccati),
             _ => match s.strip_prefix("partial-").map(str::parse::<usize>) {
                 Some(Ok(block_size)) if block_size >= 1 => Ok(QpFormulation::PartialCondensing { block_size }),
-                _ => Err(format!("--formulation {s}: expected full, partial-<block size >= 1>, sparse or all").into()),
+                _ => Err(format!("--formulation {s}: expected full, partial-<block size >= 1>, sparse, riccati or all").into()),
             },
         }
     };
@@ -88,6 +89,7 @@ fn parse_formulations(s: &str) -> Result<Vec<QpFormulation>, CliError> {
             QpFormulation::PartialCondensing { block_size: 5 },
             QpFormulation::PartialCondensing { block_size: 10 },
             QpFormulation::Sparse,
+            QpFormulation::Riccati,
         ])
     } else {
         Ok(vec![one(s)?])

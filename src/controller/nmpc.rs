@@ -3,7 +3,8 @@
 use std::marker::PhantomData;
 
 use crate::models::{Model, NCMD};
-use crate::ocp::{LineariseWork, OcpConfig, OcpData, QpAssembler};
+use crate::ocp::{stage_qp, LineariseWork, OcpConfig, OcpData, QpAssembler, QpFormulation};
+use crate::qp::riccati::{OcpQp, RiccatiSolver};
 use crate::qp::{ClarabelBackend, QpBackend, QpProblem};
 
 use super::plan::Plan;
@@ -18,6 +19,8 @@ pub struct Nmpc<M: Model, B: QpBackend = ClarabelBackend> {
     pub(crate) assembler: QpAssembler,
     pub(crate) qp: QpProblem,
     pub(crate) backend: B,
+    /// The stage-wise QP and its solver under [`QpFormulation::Riccati`] (then `backend` is unused).
+    pub(crate) structured: Option<(OcpQp, RiccatiSolver)>,
     /// The current plan.
     pub(crate) plan: Plan,
     /// The previous plan shifted to now (the initial guess and fallback 1).
@@ -41,12 +44,20 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
         let assembler = QpAssembler::new(&cfg);
         let qp = assembler.problem();
         let backend = B::new(&qp, &settings.solver).map_err(NmpcError::Solver)?;
+        let structured = if cfg.formulation == QpFormulation::Riccati {
+            let sqp = stage_qp(&cfg).map_err(NmpcError::Solver)?;
+            let solver = RiccatiSolver::new(&sqp, &settings.solver);
+            Some((sqp, solver))
+        } else {
+            None
+        };
         Ok(Self {
             data: OcpData::new(&cfg),
             lin_work: LineariseWork::new(&cfg),
             assembler,
             qp,
             backend,
+            structured,
             plan: Plan::new(n, nx, nu),
             guess: Plan::new(n, nx, nu),
             xref: vec![0.0; (n + 1) * nx],

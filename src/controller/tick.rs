@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use crate::models::{Bound, DimensionError, Model, NCMD, NREF};
-use crate::ocp::{dense::all_finite, linearise, OcpConfig};
+use crate::ocp::{dense::all_finite, fill_stage_qp, linearise, OcpConfig};
 use crate::qp::QpBackend;
 
 use super::nmpc::Nmpc;
@@ -70,24 +70,39 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
             return Ok(self.fall_back(Failure::NonFiniteQp, x_measured, start, timing, 0));
         }
 
-        self.assembler.assemble(&self.cfg, &self.data, &mut self.qp);
-        let t_asm = Instant::now();
-        timing.assemble = t_asm - t_lin;
-        if !self.qp.is_finite() {
-            return Ok(self.fall_back(Failure::NonFiniteQp, x_measured, start, timing, 0));
+        let t_asm;
+        let outcome;
+        if let Some((sqp, solver)) = &mut self.structured {
+            fill_stage_qp(&self.cfg, &self.data, sqp);
+            t_asm = Instant::now();
+            timing.assemble = t_asm - t_lin;
+            outcome = solver.solve(sqp);
+            timing.solve = t_asm.elapsed();
+            if !outcome.status.is_usable() {
+                return Ok(self.fall_back(Failure::Solver(outcome.status), x_measured, start, timing, outcome.iterations));
+            }
+            let (dx, du) = (solver.states(), solver.inputs());
+            self.dx.copy_from_slice(dx);
+            self.du.copy_from_slice(du);
+        } else {
+            self.assembler.assemble(&self.cfg, &self.data, &mut self.qp);
+            t_asm = Instant::now();
+            timing.assemble = t_asm - t_lin;
+            if !self.qp.is_finite() {
+                return Ok(self.fall_back(Failure::NonFiniteQp, x_measured, start, timing, 0));
+            }
+            outcome = self.backend.solve(&self.qp);
+            timing.solve = t_asm.elapsed();
+            if !outcome.status.is_usable() {
+                return Ok(self.fall_back(Failure::Solver(outcome.status), x_measured, start, timing, outcome.iterations));
+            }
+            let z = self.backend.solution();
+            if z.len() != self.qp.n() || !all_finite(z) {
+                return Ok(self.fall_back(Failure::NonFiniteSolution, x_measured, start, timing, outcome.iterations));
+            }
+            self.assembler.recover(&self.cfg, &self.data, z, &mut self.dx, &mut self.du);
         }
-
-        let outcome = self.backend.solve(&self.qp);
-        timing.solve = t_asm.elapsed();
         let iterations = outcome.iterations;
-        if !outcome.status.is_usable() {
-            return Ok(self.fall_back(Failure::Solver(outcome.status), x_measured, start, timing, iterations));
-        }
-        let z = self.backend.solution();
-        if z.len() != self.qp.n() || !all_finite(z) {
-            return Ok(self.fall_back(Failure::NonFiniteSolution, x_measured, start, timing, iterations));
-        }
-        self.assembler.recover(&self.cfg, &self.data, z, &mut self.dx, &mut self.du);
         if !(all_finite(&self.dx) && all_finite(&self.du)) {
             return Ok(self.fall_back(Failure::NonFiniteSolution, x_measured, start, timing, iterations));
         }

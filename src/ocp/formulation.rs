@@ -26,6 +26,10 @@ pub enum QpFormulation {
     /// No condensing: every state delta is a variable, the dynamics are equality
     /// rows (partial condensing with blocks of one interval).
     Sparse,
+    /// No condensing and no sparse matrices: the stage-wise QP is solved by the
+    /// structured interior-point method of [`crate::qp::riccati`] (a Riccati
+    /// recursion per Newton step) instead of the controller's backend.
+    Riccati,
 }
 
 impl QpFormulation {
@@ -34,7 +38,7 @@ impl QpFormulation {
         match *self {
             QpFormulation::FullCondensing => n,
             QpFormulation::PartialCondensing { block_size } => block_size.min(n),
-            QpFormulation::Sparse => 1,
+            QpFormulation::Sparse | QpFormulation::Riccati => 1,
         }
     }
 
@@ -44,12 +48,13 @@ impl QpFormulation {
         matches!(self, QpFormulation::FullCondensing)
     }
 
-    /// A short name (`full`, `partial-<m>`, `sparse`) for reports.
+    /// A short name (`full`, `partial-<m>`, `sparse`, `riccati`) for reports.
     pub fn label(&self) -> String {
         match *self {
             QpFormulation::FullCondensing => "full".into(),
             QpFormulation::PartialCondensing { block_size } => format!("partial-{block_size}"),
             QpFormulation::Sparse => "sparse".into(),
+            QpFormulation::Riccati => "riccati".into(),
         }
     }
 }
