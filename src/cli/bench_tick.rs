@@ -35,7 +35,7 @@ pub struct BenchTickArgs {
     /// (N = 20 is the paper's grid).
     #[arg(long, default_value_t = 20)]
     horizon: usize,
-    /// `full`, `partial-<block size>`, `sparse`, or `all` (full, partial-2, partial-5, partial-10, sparse).
+    /// `full`, `partial-<block size>`, `sparse`, `riccati`, or `all` (full, partial-2, partial-5, partial-10, sparse, riccati).
     #[arg(long, default_value = "all")]
     formulation: String,
     /// Timed ticks per formulation.
