@@ -12,7 +12,7 @@ use lolnmpc::controller::{Failure, Nmpc, NmpcSettings, TickStatus};
 use lolnmpc::models::lol::Lol;
 use lolnmpc::models::standard::Standard;
 use lolnmpc::models::Model;
-use lolnmpc::ocp::{fill_stage_qp, stage_qp};
+use lolnmpc::ocp::{fill_stage_qp, stage_qp, QpFormulation};
 use lolnmpc::qp::riccati::RiccatiSolver;
 
 /// Counters of one comparison run.
@@ -27,7 +27,7 @@ struct Tally {
 
 /// Flies `seconds` from `x0` towards hover at `target`, comparing every tick.
 fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tally) {
-    let settings = NmpcSettings::default();
+    let settings = NmpcSettings::builder().formulation(QpFormulation::PartialCondensing { block_size: 5 }).build().unwrap();
     let mut nmpc = Nmpc::<M>::new(&settings).unwrap();
     let cfg = nmpc.config().clone();
     let (n, nu) = (cfg.horizon(), cfg.nu);
@@ -114,8 +114,7 @@ fn standard_closed_loop_inputs_match_clarabel() {
 /// A controller with [`QpFormulation::Riccati`] and one with Clarabel see the
 /// same measurements (the Clarabel one flies); their commands must agree.
 fn controllers_agree<M: Model>() {
-    use lolnmpc::ocp::QpFormulation;
-    let clarabel = NmpcSettings::default();
+    let clarabel = NmpcSettings::builder().formulation(QpFormulation::PartialCondensing { block_size: 5 }).build().unwrap();
     let riccati = NmpcSettings::builder().formulation(QpFormulation::Riccati).build().unwrap();
     let (mut a, mut b) = (Nmpc::<M>::new(&clarabel).unwrap(), Nmpc::<M>::new(&riccati).unwrap());
     let n = a.config().horizon();

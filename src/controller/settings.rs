@@ -90,9 +90,11 @@ pub struct NmpcSettingsBuilder {
     integral_relaxation: Option<usize>,
     /// Parameter overrides by name. Default none (`M::PARAM_DEFAULTS`).
     params: Vec<(String, f64)>,
-    /// QP formulation. Default [`QpFormulation::PartialCondensing`] with blocks of 5
-    /// intervals (the fastest of full, partial-2/5/10 and sparse measured by
-    /// `lolnmpc bench-tick` for standard and lol at N = 20).
+    /// QP formulation. Default [`QpFormulation::Riccati`] (the structured
+    /// interior-point solver: it matches Clarabel on closed-loop data,
+    /// tests/riccati_closed_loop.rs, and `lolnmpc bench-tick` at N = 20 measures
+    /// it about 4x faster per tick than the fastest Clarabel formulation,
+    /// partial condensing with blocks of 5).
     formulation: QpFormulation,
     /// QP solver settings. Default [`SolverSettings::default`].
     solver: SolverSettings,
@@ -111,7 +113,7 @@ impl Default for NmpcSettingsBuilder {
             constraint_bounds: Vec::new(),
             integral_relaxation: None,
             params: Vec::new(),
-            formulation: QpFormulation::PartialCondensing { block_size: 5 },
+            formulation: QpFormulation::Riccati,
             solver: SolverSettings::default(),
         }
     }

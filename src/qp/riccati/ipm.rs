@@ -14,8 +14,7 @@
 //! iteration or time limit stops it within the reduced tolerances
 //! ([`REDUCED_FEAS`], [`REDUCED_GAP`]); `PrimalInfeasible` if a multiplier
 //! grows past [`INFEASIBLE_DUAL`] times the cost scale while the rows stay
-//! violated, or a limit stops it with the rows violated beyond the reduced
-//! tolerance; `MaxIterations` / `MaxTime` otherwise; `NumericalError` if the
+//! violated; `MaxIterations` / `MaxTime` otherwise; `NumericalError` if the
 //! reduced Hessian loses positive definiteness or a step is not finite.
 
 use std::time::Instant;
@@ -74,13 +73,7 @@ impl RiccatiSolver {
                 None
             };
             if let Some(limit) = limit {
-                let status = if converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP) {
-                    QpStatus::AlmostSolved
-                } else if res.ineq > REDUCED_FEAS * scale.primal {
-                    QpStatus::PrimalInfeasible
-                } else {
-                    limit
-                };
+                let status = if converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP) { QpStatus::AlmostSolved } else { limit };
                 return QpOutcome { status, iterations: it };
             }
             if !k.factorise(qp) {
