@@ -22,7 +22,7 @@ pub use log::{status_label, FlightLog, TickRecord, LOG_COLUMNS};
 pub use metrics::{percentile, thrust_prediction_rmse, FlightSummary, TimeStats, SATURATION_MARGIN};
 pub use run::fly_model;
 pub use trajectories::{case_trajectory, pmm_speed_cap, TrajectorySource, REFERENCE_DT};
-pub use tuning::{Tuning, LOL_INTEGRAL_RELAXATION_NODE};
+pub use tuning::{Tuning, LOL_COLLECTIVE_WEIGHT, LOL_INTEGRAL_RELAXATION_NODE};
 pub use batch::{flight_seed, run_study, FlightResult, StudySpec};
 pub use paper_table::{paper_row, PaperRow, PAPER_AVERAGE_GAIN, PAPER_MAX_GAIN, PAPER_TABLE};
 pub use report::{cell, compute_table, gain_percent, markdown_table, summary_json, CellStats};

@@ -25,6 +25,15 @@ pub fn shipped_params(model: &str) -> Result<Option<(&'static str, Vec<(String, 
 /// opened from this shooting node on; PARAMETERS.md section 3).
 pub const LOL_INTEGRAL_RELAXATION_NODE: usize = 3;
 
+/// lol's stage weight on the collective-thrust residual (N^-2) in the
+/// experiments, instead of the declared 0.2: lol's rotor-thrust residuals
+/// already weigh a collective change (0.05 dT^2, as standard's do), and the
+/// extra 0.2 dT^2 made lol five times stiffer in thrust than standard, which
+/// showed as a one-sided height error. Measured with `lolnmpc fly --model lol
+/// --set w.collective=W`, seed 0: poly_fig8_2.5g 0.197 / 0.119 / 0.102 m and
+/// pmm_fig8_3.5g 0.413 / 0.374 / 0.363 m for W = 0.2 / 0.02 / 0.002.
+pub const LOL_COLLECTIVE_WEIGHT: f64 = 0.002;
+
 /// A controller as the experiments fly it: a model and its settings overrides.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tuning {
@@ -62,7 +71,11 @@ impl Tuning {
         Self {
             model: model.to_string(),
             integral_relaxation: (model == "lol").then_some(LOL_INTEGRAL_RELAXATION_NODE),
-            stage_weights: Vec::new(),
+            stage_weights: if model == "lol" {
+                vec![("collective".to_string(), LOL_COLLECTIVE_WEIGHT)]
+            } else {
+                Vec::new()
+            },
             terminal_weights: Vec::new(),
             params,
             params_file,
