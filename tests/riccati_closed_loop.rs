@@ -27,7 +27,10 @@ struct Tally {
 
 /// Flies `seconds` from `x0` towards hover at `target`, comparing every tick.
 fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tally) {
-    let settings = NmpcSettings::builder().formulation(QpFormulation::PartialCondensing { block_size: 5 }).build().unwrap();
+    let settings = NmpcSettings::builder()
+        .formulation(QpFormulation::PartialCondensing { block_size: 5 })
+        .build()
+        .unwrap();
     let mut nmpc = Nmpc::<M>::new(&settings).unwrap();
     let cfg = nmpc.config().clone();
     let (n, nu) = (cfg.horizon(), cfg.nu);
@@ -38,7 +41,9 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
     let q = group::<M>("q");
     let (mut x, mut next) = (x0.to_vec(), vec![0.0; M::NX]);
     for i in 0..(seconds / PERIOD).round() as usize {
-        let out = nmpc.tick(&x, &window, if i == 0 { 0.0 } else { PERIOD }).unwrap();
+        let out = nmpc
+            .tick(&x, &window, if i == 0 { 0.0 } else { PERIOD })
+            .unwrap();
         let data = nmpc.last_linearisation();
         fill_stage_qp(&cfg, data, &mut sqp);
         let t = Instant::now();
@@ -47,20 +52,36 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
         tally.iterations.push(ours.iterations);
         match out.status {
             TickStatus::Solved | TickStatus::AlmostSolved => {
-                assert!(ours.status.is_usable(), "{}: tick {i}: Clarabel solved, Riccati {:?}", M::NAME, ours);
+                assert!(
+                    ours.status.is_usable(),
+                    "{}: tick {i}: Clarabel solved, Riccati {:?}",
+                    M::NAME,
+                    ours
+                );
                 let scale = 1.0 + solver.inputs().iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 for k in 0..n * nu {
                     let clarabel = nmpc.planned_inputs()[k] - data.ubar[k];
                     let diff = (solver.inputs()[k] - clarabel).abs() / scale;
                     tally.worst = tally.worst.max(diff);
-                    assert!(diff < 1e-4, "{}: tick {i}, du[{k}]: Riccati {} vs Clarabel {clarabel}", M::NAME, solver.inputs()[k]);
+                    assert!(
+                        diff < 1e-4,
+                        "{}: tick {i}, du[{k}]: Riccati {} vs Clarabel {clarabel}",
+                        M::NAME,
+                        solver.inputs()[k]
+                    );
                 }
                 let (l, u) = solver.row_multipliers();
                 tally.active += usize::from(l.iter().chain(u).any(|v| *v > 1e-3));
                 tally.compared += 1;
             }
-            TickStatus::PreviousPlan(Failure::Solver(s)) | TickStatus::SafeCommand(Failure::Solver(s)) => {
-                assert!(!ours.status.is_usable(), "{}: tick {i}: Clarabel {s:?}, Riccati {:?}", M::NAME, ours);
+            TickStatus::PreviousPlan(Failure::Solver(s))
+            | TickStatus::SafeCommand(Failure::Solver(s)) => {
+                assert!(
+                    !ours.status.is_usable(),
+                    "{}: tick {i}: Clarabel {s:?}, Riccati {:?}",
+                    M::NAME,
+                    ours
+                );
             }
             _ => {}
         }
@@ -97,8 +118,16 @@ fn flights<M: Model>() {
         tally.active,
         tally.worst
     );
-    assert!(tally.compared >= 250, "only {} ticks compared", tally.compared);
-    assert!(tally.active >= 10, "only {} ticks with active rows", tally.active);
+    assert!(
+        tally.compared >= 250,
+        "only {} ticks compared",
+        tally.compared
+    );
+    assert!(
+        tally.active >= 10,
+        "only {} ticks with active rows",
+        tally.active
+    );
 }
 
 #[test]
@@ -114,9 +143,18 @@ fn standard_closed_loop_inputs_match_clarabel() {
 /// A controller with [`QpFormulation::Riccati`] and one with Clarabel see the
 /// same measurements (the Clarabel one flies); their commands must agree.
 fn controllers_agree<M: Model>() {
-    let clarabel = NmpcSettings::builder().formulation(QpFormulation::PartialCondensing { block_size: 5 }).build().unwrap();
-    let riccati = NmpcSettings::builder().formulation(QpFormulation::Riccati).build().unwrap();
-    let (mut a, mut b) = (Nmpc::<M>::new(&clarabel).unwrap(), Nmpc::<M>::new(&riccati).unwrap());
+    let clarabel = NmpcSettings::builder()
+        .formulation(QpFormulation::PartialCondensing { block_size: 5 })
+        .build()
+        .unwrap();
+    let riccati = NmpcSettings::builder()
+        .formulation(QpFormulation::Riccati)
+        .build()
+        .unwrap();
+    let (mut a, mut b) = (
+        Nmpc::<M>::new(&clarabel).unwrap(),
+        Nmpc::<M>::new(&riccati).unwrap(),
+    );
     let n = a.config().horizon();
     let r = hover_reference::<M>([1.5, -0.5, 2.5]);
     let window: Vec<f64> = (0..=n).flat_map(|_| r.iter().copied()).collect();
@@ -125,11 +163,18 @@ fn controllers_agree<M: Model>() {
     let (mut x, mut next) = (hover_state::<M>([0.0, 0.0, 2.0]), vec![0.0; M::NX]);
     for i in 0..150 {
         let dt = if i == 0 { 0.0 } else { PERIOD };
-        let (oa, ob) = (a.tick(&x, &window, dt).unwrap(), b.tick(&x, &window, dt).unwrap());
+        let (oa, ob) = (
+            a.tick(&x, &window, dt).unwrap(),
+            b.tick(&x, &window, dt).unwrap(),
+        );
         assert_eq!(oa.status, ob.status, "{}: tick {i}", M::NAME);
         for j in 0..M::NU {
             let (ua, ub) = (a.planned_inputs()[j], b.planned_inputs()[j]);
-            assert!((ua - ub).abs() < 1e-4 * (1.0 + ua.abs()), "{}: tick {i}, u0[{j}]: {ua} vs {ub}", M::NAME);
+            assert!(
+                (ua - ub).abs() < 1e-4 * (1.0 + ua.abs()),
+                "{}: tick {i}, u0[{j}]: {ua} vs {ub}",
+                M::NAME
+            );
         }
         let u = a.planned_inputs()[..M::NU].to_vec();
         for _ in 0..2 {

@@ -53,7 +53,8 @@ fn fill_and_solve_allocate_nothing() {
     let (mut x, mut next) = (hover_state::<Lol>([0.0, 0.0, 2.0]), vec![0.0; Lol::NX]);
     let mut solved = 0;
     for i in 0..30 {
-        nmpc.tick(&x, &window, if i == 0 { 0.0 } else { PERIOD }).unwrap();
+        nmpc.tick(&x, &window, if i == 0 { 0.0 } else { PERIOD })
+            .unwrap();
         COUNTING.store(true, Ordering::SeqCst);
         fill_stage_qp(&cfg, nmpc.last_linearisation(), &mut sqp);
         let out = solver.solve(&sqp);

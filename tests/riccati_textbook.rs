@@ -12,7 +12,10 @@ struct Lcg(u64);
 
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 }
@@ -27,8 +30,14 @@ fn random_qp(seed: u64, n: usize, nx: usize, nu: usize, ng: &[usize]) -> OcpQp {
                 qp.a[k * nx * nx + j * nx + i] = f64::from(u8::from(i == j)) + 0.1 * g.next();
             }
         }
-        qp.b.iter_mut().skip(k * nx * nu).take(nx * nu).for_each(|v| *v = g.next());
-        qp.c.iter_mut().skip(k * nx).take(nx).for_each(|v| *v = 0.1 * g.next());
+        qp.b.iter_mut()
+            .skip(k * nx * nu)
+            .take(nx * nu)
+            .for_each(|v| *v = g.next());
+        qp.c.iter_mut()
+            .skip(k * nx)
+            .take(nx)
+            .for_each(|v| *v = 0.1 * g.next());
     }
     for k in 0..=n {
         let nw = if k < n { nx + nu } else { nx };
@@ -57,7 +66,12 @@ fn random_qp(seed: u64, n: usize, nx: usize, nu: usize, ng: &[usize]) -> OcpQp {
 }
 
 fn settings() -> SolverSettings {
-    SolverSettings { tol_feas: 1e-9, tol_gap_abs: 1e-10, tol_gap_rel: 1e-10, ..SolverSettings::default() }
+    SolverSettings {
+        tol_feas: 1e-9,
+        tol_gap_abs: 1e-10,
+        tol_gap_rel: 1e-10,
+        ..SolverSettings::default()
+    }
 }
 
 /// Infinity norms of the KKT residuals of `(x, u, pi, lam_l, lam_u)` for `qp`,
@@ -80,23 +94,31 @@ fn kkt_residual(qp: &OcpQp, s: &RiccatiSolver) -> f64 {
         let cx = mat(qp.cx_k(k), ng, nx);
         let lam = vec(&laml[o..o + ng]) - vec(&lamu[o..o + ng]);
         let mut cw = &cx * &xk;
-        let mut rx = mat(&qp.q[k * nx * nx..(k + 1) * nx * nx], nx, nx) * &xk + vec(&qp.qx[k * nx..(k + 1) * nx]) - cx.transpose() * &lam;
+        let mut rx = mat(&qp.q[k * nx * nx..(k + 1) * nx * nx], nx, nx) * &xk
+            + vec(&qp.qx[k * nx..(k + 1) * nx])
+            - cx.transpose() * &lam;
         if k > 0 {
             rx -= vec(&pi[(k - 1) * nx..k * nx]);
         }
         if k < n {
             let uk = vec(&u[k * nu..(k + 1) * nu]);
-            let (a, b) = (mat(&qp.a[k * nx * nx..(k + 1) * nx * nx], nx, nx), mat(&qp.b[k * nx * nu..(k + 1) * nx * nu], nx, nu));
+            let (a, b) = (
+                mat(&qp.a[k * nx * nx..(k + 1) * nx * nx], nx, nx),
+                mat(&qp.b[k * nx * nu..(k + 1) * nx * nu], nx, nu),
+            );
             let sm = mat(&qp.s[k * nx * nu..(k + 1) * nx * nu], nx, nu);
             let cu = mat(qp.cu_k(k), ng, nu);
             let pik = vec(&pi[k * nx..(k + 1) * nx]);
             cw += &cu * &uk;
             rx += &sm * &uk + a.transpose() * &pik;
-            let ru = mat(&qp.r[k * nu * nu..(k + 1) * nu * nu], nu, nu) * &uk + sm.transpose() * &xk + vec(&qp.qu[k * nu..(k + 1) * nu])
+            let ru = mat(&qp.r[k * nu * nu..(k + 1) * nu * nu], nu, nu) * &uk
+                + sm.transpose() * &xk
+                + vec(&qp.qu[k * nu..(k + 1) * nu])
                 + b.transpose() * &pik
                 - cu.transpose() * &lam;
             ru.iter().for_each(|v| upd(*v));
-            let gap = a * &xk + b * &uk + vec(&qp.c[k * nx..(k + 1) * nx]) - vec(&x[(k + 1) * nx..(k + 2) * nx]);
+            let gap = a * &xk + b * &uk + vec(&qp.c[k * nx..(k + 1) * nx])
+                - vec(&x[(k + 1) * nx..(k + 2) * nx]);
             gap.iter().for_each(|v| upd(*v));
         }
         if k > 0 {
@@ -121,7 +143,17 @@ fn kkt_residual(qp: &OcpQp, s: &RiccatiSolver) -> f64 {
 
 /// Box bounds `|u_k| <= umax` on every input and `|x_k[0]| <= xmax` at nodes `1..=N`.
 fn boxed(seed: u64, n: usize, nx: usize, nu: usize, umax: f64, xmax: f64) -> OcpQp {
-    let ng: Vec<usize> = (0..=n).map(|k| if k == 0 { nu } else if k < n { nu + 1 } else { 1 }).collect();
+    let ng: Vec<usize> = (0..=n)
+        .map(|k| {
+            if k == 0 {
+                nu
+            } else if k < n {
+                nu + 1
+            } else {
+                1
+            }
+        })
+        .collect();
     let mut qp = random_qp(seed, n, nx, nu, &ng);
     // A small initial state and small gaps keep the bound sets feasible.
     qp.x0.iter_mut().for_each(|v| *v *= 0.2);
@@ -167,8 +199,10 @@ fn lqr_first_input(qp: &OcpQp) -> DVector<f64> {
         let gl = DVector::from_column_slice(&qp.qu[k * nu..(k + 1) * nu]) + b.transpose() * &t;
         let kk = &hinv * &g;
         let kf = &hinv * &gl;
-        pl = DVector::from_column_slice(&qp.qx[k * nx..(k + 1) * nx]) + a.transpose() * &t - g.transpose() * &kf;
-        p = mat(&qp.q[k * nx * nx..(k + 1) * nx * nx], nx, nx) + a.transpose() * &p * &a - g.transpose() * &kk;
+        pl = DVector::from_column_slice(&qp.qx[k * nx..(k + 1) * nx]) + a.transpose() * &t
+            - g.transpose() * &kf;
+        p = mat(&qp.q[k * nx * nx..(k + 1) * nx * nx], nx, nx) + a.transpose() * &p * &a
+            - g.transpose() * &kk;
         gain = (kk, kf);
     }
     -(&gain.0 * DVector::from_column_slice(&qp.x0)) - gain.1
@@ -184,7 +218,12 @@ fn unconstrained_lqr_matches_the_discrete_riccati_solution() {
         assert_eq!(out.status, QpStatus::Solved, "seed {seed}");
         let u0 = lqr_first_input(&qp);
         for j in 0..nu {
-            assert!((s.inputs()[j] - u0[j]).abs() < 1e-8 * (1.0 + u0[j].abs()), "seed {seed}: u0[{j}] {} vs {}", s.inputs()[j], u0[j]);
+            assert!(
+                (s.inputs()[j] - u0[j]).abs() < 1e-8 * (1.0 + u0[j].abs()),
+                "seed {seed}: u0[{j}] {} vs {}",
+                s.inputs()[j],
+                u0[j]
+            );
         }
         assert!(kkt_residual(&qp, &s) < 1e-8, "seed {seed}");
     }
@@ -204,7 +243,10 @@ fn random_boxed_qps_satisfy_the_kkt_conditions_with_active_bounds() {
         let (l, u) = s.row_multipliers();
         active_seen += l.iter().chain(u).filter(|v| **v > 1e-4).count();
     }
-    assert!(active_seen > 20, "too few active bounds ({active_seen}) for the test to mean anything");
+    assert!(
+        active_seen > 20,
+        "too few active bounds ({active_seen}) for the test to mean anything"
+    );
 }
 
 #[test]
@@ -247,7 +289,11 @@ fn a_bound_at_the_unconstrained_optimum_has_zero_multiplier() {
     let mut s = RiccatiSolver::new(&qp, &settings());
     let out = s.solve(&qp);
     assert!(out.status.is_usable(), "{out:?}");
-    assert!((s.inputs()[0] - u0).abs() < 1e-5, "{} vs {u0}", s.inputs()[0]);
+    assert!(
+        (s.inputs()[0] - u0).abs() < 1e-5,
+        "{} vs {u0}",
+        s.inputs()[0]
+    );
     assert!(s.row_multipliers().1.iter().all(|l| l.abs() < 1e-4));
     assert!(kkt_residual(&qp, &s) < 1e-5);
 }

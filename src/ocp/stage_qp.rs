@@ -13,11 +13,23 @@ use crate::qp::riccati::OcpQp;
 pub fn stage_qp(cfg: &OcpConfig) -> Result<OcpQp, String> {
     let n = cfg.horizon();
     let n_inputs = cfg.input_bounds.iter().filter(|b| is_active(b)).count();
-    let n_paths = cfg.constraint_bounds.iter().filter(|b| is_active(b)).count();
+    let n_paths = cfg
+        .constraint_bounds
+        .iter()
+        .filter(|b| is_active(b))
+        .count();
     let ng: Vec<usize> = (0..=n)
         .map(|k| {
-            let states = if k == 0 { 0 } else { cfg.node_state_bounds[k].len() };
-            if k < n { n_inputs + states + n_paths } else { states }
+            let states = if k == 0 {
+                0
+            } else {
+                cfg.node_state_bounds[k].len()
+            };
+            if k < n {
+                n_inputs + states + n_paths
+            } else {
+                states
+            }
         })
         .collect();
     OcpQp::new(n, cfg.nx, cfg.nu, &ng)
@@ -43,7 +55,12 @@ pub fn fill_stage_qp(cfg: &OcpConfig, data: &OcpData, qp: &mut OcpQp) {
         let mut row = 0;
         if k < n {
             let ubar = data.ubar_k(k);
-            for (i, b) in cfg.input_bounds.iter().enumerate().filter(|(_, b)| is_active(b)) {
+            for (i, b) in cfg
+                .input_bounds
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| is_active(b))
+            {
                 qp.cu_k_mut(k)[i * ng + row] = 1.0;
                 (qp.lower[o + row], qp.upper[o + row]) = (b.lower - ubar[i], b.upper - ubar[i]);
                 row += 1;
@@ -59,7 +76,12 @@ pub fn fill_stage_qp(cfg: &OcpConfig, data: &OcpData, qp: &mut OcpQp) {
         }
         if k < n {
             let (h, hx, hu) = (data.h_k(k), data.hx_k(k), data.hu_k(k));
-            for (r, b) in cfg.constraint_bounds.iter().enumerate().filter(|(_, b)| is_active(b)) {
+            for (r, b) in cfg
+                .constraint_bounds
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| is_active(b))
+            {
                 for j in 0..nx {
                     qp.cx_k_mut(k)[j * ng + row] = hx[j * nh + r];
                 }

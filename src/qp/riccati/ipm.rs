@@ -1,5 +1,5 @@
 //! Mehrotra predictor-corrector interior-point method on [`OcpQp`], every
-//! Newton step a Riccati recursion ([`super::riccati`]).
+//! Newton step a Riccati recursion ([`super::recursion`]).
 //!
 //! Each finite row end `i` gets a slack and a multiplier: `Cw - lower = s_l`,
 //! `upper - Cw = s_u`, `s, lam > 0`. The Newton system is reduced to an LQ
@@ -42,7 +42,10 @@ pub struct RiccatiSolver {
 impl RiccatiSolver {
     /// A solver for problems shaped like `qp`.
     pub fn new(qp: &OcpQp, settings: &SolverSettings) -> Self {
-        Self { settings: settings.clone(), kkt: Kkt::new(qp) }
+        Self {
+            settings: settings.clone(),
+            kkt: Kkt::new(qp),
+        }
     }
 
     /// Solves `qp` (same shape as at construction) from a cold start at
@@ -57,13 +60,22 @@ impl RiccatiSolver {
         loop {
             let res = k.residuals(qp);
             if !res.is_finite() {
-                return QpOutcome { status: QpStatus::NumericalError, iterations: it };
+                return QpOutcome {
+                    status: QpStatus::NumericalError,
+                    iterations: it,
+                };
             }
             if converged(&res, &scale, s.tol_feas, s.tol_gap_abs) {
-                return QpOutcome { status: QpStatus::Solved, iterations: it };
+                return QpOutcome {
+                    status: QpStatus::Solved,
+                    iterations: it,
+                };
             }
             if k.max_dual() > INFEASIBLE_DUAL * scale.cost && res.ineq > s.tol_feas * scale.primal {
-                return QpOutcome { status: QpStatus::PrimalInfeasible, iterations: it };
+                return QpOutcome {
+                    status: QpStatus::PrimalInfeasible,
+                    iterations: it,
+                };
             }
             let limit = if it >= s.max_iter {
                 Some(QpStatus::MaxIterations)
@@ -73,23 +85,40 @@ impl RiccatiSolver {
                 None
             };
             if let Some(limit) = limit {
-                let status = if converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP) { QpStatus::AlmostSolved } else { limit };
-                return QpOutcome { status, iterations: it };
+                let status = if converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP) {
+                    QpStatus::AlmostSolved
+                } else {
+                    limit
+                };
+                return QpOutcome {
+                    status,
+                    iterations: it,
+                };
             }
             if !k.factorise(qp) {
-                return QpOutcome { status: QpStatus::NumericalError, iterations: it };
+                return QpOutcome {
+                    status: QpStatus::NumericalError,
+                    iterations: it,
+                };
             }
             // Predictor (affine) step.
             k.direction(qp, 0.0, false);
             let alpha_aff = k.max_step();
             let mu_aff = k.mu_after(alpha_aff);
-            let sigma = if res.mu > 0.0 { (mu_aff / res.mu).clamp(0.0, 1.0).powi(3) } else { 0.0 };
+            let sigma = if res.mu > 0.0 {
+                (mu_aff / res.mu).clamp(0.0, 1.0).powi(3)
+            } else {
+                0.0
+            };
             k.keep_affine();
             // Corrector step.
             k.direction(qp, sigma * res.mu, true);
             let alpha = (STEP_FRACTION * k.max_step()).min(1.0);
             if !k.take_step(alpha) {
-                return QpOutcome { status: QpStatus::NumericalError, iterations: it + 1 };
+                return QpOutcome {
+                    status: QpStatus::NumericalError,
+                    iterations: it + 1,
+                };
             }
             it += 1;
         }
@@ -126,5 +155,8 @@ pub(crate) struct Scales {
 }
 
 fn converged(r: &Residuals, s: &Scales, tol: f64, tol_mu: f64) -> bool {
-    r.stat <= tol * s.cost && r.dyn_ <= tol * s.primal && r.ineq <= tol * s.primal && r.gap <= tol_mu
+    r.stat <= tol * s.cost
+        && r.dyn_ <= tol * s.primal
+        && r.ineq <= tol * s.primal
+        && r.gap <= tol_mu
 }

@@ -3,7 +3,7 @@
 //! through the Riccati recursion, step lengths and the update.
 
 use super::ipm::Scales;
-use super::riccati::{LqData, Riccati};
+use super::recursion::{LqData, Riccati};
 use super::OcpQp;
 use crate::ocp::dense::{gemm_tn, gemv_n, gemv_t};
 
@@ -24,7 +24,10 @@ pub(crate) struct Residuals {
 
 impl Residuals {
     pub fn is_finite(&self) -> bool {
-        self.stat.is_finite() && self.dyn_.is_finite() && self.ineq.is_finite() && self.mu.is_finite()
+        self.stat.is_finite()
+            && self.dyn_.is_finite()
+            && self.ineq.is_finite()
+            && self.mu.is_finite()
     }
 }
 
@@ -140,7 +143,15 @@ impl Kkt {
             let (prev, next) = self.x.split_at_mut((k + 1) * nx);
             let xn = &mut next[..nx];
             xn.copy_from_slice(&qp.c[k * nx..(k + 1) * nx]);
-            gemv_n(nx, nx, 1.0, &qp.a[k * nx * nx..(k + 1) * nx * nx], &prev[k * nx..], 1.0, xn);
+            gemv_n(
+                nx,
+                nx,
+                1.0,
+                &qp.a[k * nx * nx..(k + 1) * nx * nx],
+                &prev[k * nx..],
+                1.0,
+                xn,
+            );
         }
         self.row_values(qp);
         self.active = 0;
@@ -148,8 +159,16 @@ impl Kkt {
             self.has_l[i] = qp.lower[i].is_finite();
             self.has_u[i] = qp.upper[i].is_finite();
             let (cw, lo, hi) = (self.cw[i], qp.lower[i], qp.upper[i]);
-            self.sl[i] = if self.has_l[i] { (cw - lo).max(1.0) } else { 1.0 };
-            self.su[i] = if self.has_u[i] { (hi - cw).max(1.0) } else { 1.0 };
+            self.sl[i] = if self.has_l[i] {
+                (cw - lo).max(1.0)
+            } else {
+                1.0
+            };
+            self.su[i] = if self.has_u[i] {
+                (hi - cw).max(1.0)
+            } else {
+                1.0
+            };
             self.laml[i] = if self.has_l[i] { 1.0 } else { 0.0 };
             self.lamu[i] = if self.has_u[i] { 1.0 } else { 0.0 };
             self.active += usize::from(self.has_l[i]) + usize::from(self.has_u[i]);
@@ -158,9 +177,17 @@ impl Kkt {
 
     /// The tolerance scales of `qp`.
     pub fn scales(&self, qp: &OcpQp) -> Scales {
-        let amax = |v: &[f64]| v.iter().filter(|x| x.is_finite()).fold(0.0f64, |m, x| m.max(x.abs()));
+        let amax = |v: &[f64]| {
+            v.iter()
+                .filter(|x| x.is_finite())
+                .fold(0.0f64, |m, x| m.max(x.abs()))
+        };
         let cost = 1.0 + amax(&qp.qx).max(amax(&qp.qu));
-        let primal = 1.0 + amax(&qp.c).max(amax(&qp.x0)).max(amax(&qp.lower)).max(amax(&qp.upper));
+        let primal = 1.0
+            + amax(&qp.c)
+                .max(amax(&qp.x0))
+                .max(amax(&qp.lower))
+                .max(amax(&qp.upper));
         Scales { cost, primal }
     }
 
@@ -173,9 +200,25 @@ impl Kkt {
                 continue;
             }
             let cw = &mut self.cw[o..o + ng];
-            gemv_n(ng, nx, 1.0, qp.cx_k(k), &self.x[k * nx..(k + 1) * nx], 0.0, cw);
+            gemv_n(
+                ng,
+                nx,
+                1.0,
+                qp.cx_k(k),
+                &self.x[k * nx..(k + 1) * nx],
+                0.0,
+                cw,
+            );
             if k < n {
-                gemv_n(ng, nu, 1.0, qp.cu_k(k), &self.u[k * nu..(k + 1) * nu], 1.0, cw);
+                gemv_n(
+                    ng,
+                    nu,
+                    1.0,
+                    qp.cu_k(k),
+                    &self.u[k * nu..(k + 1) * nu],
+                    1.0,
+                    cw,
+                );
             }
         }
     }
@@ -187,8 +230,16 @@ impl Kkt {
         self.row_values(qp);
         let (mut ineq, mut comp) = (0.0f64, 0.0);
         for i in 0..qp.rows() {
-            self.rl[i] = if self.has_l[i] { self.cw[i] - qp.lower[i] - self.sl[i] } else { 0.0 };
-            self.ru[i] = if self.has_u[i] { qp.upper[i] - self.cw[i] - self.su[i] } else { 0.0 };
+            self.rl[i] = if self.has_l[i] {
+                self.cw[i] - qp.lower[i] - self.sl[i]
+            } else {
+                0.0
+            };
+            self.ru[i] = if self.has_u[i] {
+                qp.upper[i] - self.cw[i] - self.su[i]
+            } else {
+                0.0
+            };
             ineq = ineq.max(self.rl[i].abs()).max(self.ru[i].abs());
             comp += self.sl[i] * self.laml[i] + self.su[i] * self.lamu[i];
             self.row[i] = self.laml[i] - self.lamu[i];
@@ -203,7 +254,9 @@ impl Kkt {
             gemv_n(nx, nx, 1.0, &qp.q[k * xx..(k + 1) * xx], xk, 1.0, rx);
             gemv_t(ng, nx, -1.0, qp.cx_k(k), &self.row[o..o + ng], 1.0, rx);
             if k > 0 {
-                rx.iter_mut().zip(&self.pi[(k - 1) * nx..k * nx]).for_each(|(r, p)| *r -= p);
+                rx.iter_mut()
+                    .zip(&self.pi[(k - 1) * nx..k * nx])
+                    .for_each(|(r, p)| *r -= p);
             }
             if k < n {
                 let uk = &self.u[k * nu..(k + 1) * nu];
@@ -220,17 +273,31 @@ impl Kkt {
                 // e_k = -(A x_k + B u_k + c_k - x_{k+1}).
                 let e = &mut self.e[k * nx..(k + 1) * nx];
                 e.copy_from_slice(&self.x[(k + 1) * nx..(k + 2) * nx]);
-                e.iter_mut().zip(&qp.c[k * nx..(k + 1) * nx]).for_each(|(v, c)| *v -= c);
+                e.iter_mut()
+                    .zip(&qp.c[k * nx..(k + 1) * nx])
+                    .for_each(|(v, c)| *v -= c);
                 gemv_n(nx, nx, -1.0, &qp.a[k * xx..(k + 1) * xx], xk, 1.0, e);
                 gemv_n(nx, nu, -1.0, &qp.b[k * xu..(k + 1) * xu], uk, 1.0, e);
                 dyn_ = e.iter().fold(dyn_, |m, v| m.max(v.abs()));
             }
             if k > 0 {
-                stat = self.rdx[k * nx..(k + 1) * nx].iter().fold(stat, |m, v| m.max(v.abs()));
+                stat = self.rdx[k * nx..(k + 1) * nx]
+                    .iter()
+                    .fold(stat, |m, v| m.max(v.abs()));
             }
         }
-        let mu = if self.active > 0 { comp / self.active as f64 } else { 0.0 };
-        Residuals { stat, dyn_, ineq, mu, gap: comp }
+        let mu = if self.active > 0 {
+            comp / self.active as f64
+        } else {
+            0.0
+        };
+        Residuals {
+            stat,
+            dyn_,
+            ineq,
+            mu,
+            gap: comp,
+        }
     }
 
     /// Reduced Hessian `H + C' diag(lam/s) C` and its Riccati factorisation;
@@ -241,8 +308,16 @@ impl Kkt {
         self.hs.copy_from_slice(&qp.s);
         self.hr.copy_from_slice(&qp.r);
         for i in 0..qp.rows() {
-            let wl = if self.has_l[i] { self.laml[i] / self.sl[i] } else { 0.0 };
-            let wu = if self.has_u[i] { self.lamu[i] / self.su[i] } else { 0.0 };
+            let wl = if self.has_l[i] {
+                self.laml[i] / self.sl[i]
+            } else {
+                0.0
+            };
+            let wu = if self.has_u[i] {
+                self.lamu[i] / self.su[i]
+            } else {
+                0.0
+            };
             self.row[i] = wl + wu;
         }
         for k in 0..=n {
@@ -253,15 +328,48 @@ impl Kkt {
             let d = &self.row[o..o + ng];
             let cx = qp.cx_k(k);
             scale_rows(ng, nx, d, cx, &mut self.dcx);
-            gemm_tn(nx, nx, ng, 1.0, cx, &self.dcx, 1.0, &mut self.hq[k * nx * nx..(k + 1) * nx * nx]);
+            gemm_tn(
+                nx,
+                nx,
+                ng,
+                1.0,
+                cx,
+                &self.dcx,
+                1.0,
+                &mut self.hq[k * nx * nx..(k + 1) * nx * nx],
+            );
             if k < n {
                 let cu = qp.cu_k(k);
                 scale_rows(ng, nu, d, cu, &mut self.dcu);
-                gemm_tn(nx, nu, ng, 1.0, cx, &self.dcu, 1.0, &mut self.hs[k * nx * nu..(k + 1) * nx * nu]);
-                gemm_tn(nu, nu, ng, 1.0, cu, &self.dcu, 1.0, &mut self.hr[k * nu * nu..(k + 1) * nu * nu]);
+                gemm_tn(
+                    nx,
+                    nu,
+                    ng,
+                    1.0,
+                    cx,
+                    &self.dcu,
+                    1.0,
+                    &mut self.hs[k * nx * nu..(k + 1) * nx * nu],
+                );
+                gemm_tn(
+                    nu,
+                    nu,
+                    ng,
+                    1.0,
+                    cu,
+                    &self.dcu,
+                    1.0,
+                    &mut self.hr[k * nu * nu..(k + 1) * nu * nu],
+                );
             }
         }
-        let lq = LqData { a: &qp.a, b: &qp.b, hq: &self.hq, hs: &self.hs, hr: &self.hr };
+        let lq = LqData {
+            a: &qp.a,
+            b: &qp.b,
+            hq: &self.hq,
+            hs: &self.hs,
+            hr: &self.hr,
+        };
         self.riccati.factorise(&lq)
     }
 
@@ -273,12 +381,22 @@ impl Kkt {
         for i in 0..m {
             let mut ev = 0.0;
             if self.has_l[i] {
-                let rc = self.sl[i] * self.laml[i] - target_mu + if corrector { self.aff[0][i] * self.aff[2][i] } else { 0.0 };
+                let rc = self.sl[i] * self.laml[i] - target_mu
+                    + if corrector {
+                        self.aff[0][i] * self.aff[2][i]
+                    } else {
+                        0.0
+                    };
                 self.dlaml[i] = rc; // complementarity residual, kept for the recovery below
                 ev += (rc + self.laml[i] * self.rl[i]) / self.sl[i];
             }
             if self.has_u[i] {
-                let rc = self.su[i] * self.lamu[i] - target_mu + if corrector { self.aff[1][i] * self.aff[3][i] } else { 0.0 };
+                let rc = self.su[i] * self.lamu[i] - target_mu
+                    + if corrector {
+                        self.aff[1][i] * self.aff[3][i]
+                    } else {
+                        0.0
+                    };
                 self.dlamu[i] = rc;
                 ev -= (rc + self.lamu[i] * self.ru[i]) / self.su[i];
             }
@@ -288,22 +406,68 @@ impl Kkt {
         self.gu.copy_from_slice(&self.rdu);
         for k in 0..=n {
             let (o, ng) = (qp.row_offset(k), qp.ng(k));
-            gemv_t(ng, nx, 1.0, qp.cx_k(k), &self.row[o..o + ng], 1.0, &mut self.gx[k * nx..(k + 1) * nx]);
+            gemv_t(
+                ng,
+                nx,
+                1.0,
+                qp.cx_k(k),
+                &self.row[o..o + ng],
+                1.0,
+                &mut self.gx[k * nx..(k + 1) * nx],
+            );
             if k < n {
-                gemv_t(ng, nu, 1.0, qp.cu_k(k), &self.row[o..o + ng], 1.0, &mut self.gu[k * nu..(k + 1) * nu]);
+                gemv_t(
+                    ng,
+                    nu,
+                    1.0,
+                    qp.cu_k(k),
+                    &self.row[o..o + ng],
+                    1.0,
+                    &mut self.gu[k * nu..(k + 1) * nu],
+                );
             }
         }
-        let lq = LqData { a: &qp.a, b: &qp.b, hq: &self.hq, hs: &self.hs, hr: &self.hr };
-        self.riccati.solve(&lq, &self.gx, &self.gu, &self.e, &mut self.dx, &mut self.du, &mut self.dpi);
+        let lq = LqData {
+            a: &qp.a,
+            b: &qp.b,
+            hq: &self.hq,
+            hs: &self.hs,
+            hr: &self.hr,
+        };
+        self.riccati.solve(
+            &lq,
+            &self.gx,
+            &self.gu,
+            &self.e,
+            &mut self.dx,
+            &mut self.du,
+            &mut self.dpi,
+        );
         for k in 0..=n {
             let (o, ng) = (qp.row_offset(k), qp.ng(k));
             if ng == 0 {
                 continue;
             }
             let dcw = &mut self.row[o..o + ng];
-            gemv_n(ng, nx, 1.0, qp.cx_k(k), &self.dx[k * nx..(k + 1) * nx], 0.0, dcw);
+            gemv_n(
+                ng,
+                nx,
+                1.0,
+                qp.cx_k(k),
+                &self.dx[k * nx..(k + 1) * nx],
+                0.0,
+                dcw,
+            );
             if k < n {
-                gemv_n(ng, nu, 1.0, qp.cu_k(k), &self.du[k * nu..(k + 1) * nu], 1.0, dcw);
+                gemv_n(
+                    ng,
+                    nu,
+                    1.0,
+                    qp.cu_k(k),
+                    &self.du[k * nu..(k + 1) * nu],
+                    1.0,
+                    dcw,
+                );
             }
         }
         for i in 0..m {
@@ -325,7 +489,12 @@ impl Kkt {
     /// The largest step in `[0, 1]` keeping every slack and multiplier nonnegative.
     pub fn max_step(&self) -> f64 {
         let mut alpha = 1.0f64;
-        for (v, d) in [(&self.sl, &self.dsl), (&self.su, &self.dsu), (&self.laml, &self.dlaml), (&self.lamu, &self.dlamu)] {
+        for (v, d) in [
+            (&self.sl, &self.dsl),
+            (&self.su, &self.dsu),
+            (&self.laml, &self.dlaml),
+            (&self.lamu, &self.dlamu),
+        ] {
             for (vi, di) in v.iter().zip(d.iter()) {
                 if *di < 0.0 {
                     alpha = alpha.min(-vi / di);
@@ -383,7 +552,10 @@ impl Kkt {
 
     /// The largest row multiplier.
     pub fn max_dual(&self) -> f64 {
-        self.laml.iter().chain(&self.lamu).fold(0.0f64, |m, v| m.max(*v))
+        self.laml
+            .iter()
+            .chain(&self.lamu)
+            .fold(0.0f64, |m, v| m.max(*v))
     }
 }
 

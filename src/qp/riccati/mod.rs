@@ -10,7 +10,7 @@
 mod ipm;
 mod kkt;
 mod problem;
-mod riccati;
+mod recursion;
 
 pub use ipm::{RiccatiSolver, INFEASIBLE_DUAL, REDUCED_FEAS, REDUCED_GAP};
 pub use problem::OcpQp;

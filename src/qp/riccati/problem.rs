@@ -46,10 +46,16 @@ impl OcpQp {
     /// node `k` (`ng.len() == n + 1`); every row starts unbounded.
     pub fn new(n: usize, nx: usize, nu: usize, ng: &[usize]) -> Result<Self, String> {
         if ng.len() != n + 1 {
-            return Err(format!("OcpQp::new: ng has {} entries, expected N + 1 = {}", ng.len(), n + 1));
+            return Err(format!(
+                "OcpQp::new: ng has {} entries, expected N + 1 = {}",
+                ng.len(),
+                n + 1
+            ));
         }
         if n == 0 || nx == 0 || nu == 0 {
-            return Err(format!("OcpQp::new: found N = {n}, NX = {nx}, NU = {nu}, expected all >= 1"));
+            return Err(format!(
+                "OcpQp::new: found N = {n}, NX = {nx}, NU = {nu}, expected all >= 1"
+            ));
         }
         let mut row_offset = vec![0; n + 2];
         for k in 0..=n {
@@ -131,7 +137,10 @@ impl OcpQp {
 
     /// Whether every number (bounds excepted, which may be infinite but not NaN) is finite.
     pub fn is_finite(&self) -> bool {
-        let data = [&self.a, &self.b, &self.c, &self.q, &self.s, &self.r, &self.qx, &self.qu, &self.x0, &self.cx, &self.cu];
+        let data = [
+            &self.a, &self.b, &self.c, &self.q, &self.s, &self.r, &self.qx, &self.qu, &self.x0,
+            &self.cx, &self.cu,
+        ];
         data.iter().all(|v| v.iter().all(|x| x.is_finite()))
             && self.lower.iter().chain(&self.upper).all(|x| !x.is_nan())
     }

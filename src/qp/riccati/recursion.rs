@@ -107,14 +107,31 @@ impl Riccati {
     /// (`dx_{k+1} = A dx_k + B du_k + e_k`, `dx_0 = 0`), giving `dx`, `du` and
     /// the dynamics multipliers `dpi_k = P_{k+1} dx_{k+1} + p_{k+1}`.
     #[allow(clippy::too_many_arguments)]
-    pub fn solve(&mut self, d: &LqData, gx: &[f64], gu: &[f64], e: &[f64], dx: &mut [f64], du: &mut [f64], dpi: &mut [f64]) {
+    pub fn solve(
+        &mut self,
+        d: &LqData,
+        gx: &[f64],
+        gu: &[f64],
+        e: &[f64],
+        dx: &mut [f64],
+        du: &mut [f64],
+        dpi: &mut [f64],
+    ) {
         let (n, nx, nu) = (self.n, self.nx, self.nu);
         let (xx, xu, uu) = (nx * nx, nx * nu, nu * nu);
         self.plin[n * nx..].copy_from_slice(&gx[n * nx..(n + 1) * nx]);
         for k in (0..n).rev() {
             let (head, tail) = self.plin.split_at_mut((k + 1) * nx);
             self.t.copy_from_slice(&tail[..nx]);
-            gemv_n(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], &e[k * nx..(k + 1) * nx], 1.0, &mut self.t);
+            gemv_n(
+                nx,
+                nx,
+                1.0,
+                &self.p[(k + 1) * xx..(k + 2) * xx],
+                &e[k * nx..(k + 1) * nx],
+                1.0,
+                &mut self.t,
+            );
             let rb = &mut self.rbar[k * nu..(k + 1) * nu];
             rb.copy_from_slice(&gu[k * nu..(k + 1) * nu]);
             gemv_t(nx, nu, 1.0, &d.b[k * xu..(k + 1) * xu], &self.t, 1.0, rb);
@@ -145,7 +162,15 @@ impl Riccati {
             gemv_n(nx, nu, 1.0, &d.b[k * xu..(k + 1) * xu], duk, 1.0, xn);
             let pik = &mut dpi[k * nx..(k + 1) * nx];
             pik.copy_from_slice(&self.plin[(k + 1) * nx..(k + 2) * nx]);
-            gemv_n(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], xn, 1.0, pik);
+            gemv_n(
+                nx,
+                nx,
+                1.0,
+                &self.p[(k + 1) * xx..(k + 2) * xx],
+                xn,
+                1.0,
+                pik,
+            );
         }
     }
 }
