@@ -102,7 +102,8 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
         self.safe_command
     }
 
-    /// The QP handed to the solver at the last tick (for inspection and tests).
+    /// The QP handed to the solver at the last tick (for inspection and tests); under
+    /// [`QpFormulation::Riccati`] it is not filled (see [`Nmpc::last_linearisation`]).
     pub fn last_qp(&self) -> &QpProblem {
         &self.qp
     }
