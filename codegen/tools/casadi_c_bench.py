@@ -2,7 +2,7 @@
 compiled with gcc -O3, for comparison with the Rust criterion benchmark
 (benches/models.rs). Prints JSON: {model: {function: ns_per_call}}.
 
-    .venv/bin/python codegen/tools/casadi_c_bench.py [--models lol,standard] [--out FILE]
+    .venv/bin/python codegen/tools/casadi_c_bench.py [--models lol,standard] [--cflags "-O3"] [--out FILE]
 
 Each function is called in batches on a golden point's inputs; the figure is
 the median over batches of the mean time per call.
@@ -67,7 +67,7 @@ def c_array(values):
     return "{" + ", ".join(repr(float(v)) for v in values) + "}"
 
 
-def bench_model(model, work_dir):
+def bench_model(model, work_dir, cflags):
     functions = model_functions(model)
     factory = PointFactory(model, functions, np.random.default_rng(0))
     _, point = factory.all_points()[2]  # large body rates
@@ -103,7 +103,7 @@ def bench_model(model, work_dir):
     harness.write_text(HARNESS.format(header=f"{model.name}_fns.h", body="".join(blocks)))
     binary = work_dir / f"{model.name}_bench"
     subprocess.run(
-        ["gcc", "-O3", "-march=native", "-o", str(binary), str(harness), str(work_dir / f"{model.name}_fns.c"), "-lm"],
+        ["gcc", *cflags.split(), "-o", str(binary), str(harness), str(work_dir / f"{model.name}_fns.c"), "-lm"],
         check=True,
     )
     output = subprocess.run([str(binary)], check=True, capture_output=True, text=True).stdout
@@ -117,15 +117,16 @@ def bench_model(model, work_dir):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--models", default=",".join(d().name for d in ALL_MODELS))
+    parser.add_argument("--cflags", default="-O3 -march=native", help="gcc flags (default: -O3 -march=native)")
     parser.add_argument("--out", type=Path)
     args = parser.parse_args(argv)
     wanted = set(args.models.split(","))
-    results = {"compiler": "gcc -O3 -march=native", "casadi_version": ca.__version__, "ns_per_call": {}}
+    results = {"compiler": f"gcc {args.cflags}", "casadi_version": ca.__version__, "ns_per_call": {}}
     with tempfile.TemporaryDirectory() as tmp:
         for declare in ALL_MODELS:
             model = declare()
             if model.name in wanted:
-                results["ns_per_call"][model.name] = bench_model(model, Path(tmp))
+                results["ns_per_call"][model.name] = bench_model(model, Path(tmp), args.cflags)
     text = json.dumps(results, indent=2)
     if args.out:
         args.out.write_text(text + "\n")
