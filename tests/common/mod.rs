@@ -1,4 +1,5 @@
 //! Fixtures shared by the controller and QP tests.
 
 pub mod closed_loop;
+pub mod counting_alloc;
 pub mod linear_model;
