@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 use super::pmm_axis::{min_time, AxisLimits};
 use super::pmm_decompose::{decompose, equal_limits};
 use super::pmm_segment::{PmmSegment, SegmentBounds};
-use super::sample::Sample;
+use super::sample::{sample_times, Sample};
 use super::stats::G;
 use super::{TrajError, Trajectory};
 
@@ -247,19 +247,7 @@ impl PmmTrajectory {
     /// Samples the plan every `dt` seconds (and at its end) into a
     /// [`Trajectory`] (no jerk: the acceleration is piecewise constant).
     pub fn to_trajectory(&self, dt: f64) -> Result<Trajectory, TrajError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(TrajError::invalid(
-                "dt",
-                format!("{dt}, expected a finite positive step"),
-            ));
-        }
-        let end = self.duration();
-        let steps = (end / dt).floor() as usize;
-        let mut times: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
-        if end - times[times.len() - 1] > 1e-9 * dt {
-            times.push(end);
-        }
-        let samples = times
+        let samples = sample_times(self.duration(), dt)?
             .into_iter()
             .map(|t| {
                 let (p, v, a) = self.eval(t);

@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 
 use super::flatness::{flat_state, FlatnessParams};
 use super::poly_spline::PolySpline;
-use super::sample::Sample;
+use super::sample::{sample_times, Sample};
 use super::stats::{gravity, G};
 use super::{TrajError, Trajectory};
 
@@ -185,19 +185,7 @@ impl PolySpline {
     /// Samples the spline every `dt` seconds (and at its end) into a
     /// [`Trajectory`] with jerk and snap; heading fixed at 0.
     pub fn to_trajectory(&self, dt: f64) -> Result<Trajectory, TrajError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(TrajError::invalid(
-                "dt",
-                format!("{dt}, expected a finite positive step"),
-            ));
-        }
-        let end = self.duration();
-        let steps = (end / dt).floor() as usize;
-        let mut times: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
-        if end - times[times.len() - 1] > 1e-9 * dt {
-            times.push(end);
-        }
-        let samples = times
+        let samples = sample_times(self.duration(), dt)?
             .into_iter()
             .map(|t| {
                 let mut s = Sample::kinematic(

@@ -2,6 +2,8 @@
 
 use nalgebra::{Vector3, Vector4};
 
+use super::TrajError;
+
 /// The reference at one instant. Optional fields are present when the
 /// trajectory's source provides them.
 #[derive(Debug, Clone, PartialEq)]
@@ -108,4 +110,18 @@ pub fn interpolate(s0: &Sample, s1: &Sample, t: f64) -> Sample {
         w: s0.w.zip(s1.w).map(|(a, b)| lerp3(&a, &b)),
         f: s0.f.zip(s1.f).map(|(a, b)| lerp4(&a, &b)),
     }
+}
+
+/// Times `0, dt, 2 dt, ...` up to `end`, plus `end` itself when the grid
+/// misses it: where a generator samples its plan.
+pub(crate) fn sample_times(end: f64, dt: f64) -> Result<Vec<f64>, TrajError> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(TrajError::invalid("dt", format!("{dt}, expected a finite positive step")));
+    }
+    let steps = (end / dt).floor() as usize;
+    let mut times: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
+    if end - times[times.len() - 1] > 1e-9 * dt {
+        times.push(end);
+    }
+    Ok(times)
 }
