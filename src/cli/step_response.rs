@@ -7,7 +7,9 @@
 //! `w{x,y,z}_standard` (it assumes the rates follow the command instantly,
 //! so these equal the command) and the lol model's prediction `w{x,y,z}_lol`
 //! (its `Model::step` integrated open loop with `u = [t_c, w_c]` from the
-//! measured state at the start of the step). All rates FLU, rad/s. The
+//! measured state at the start of the step, with the parameters the
+//! experiments fly: `Tuning::paper("lol")`, i.e. the identified
+//! `config/tuning/lol.toml`). All rates FLU, rad/s. The
 //! motor_speed and motor_force models take rotor commands, not rate
 //! commands, so they predict nothing here.
 
@@ -22,6 +24,7 @@ use metrics::StepMetrics;
 
 use super::CliError;
 use crate::experiment::plots::StepSeries;
+use crate::experiment::Tuning;
 use crate::ident::LolPrediction;
 use crate::models::{lol::Lol, Model};
 use crate::sim::{Simulator, ThrottleModel, VehicleConfig, VehicleState};
@@ -87,9 +90,24 @@ struct Row {
     lol: [f64; 3],
 }
 
+/// The lol model parameters as the experiments fly them: the codegen
+/// defaults with the overrides of [`Tuning::paper`] (the identified
+/// `config/tuning/lol.toml`).
+fn flown_lol_params() -> Result<Vec<f64>, CliError> {
+    let mut params = Lol::PARAM_DEFAULTS.to_vec();
+    for (name, value) in Tuning::paper(Lol::NAME).params {
+        let index = Lol::PARAM_NAMES.iter().position(|n| *n == name).ok_or_else(|| {
+            format!("lol tuning: unknown parameter `{name}` (expected one of {})", Lol::PARAM_NAMES.join(", "))
+        })?;
+        params[index] = value;
+    }
+    Ok(params)
+}
+
 /// Flies the step: `lead` samples of hover, `hold` of `step`, `tail` of zero rates.
 fn fly(
     config: &VehicleConfig,
+    lol_params: &[f64],
     seed: u64,
     step: [f64; 3],
     (lead, hold, tail): (usize, usize, usize),
@@ -108,7 +126,7 @@ fn fly(
             [0.0; 3]
         };
         if k == lead {
-            lol = Some(LolPrediction::new(sim.measurement(), thrust, Lol::PARAM_DEFAULTS)?);
+            lol = Some(LolPrediction::new(sim.measurement(), thrust, lol_params)?);
         }
         let plant: [f64; 3] = sim.true_state().body_rate.into();
         rows.push(Row {
@@ -161,7 +179,7 @@ pub(crate) fn step_series(
     let mut step = [0.0; 3];
     step[axis as usize] = magnitude;
     let counts = (samples("lead", lead)?, samples("duration", hold)?, samples("tail", tail)?);
-    let rows = fly(config, seed, step, counts)?;
+    let rows = fly(config, &flown_lol_params()?, seed, step, counts)?;
     let pick = |f: fn(&Row) -> [f64; 3]| rows.iter().map(|r| f(r)[axis as usize]).collect();
     Ok(StepSeries {
         t: rows.iter().map(|r| r.t).collect(),
@@ -197,7 +215,7 @@ pub fn run(args: StepResponseArgs) -> Result<(), CliError> {
     let axis = args.axis as usize;
     let mut step = [0.0; 3];
     step[axis] = args.magnitude;
-    let rows = fly(&config, args.seed, step, (lead, hold, tail))?;
+    let rows = fly(&config, &flown_lol_params()?, args.seed, step, (lead, hold, tail))?;
     write_csv(&args.output, &rows)?;
 
     // While the step is held, from the first sample after its onset.
@@ -217,7 +235,7 @@ pub fn run(args: StepResponseArgs) -> Result<(), CliError> {
     let plant = StepMetrics::of(&series(|r| r.plant), args.magnitude);
     let lol = StepMetrics::of(&series(|r| r.lol), args.magnitude);
     println!("  plant    {}: {}", names[axis], plant.describe());
-    println!("  lol      {}: {}", names[axis], lol.describe());
+    println!("  lol      {}: {} (identified parameters, config/tuning/lol.toml)", names[axis], lol.describe());
     println!("  standard {}: follows the command instantly", names[axis]);
     for other in (0..3).filter(|&i| i != axis) {
         let peak = held
