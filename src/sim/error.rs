@@ -61,6 +61,15 @@ pub enum SimError {
         /// Its value.
         found: String,
     },
+    /// A fault injection field is out of range.
+    Fault {
+        /// The [`Faults`](super::Faults) field.
+        field: &'static str,
+        /// Its value.
+        found: String,
+        /// What it must be.
+        expected: &'static str,
+    },
     /// The collective throttle is not finite or outside [0, 1].
     Throttle(f64),
     /// A body-rate command component is not finite (axis index, value).
@@ -82,6 +91,7 @@ impl fmt::Display for SimError {
                 f,
                 "initial state {field} = {found}: expected finite values (rotor speeds in [0, 1])"
             ),
+            SimError::Fault { field, found, expected } => write!(f, "fault {field} = {found}: expected {expected}"),
             SimError::Throttle(t) => write!(f, "throttle command {t}: expected a finite value in [0, 1]"),
             SimError::BodyRate(axis, w) => {
                 write!(f, "body-rate command {w} on axis {axis}: expected a finite rate (rad/s)")

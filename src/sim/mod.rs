@@ -12,6 +12,7 @@ mod butterworth;
 mod config;
 mod config_check;
 mod error;
+mod faults;
 mod low_level;
 mod mixer;
 mod propulsion;
@@ -22,6 +23,7 @@ mod simulator;
 mod state;
 mod throttle;
 mod vehicle;
+mod wind;
 
 pub use butterworth::Butterworth2;
 pub use config::{
@@ -29,6 +31,7 @@ pub use config::{
     SimulationConfig, Spin, VehicleConfig,
 };
 pub use error::{ConfigError, SimError};
+pub use faults::{DropoutSpec, Faults};
 pub use low_level::LowLevelController;
 pub use mixer::{Airmode, Mixer, Saturation};
 pub use propulsion::Propulsion;
@@ -37,3 +40,4 @@ pub use simulator::Simulator;
 pub use state::VehicleState;
 pub use throttle::ThrottleModel;
 pub use vehicle::Vehicle;
+pub use wind::GustSpec;

@@ -3,6 +3,10 @@
 //! sample-and-hold ESC RPM telemetry, and PX4's rate integrator. The result
 //! is the flat measurement vector of [`crate::models::NMEAS`]:
 //! `p(3), q(4, w first), v(3), w(3), f_esc(4) (N), i_rate(3) (FLU)`.
+//!
+//! Sensor faults ([`Faults`]): during a dropout no state sample is published
+//! (the last one stays); lost RPM telemetry and an unpublished integrator
+//! read NaN; a NaN sample has NaN position and velocity.
 
 use std::collections::VecDeque;
 
@@ -12,8 +16,9 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
 use super::config::{SensingConfig, VehicleConfig};
+use super::faults::Faults;
 use super::propulsion::Propulsion;
-use super::schedule::{to_ns, Schedule};
+use super::schedule::{to_ns, Schedule, NS_PER_S};
 use super::state::VehicleState;
 use crate::models::NMEAS;
 
@@ -37,11 +42,15 @@ pub(crate) struct Sensing {
     measurement: [f64; NMEAS],
     measured_at_ns: u64,
     physics_dt_ns: u64,
+    faults: Faults,
+    next_nan_sample: usize,
 }
 
 impl Sensing {
-    /// Sensors of a vehicle stepped every `physics_dt_ns`.
-    pub(crate) fn new(config: &VehicleConfig, physics_dt_ns: u64) -> Self {
+    /// Sensors of a vehicle stepped every `physics_dt_ns`, with validated sensor `faults`.
+    pub(crate) fn new(config: &VehicleConfig, physics_dt_ns: u64, faults: &Faults) -> Self {
+        let mut faults = faults.clone();
+        faults.nan_sample_times_s.sort_by(f64::total_cmp);
         let latency_steps =
             (to_ns(config.sensing.latency_s) as f64 / physics_dt_ns as f64).round() as usize;
         Self {
@@ -55,6 +64,8 @@ impl Sensing {
             measurement: [0.0; NMEAS],
             measured_at_ns: 0,
             physics_dt_ns,
+            faults,
+            next_nan_sample: 0,
         }
     }
 
@@ -78,12 +89,14 @@ impl Sensing {
             let sigma = self.config.rotor_speed_noise;
             self.held_speed = state.rotor_speed.map(|w| w + sigma * gaussian(rng));
         }
-        if self.state_schedule.due(now_ns) {
+        let now_s = now_ns as f64 / NS_PER_S;
+        if self.state_schedule.due(now_ns) && !self.faults.in_dropout(now_s) {
             // Until the history is as long as the latency, the oldest snapshot stands in.
             let aged = self.history[0];
             let age_ns = (self.history.len() as u64 - 1) * self.physics_dt_ns;
             self.measured_at_ns = now_ns - age_ns;
             self.publish(&aged, rng);
+            self.inject_faults(now_s);
         }
     }
 
@@ -104,6 +117,25 @@ impl Sensing {
         m[10..13].copy_from_slice(rate.as_slice());
         m[13..17].copy_from_slice(thrust.as_slice());
         m[17..20].copy_from_slice(snapshot.integrator_flu.as_slice());
+    }
+
+    /// Overwrites the channels the faults make unavailable in the sample just published at `now_s`.
+    fn inject_faults(&mut self, now_s: f64) {
+        let m = &mut self.measurement;
+        if self.faults.rpm_lost_from_s.is_some_and(|t| now_s >= t) {
+            m[13..17].fill(f64::NAN);
+        }
+        if !self.faults.integrator_published {
+            m[17..20].fill(f64::NAN);
+        }
+        let times = &self.faults.nan_sample_times_s;
+        if times.get(self.next_nan_sample).is_some_and(|t| now_s >= *t) {
+            while times.get(self.next_nan_sample).is_some_and(|t| now_s >= *t) {
+                self.next_nan_sample += 1;
+            }
+            m[0..3].fill(f64::NAN);
+            m[7..10].fill(f64::NAN);
+        }
     }
 
     /// The latest published measurement.

@@ -7,12 +7,14 @@ use rand_chacha::ChaCha8Rng;
 
 use super::config::VehicleConfig;
 use super::error::SimError;
+use super::faults::Faults;
 use super::low_level::LowLevelController;
 use super::propulsion::Propulsion;
 use super::schedule::{to_ns, NS_PER_S};
 use super::sensing::Sensing;
 use super::state::VehicleState;
 use super::vehicle::Vehicle;
+use super::wind::Gusts;
 use crate::models::NMEAS;
 
 /// Plant plus low-level controller plus sensors, advanced in fixed physics steps.
@@ -28,6 +30,7 @@ pub struct Simulator {
     propulsion: Propulsion,
     low_level: LowLevelController,
     sensing: Sensing,
+    gusts: Option<Gusts>,
     rng: ChaCha8Rng,
     state: VehicleState,
     throttle: f64,
@@ -43,16 +46,25 @@ impl Simulator {
     ///
     /// The command starts as the vehicle's hover throttle with zero body rates.
     pub fn new(config: &VehicleConfig, seed: u64, initial: VehicleState) -> Result<Self, SimError> {
+        Self::with_faults(config, &Faults::default(), seed, initial)
+    }
+
+    /// A simulator of `config` whose plant and sensors suffer `faults` (the
+    /// wind gusts draw from their own stream of `seed`, so the other noise is
+    /// the same as without them).
+    pub fn with_faults(config: &VehicleConfig, faults: &Faults, seed: u64, initial: VehicleState) -> Result<Self, SimError> {
         config.validate()?;
+        faults.validate()?;
         check_initial_state(&initial)?;
         let physics_dt_ns = to_ns(config.physics_dt());
         let steps_per_rate_loop =
             (config.simulation.physics_rate_hz / config.px4.rate_loop_hz).round() as u64;
         let mut simulator = Self {
-            vehicle: Vehicle::new(config),
+            vehicle: Vehicle::with_faults(config, faults),
             propulsion: Propulsion::new(&config.propulsion),
             low_level: LowLevelController::new(config, initial.body_rate),
-            sensing: Sensing::new(config, physics_dt_ns),
+            sensing: Sensing::new(config, physics_dt_ns, faults),
+            gusts: faults.gusts.map(|spec| Gusts::new(spec, seed)),
             rng: ChaCha8Rng::seed_from_u64(seed),
             state: initial,
             throttle: VehicleState::hover_throttle(config),
@@ -104,6 +116,10 @@ impl Simulator {
             self.speed_reference =
                 Vector4::from(outputs.map(|u| self.propulsion.speed_reference(u)));
         }
+        if let Some(gusts) = self.gusts.as_mut() {
+            self.vehicle.set_wind(gusts.wind());
+            gusts.advance(physics_dt);
+        }
         self.vehicle
             .step(&mut self.state, &self.speed_reference, physics_dt);
         self.steps += 1;
@@ -139,6 +155,11 @@ impl Simulator {
     /// True normalised rotor speeds (PX4 motor order).
     pub fn rotor_speeds(&self) -> Vector4<f64> {
         self.state.rotor_speed
+    }
+
+    /// The wind now (m/s, world ENU; zero without gusts).
+    pub fn wind(&self) -> Vector3<f64> {
+        self.gusts.as_ref().map_or(Vector3::zeros(), Gusts::wind)
     }
 
     /// True rotor thrusts (N, PX4 motor order).

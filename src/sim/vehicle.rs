@@ -7,12 +7,14 @@
 //! minus its component along the rotor axis, both applied at `r_i` (so they
 //! make torques `r_i x F_i`), and the yaw reaction `km f_i` opposite to the
 //! spin. The body drag `-diag(d) v_B` acts at the centre of mass; gravity
-//! along world -z. The quaternion is renormalised after every step; the
+//! along world -z. Drag acts on the velocity relative to the air (the wind
+//! set by [`Vehicle::set_wind`], zero by default). The quaternion is renormalised after every step; the
 //! rotor-speed reference is held over the step (zero-order hold).
 
 use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3, Vector4};
 
 use super::config::VehicleConfig;
+use super::faults::Faults;
 use super::propulsion::Propulsion;
 use super::state::VehicleState;
 
@@ -32,15 +34,25 @@ pub struct Vehicle {
     yaw_moment_arm: f64,
     rotor_drag: f64,
     propulsion: Propulsion,
+    thrust_scale: [f64; 4],
+    wind_world: Vector3<f64>,
 }
 
 impl Vehicle {
     /// The plant of a validated configuration.
     pub fn new(config: &VehicleConfig) -> Self {
-        let rotor = |i: usize| Vector3::from(config.rotors[i].position_m);
+        Self::with_faults(config, &Faults::default())
+    }
+
+    /// The plant of a validated configuration, changed by validated `faults`
+    /// (mass, per-rotor thrust, centre-of-gravity offset; the wind is set
+    /// step by step with [`Vehicle::set_wind`]).
+    pub fn with_faults(config: &VehicleConfig, faults: &Faults) -> Self {
+        let cog = Vector3::from(faults.cog_offset_m);
+        let rotor = |i: usize| Vector3::from(config.rotors[i].position_m) - cog;
         let sign = |i: usize| config.rotors[i].spin.reaction_sign();
         Self {
-            mass: config.body.mass_kg,
+            mass: config.body.mass_kg * faults.mass_scale,
             inertia: Vector3::from(config.body.inertia_kg_m2),
             body_drag: Vector3::from(config.body.drag_n_s_m),
             gravity: config.simulation.gravity_m_s2,
@@ -49,22 +61,34 @@ impl Vehicle {
             yaw_moment_arm: config.propulsion.yaw_moment_arm_m,
             rotor_drag: config.propulsion.rotor_drag_n_s_m,
             propulsion: Propulsion::new(&config.propulsion),
+            thrust_scale: faults.motor_thrust_scale,
+            wind_world: Vector3::zeros(),
         }
+    }
+
+    /// Sets the wind (m/s, world ENU) the drag sees from now on.
+    pub fn set_wind(&mut self, wind_world: Vector3<f64>) {
+        self.wind_world = wind_world;
+    }
+
+    /// Thrust of rotor `i` at speed `w` (N), its fault scale included.
+    fn rotor_thrust(&self, i: usize, w: f64) -> f64 {
+        self.thrust_scale[i] * self.propulsion.thrust(w)
     }
 
     /// Thrusts of the four rotors at speeds `w` (N).
     pub fn rotor_thrusts(&self, w: &Vector4<f64>) -> Vector4<f64> {
-        w.map(|wi| self.propulsion.thrust(wi))
+        Vector4::from_fn(|i, _| self.rotor_thrust(i, w[i]))
     }
 
     /// Total force and torque on the body (FLU, N and N m) at a state.
     pub fn wrench(&self, state: &VehicleState) -> (Vector3<f64>, Vector3<f64>) {
-        let v_body = state.body_velocity();
+        let v_body = state.attitude.inverse_transform_vector(&(state.velocity - self.wind_world));
         let mut force = -self.body_drag.component_mul(&v_body);
         let mut torque = Vector3::zeros();
         for i in 0..4 {
             let w = state.rotor_speed[i];
-            let thrust = self.propulsion.thrust(w);
+            let thrust = self.rotor_thrust(i, w);
             let r = &self.rotor_position[i];
             let mut hub_velocity = v_body + state.body_rate.cross(r);
             hub_velocity.z = 0.0;
