@@ -30,6 +30,8 @@ enum Command {
     Fly(cli::fly::FlyArgs),
     /// The paper's simulation study: 18 cases, standard vs lol, seeds; Table I.
     Paper(cli::paper::PaperArgs),
+    /// Every controller under every fault scenario on a subset of the cases; the robustness table.
+    Robustness(cli::robustness::RobustnessArgs),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +43,7 @@ fn main() -> ExitCode {
         Command::Identify(args) => cli::identify::run(args),
         Command::Fly(args) => cli::fly::run(args),
         Command::Paper(args) => cli::paper::run(args),
+        Command::Robustness(args) => cli::robustness::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

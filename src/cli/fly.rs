@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use super::CliError;
 use crate::experiment::plots::{plot_flight_error, plot_paths, ErrorSeries, FlownPath};
 use crate::experiment::{
-    case_trajectory, fly_model, Case, CrashLimits, FlightSpec, FlightSummary, Perturbation, TrajectorySource, Tuning,
+    case_trajectory, fly_model, Case, CrashLimits, FlightSpec, FlightSummary, Perturbation, Scenario, TrajectorySource,
+    Tuning,
 };
 use crate::sim::VehicleConfig;
 use crate::traj::read_trajectory;
@@ -29,6 +30,11 @@ pub struct FlyArgs {
     /// Tuning overrides: `w.<residual>=<weight>`, `we.<residual>=<weight>`, `p.<param>=<value>`, `relax=<node|off>`.
     #[arg(long = "set")]
     pub overrides: Vec<String>,
+    /// Fault scenario (`lolnmpc robustness --list` describes them): nominal,
+    /// mass_plus_20, mass_minus_10, motor_85, cog_offset_2cm, gusts_5ms,
+    /// latency_30ms, dropouts_100ms, rpm_lost, integrator_unpublished, nan_estimate.
+    #[arg(long, default_value = "nominal")]
+    pub scenario: String,
     /// Folder for the flight log (CSV) and its figures (`<log>_path.png`, `<log>_error.png`).
     #[arg(long, default_value = "results/fly")]
     pub out: PathBuf,
@@ -51,8 +57,11 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
         (case_trajectory(&case, &TrajectorySource::generated(), &vehicle)?, case.name())
     };
     let tuning = Tuning::paper(&args.model).with_overrides(&args.overrides)?;
+    let scenario = Scenario::from_name(&args.scenario).map_err(|e| format!("--scenario: {e}"))?;
+    let (plant, faults) = scenario.plant(&vehicle, args.seed);
     let spec = FlightSpec {
-        vehicle: &vehicle,
+        vehicle: &plant,
+        faults: &faults,
         trajectory: &trajectory,
         label: label.clone(),
         seed: args.seed,
@@ -62,9 +71,13 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     let log = fly_model(&args.model, &spec, &tuning.settings()?)?;
     let summary = FlightSummary::of(&log);
     std::fs::create_dir_all(&args.out)?;
-    let log_path = args.out.join(format!("{}_{}_seed{}.csv", label, args.model, args.seed));
+    let suffix = match scenario {
+        Scenario::Nominal => String::new(),
+        other => format!("_{other}"),
+    };
+    let stem = format!("{}_{}{suffix}_seed{}", label, args.model, args.seed);
+    let log_path = args.out.join(format!("{stem}.csv"));
     log.write_csv(&log_path)?;
-    let stem = format!("{}_{}_seed{}", label, args.model, args.seed);
     let reference: Vec<[f64; 3]> = trajectory.samples().iter().map(|x| [x.p.x, x.p.y, x.p.z]).collect();
     let flown: Vec<[f64; 3]> = log.ticks.iter().map(|t| [t.position.x, t.position.y, t.position.z]).collect();
     let path_png = args.out.join(format!("{stem}_path.png"));
@@ -75,6 +88,7 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     plot_flight_error(&error_png, &title, &ErrorSeries::of(&log))?;
     println!("{}", tuning.describe());
     println!("trajectory {label}: {:.2} s", log.reference_duration);
+    println!("scenario        {scenario}: {}", scenario.description());
     println!("rmse position   {:.4} m", summary.rmse_position_m);
     println!("max speed       {:.2} m/s", summary.max_speed_m_s);
     println!("crashed         {}", summary.crash.as_deref().unwrap_or("no"));
@@ -89,6 +103,13 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     println!(
         "fallback ticks  {} of {} (throttle clipped {}, motor saturated {})",
         summary.fallback_ticks, summary.ticks, summary.throttle_clipped_ticks, summary.saturated_ticks
+    );
+    println!(
+        "solver failures {}; open-loop estimate ticks {}; invariant violations {}{}",
+        summary.solver_failures,
+        summary.open_loop_estimate_ticks,
+        summary.invariant_violations,
+        summary.first_violation.as_deref().map_or(String::new(), |v| format!(" (first: {v})"))
     );
     println!(
         "thrust prediction rmse (N): node 1 {:.3}, last node {:.3}",

@@ -12,8 +12,8 @@ use crate::experiment::plots::{
     MeanStd, PredictionCurve, TickTimes,
 };
 use crate::experiment::{
-    cell, FlightResult,
-    compute_table, markdown_table, run_study, summary_json, Case, StudySpec, TrajectorySource, Tuning,
+    cell, compute_table, markdown_table, run_study, summary_json, Case, FlightResult, Scenario, StudySpec,
+    TrajectorySource, Tuning,
 };
 use crate::sim::VehicleConfig;
 
@@ -35,6 +35,9 @@ pub struct PaperArgs {
     /// Vehicle file (default: the paper's vehicle).
     #[arg(long)]
     pub vehicle: Option<PathBuf>,
+    /// Fault scenario every flight suffers (see `lolnmpc robustness --list`).
+    #[arg(long, default_value = "nominal")]
+    pub scenario: String,
     /// Output folder: flight logs, summary.json, report.md, plots/.
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
@@ -59,7 +62,9 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
         Some(dir) => TrajectorySource::PaperFiles { dir: dir.clone() },
         None => TrajectorySource::generated(),
     };
+    let scenario = Scenario::from_name(&args.scenario).map_err(|e| format!("--scenario: {e}"))?;
     let spec = StudySpec {
+        scenario,
         cases: cases.clone(),
         controllers: models.iter().map(|m| Tuning::paper(m)).collect(),
         seeds: args.seeds,
@@ -77,9 +82,10 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
 
     let mut report = String::new();
     report.push_str(&format!(
-        "# lolnmpc paper study\n\nTrajectories: {}. Seeds per case: {}. Plant: the paper's vehicle under the PX4 1.13-style low-level controller (src/sim).\n\n",
+        "# lolnmpc paper study\n\nTrajectories: {}. Seeds per case: {}. Plant: the paper's vehicle under the PX4 1.13-style low-level controller (src/sim). Scenario: {scenario} ({}).\n\n",
         spec.source.label(),
-        args.seeds
+        args.seeds,
+        scenario.description()
     ));
     report.push_str("## RMSE of position (m), mean ± std over seeds\n\n");
     report.push_str(&markdown_table(&results, &cases, "standard", &models[1..]));

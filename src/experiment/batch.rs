@@ -13,6 +13,7 @@ use super::crash::CrashLimits;
 use super::flight::{FlightSpec, Perturbation};
 use super::metrics::FlightSummary;
 use super::run::fly_model;
+use super::scenario::Scenario;
 use super::trajectories::{case_trajectory, TrajectorySource};
 use super::tuning::Tuning;
 
@@ -27,8 +28,10 @@ pub struct StudySpec {
     pub seeds: u64,
     /// Where the trajectories come from.
     pub source: TrajectorySource,
-    /// The plant.
+    /// The vehicle file (nominal plant, reference generation).
     pub vehicle: VehicleConfig,
+    /// The fault scenario every flight suffers.
+    pub scenario: Scenario,
     /// Folder for every flight log (CSV), if any.
     pub log_dir: Option<PathBuf>,
 }
@@ -83,8 +86,10 @@ pub fn run_study(spec: &StudySpec, progress: &(dyn Fn(usize, usize) + Sync)) -> 
         .map(|&(c, k, s)| {
             let case = spec.cases[c];
             let seed = flight_seed(c, s);
+            let (plant, faults) = spec.scenario.plant(&spec.vehicle, seed);
             let flight = FlightSpec {
-                vehicle: &spec.vehicle,
+                vehicle: &plant,
+                faults: &faults,
                 trajectory: &trajectories[c],
                 label: case.name(),
                 seed,
@@ -94,7 +99,11 @@ pub fn run_study(spec: &StudySpec, progress: &(dyn Fn(usize, usize) + Sync)) -> 
             let model = &spec.controllers[k].model;
             let log = fly_model(model, &flight, &settings[k]).map_err(|e| format!("{case} {model} seed {seed}: {e}"))?;
             if let Some(dir) = &spec.log_dir {
-                let path = dir.join(format!("{}_{}_seed{}.csv", case.name(), model, seed));
+                let scenario = match spec.scenario {
+                    Scenario::Nominal => String::new(),
+                    other => format!("_{other}"),
+                };
+                let path = dir.join(format!("{}_{}{scenario}_seed{}.csv", case.name(), model, seed));
                 log.write_csv(&path).map_err(|e| format!("{}: {e}", path.display()))?;
             }
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);

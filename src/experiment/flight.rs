@@ -9,10 +9,12 @@ use rand_distr::{Distribution, Normal};
 
 use crate::controller::{Nmpc, NmpcSettings};
 use crate::models::{Model, NREF, NROTORS};
-use crate::sim::{Simulator, ThrottleModel, VehicleConfig, VehicleState};
+use crate::sim::{Faults, Simulator, ThrottleModel, VehicleConfig, VehicleState};
 use crate::traj::{full_state_reference, FlatnessParams, Trajectory};
 
 use super::crash::CrashLimits;
+use super::estimator::Estimator;
+use super::invariants::check_command;
 use super::log::{FlightLog, TickRecord};
 
 /// The control period (s): the paper's 100 Hz.
@@ -36,8 +38,11 @@ impl Default for Perturbation {
 /// What a flight is: the plant, the reference, the seed and the limits.
 #[derive(Debug, Clone)]
 pub struct FlightSpec<'a> {
-    /// The plant (and its sensing noise).
+    /// The vehicle file: the nominal plant, which the reference generator
+    /// also uses (and its sensing).
     pub vehicle: &'a VehicleConfig,
+    /// How the plant and its sensors differ from the vehicle file.
+    pub faults: &'a Faults,
     /// The reference to track.
     pub trajectory: &'a Trajectory,
     /// A label for the log (case name or file).
@@ -61,7 +66,9 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
         .and_then(|f| f.with_drag(Vector3::from(spec.vehicle.body.drag_n_s_m)))
         .map_err(|e| format!("flatness parameters: {e}"))?;
     let throttle_model = ThrottleModel::new(spec.vehicle);
-    let mut sim = Simulator::new(spec.vehicle, spec.seed, initial_state(spec)?).map_err(|e| e.to_string())?;
+    let mut sim =
+        Simulator::with_faults(spec.vehicle, spec.faults, spec.seed, initial_state(spec)?).map_err(|e| e.to_string())?;
+    let mut estimator = Estimator::<M>::default();
 
     let t0 = spec.trajectory.start_time();
     let ticks = (spec.trajectory.duration() / CONTROL_DT).round() as usize;
@@ -75,6 +82,9 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
         crash: None,
         stats: Default::default(),
         throttle_clipped: 0,
+        open_loop_estimate_ticks: 0,
+        invariant_violations: 0,
+        first_violation: None,
         reference_duration: spec.trajectory.duration(),
     };
     let mut x = vec![0.0; M::NX];
@@ -82,13 +92,17 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
     let mut thrusts = [0.0; NROTORS];
     for i in 0..ticks {
         let t = i as f64 * CONTROL_DT;
-        M::state_from_measurement(sim.measurement(), &params, &mut x).map_err(|e| e.to_string())?;
+        estimator.estimate(sim.measurement(), &params, &mut x).map_err(|e| e.to_string())?;
         for (k, tk) in node_times.iter().enumerate() {
             reference[k * NREF..(k + 1) * NREF].copy_from_slice(&full_state_reference(spec.trajectory, t0 + t + tk, &flatness));
         }
         let out = nmpc.tick(&x, &reference, if i == 0 { 0.0 } else { CONTROL_DT }).map_err(|e| e.to_string())?;
         let [thrust, wx, wy, wz] = out.command;
         let raw_throttle = throttle_model.throttle(thrust.max(0.0));
+        if let Err(violation) = check_command(&out.command, raw_throttle) {
+            log.invariant_violations += 1;
+            log.first_violation.get_or_insert_with(|| format!("tick {i} (t = {t:.2} s): {violation}"));
+        }
         let throttle = raw_throttle.clamp(0.0, 1.0);
         if throttle != raw_throttle || !raw_throttle.is_finite() {
             log.throttle_clipped += 1;
@@ -97,6 +111,7 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
         sim.set_command(throttle, [wx, wy, wz]).map_err(|e| format!("tick {i}: {e}"))?;
 
         let (xs, us) = (nmpc.planned_states(), nmpc.planned_inputs());
+        estimator.applied(&x, &us[..M::NU], nmpc.config().stage_params(0), CONTROL_DT).map_err(|e| e.to_string())?;
         for k in 0..nodes {
             let u = &us[k.min(nodes - 2) * M::NU..][..M::NU];
             M::rotor_thrusts(&xs[k * M::NX..(k + 1) * M::NX], u, nmpc.config().stage_params(k), &mut thrusts)
@@ -128,6 +143,7 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
         sim.advance(CONTROL_DT).map_err(|e| format!("tick {i}: {e}"))?;
     }
     log.stats = *nmpc.stats();
+    log.open_loop_estimate_ticks = estimator.open_loop_ticks();
     Ok(log)
 }
 

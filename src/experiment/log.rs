@@ -66,6 +66,13 @@ pub struct FlightLog {
     /// Ticks whose throttle fell outside [0, 1] and was clipped to it before
     /// reaching the low-level controller.
     pub throttle_clipped: u64,
+    /// Ticks on which a low-level state (rotor speeds, PID integral) was
+    /// estimated open loop because its telemetry was missing.
+    pub open_loop_estimate_ticks: u64,
+    /// Ticks whose command broke an invariant (`experiment::invariants`).
+    pub invariant_violations: u64,
+    /// The first invariant violation, if any.
+    pub first_violation: Option<String>,
     /// Duration of the reference trajectory (s).
     pub reference_duration: f64,
 }

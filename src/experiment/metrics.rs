@@ -55,8 +55,16 @@ pub struct FlightSummary {
     pub solve_time: TimeStats,
     /// Ticks whose command did not come from a fresh QP solution.
     pub fallback_ticks: u64,
+    /// Ticks whose QP solver failed (status not usable, or a non-finite solution).
+    pub solver_failures: u64,
     /// Ticks whose throttle had to be clipped to [0, 1].
     pub throttle_clipped_ticks: u64,
+    /// Ticks whose command broke an invariant (`check_command`); 0 in every flight so far.
+    pub invariant_violations: u64,
+    /// The first invariant violation, if any.
+    pub first_violation: Option<String>,
+    /// Ticks with a low-level state estimated open loop (missing telemetry).
+    pub open_loop_estimate_ticks: u64,
     /// Ticks with at least one motor output at 0 or 1 (mixer saturation).
     pub saturated_ticks: u64,
     /// Ticks flown.
@@ -84,7 +92,11 @@ impl FlightSummary {
             assemble_time: TimeStats::of(log.ticks.iter().map(|t| t.timing.assemble)),
             solve_time: TimeStats::of(log.ticks.iter().map(|t| t.timing.solve)),
             fallback_ticks: log.stats.previous_plan + log.stats.safe_command,
+            solver_failures: log.stats.solver_failed + log.stats.non_finite_solution,
             throttle_clipped_ticks: log.throttle_clipped,
+            invariant_violations: log.invariant_violations,
+            first_violation: log.first_violation.clone(),
+            open_loop_estimate_ticks: log.open_loop_estimate_ticks,
             saturated_ticks: log
                 .ticks
                 .iter()

@@ -5,13 +5,17 @@
 mod batch;
 mod case;
 mod crash;
+mod estimator;
 mod flight;
+mod invariants;
 mod log;
 mod metrics;
 mod paper_table;
 pub mod plots;
 mod report;
+mod robustness;
 mod run;
+mod scenario;
 mod trajectories;
 mod tuning;
 
@@ -21,8 +25,15 @@ pub use flight::{fly, FlightSpec, Perturbation, CONTROL_DT};
 pub use log::{status_label, FlightLog, TickRecord, LOG_COLUMNS};
 pub use metrics::{percentile, thrust_prediction_rmse, FlightSummary, TimeStats, SATURATION_MARGIN};
 pub use run::fly_model;
+pub use scenario::Scenario;
+pub use robustness::{robustness_json, robustness_table, RobustnessRow};
+pub use estimator::{Estimator, INTEGRATOR_GROUPS, ROTOR_GROUPS};
+pub use invariants::{check_command, RATE_COMMAND_LIMITS};
 pub use trajectories::{case_trajectory, pmm_speed_cap, TrajectorySource, REFERENCE_DT};
-pub use tuning::{Tuning, LOL_COLLECTIVE_WEIGHT, LOL_INTEGRAL_RELAXATION_NODE};
+pub use tuning::{
+    tuned_stage_weights, Tuning, BODY_RATE_WEIGHT, LOL_COLLECTIVE_WEIGHT, LOL_INTEGRAL_RELAXATION_NODE,
+    LOL_RATE_COMMAND_WEIGHT, ROTOR_THRUST_WEIGHT,
+};
 pub use batch::{flight_seed, run_study, FlightResult, StudySpec};
 pub use paper_table::{paper_row, PaperRow, PAPER_AVERAGE_GAIN, PAPER_MAX_GAIN, PAPER_TABLE};
 pub use report::{cell, compute_table, gain_percent, markdown_table, summary_json, CellStats};

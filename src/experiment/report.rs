@@ -188,6 +188,10 @@ pub fn summary_json(results: &[FlightResult]) -> Value {
                 "solve_median_us": s.solve_time.median_us,
                 "fallback_ticks": s.fallback_ticks,
                 "throttle_clipped_ticks": s.throttle_clipped_ticks,
+                "solver_failures": s.solver_failures,
+                "invariant_violations": s.invariant_violations,
+                "first_violation": s.first_violation,
+                "open_loop_estimate_ticks": s.open_loop_estimate_ticks,
                 "motor_saturated_ticks": s.saturated_ticks,
                 "thrust_prediction_rmse_n": s.thrust_prediction_rmse,
             })

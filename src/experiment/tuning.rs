@@ -27,12 +27,43 @@ pub const LOL_INTEGRAL_RELAXATION_NODE: usize = 3;
 
 /// lol's stage weight on the collective-thrust residual (N^-2) in the
 /// experiments, instead of the declared 0.2: lol's rotor-thrust residuals
-/// already weigh a collective change (0.05 dT^2, as standard's do), and the
-/// extra 0.2 dT^2 made lol five times stiffer in thrust than standard, which
-/// showed as a one-sided height error. Measured with `lolnmpc fly --model lol
-/// --set w.collective=W`, seed 0: poly_fig8_2.5g 0.197 / 0.119 / 0.102 m and
-/// pmm_fig8_3.5g 0.413 / 0.374 / 0.363 m for W = 0.2 / 0.02 / 0.002.
+/// already weigh a collective change, and the extra 0.2 dT^2 made lol five
+/// times stiffer in thrust than standard, which showed as a one-sided height
+/// error. Measured with `lolnmpc fly --model lol --set w.collective=W`,
+/// seed 0: poly_fig8_2.5g 0.197 / 0.119 / 0.102 m and pmm_fig8_3.5g
+/// 0.413 / 0.374 / 0.363 m for W = 0.2 / 0.02 / 0.002.
 pub const LOL_COLLECTIVE_WEIGHT: f64 = 0.002;
+
+/// Stage weights of the rotor-thrust residuals `f_1..f_4` (N^-2) for every
+/// controller that has them, instead of the declared 0.2.
+pub const ROTOR_THRUST_WEIGHT: f64 = 0.005;
+/// Stage weights of the body-rate residuals `w_x, w_y, w_z` ((rad/s)^-2),
+/// instead of the declared 2.
+pub const BODY_RATE_WEIGHT: f64 = 0.2;
+/// lol's stage weights of the rate-command residuals `w_c_x, w_c_y, w_c_z`
+/// ((rad/s)^-2), instead of the paper's 12.
+pub const LOL_RATE_COMMAND_WEIGHT: f64 = 0.1;
+
+/// The experiments' stage weight overrides of `model`, chosen per controller
+/// by the same sweep (`scripts/tuning-sweep`, docs/tuning.md): the grid
+/// rotor thrust {0.2, 0.05, 0.02, 0.01, 0.005} x body rate {2, 0.5, 0.2,
+/// 0.1} for both controllers, and for lol the rate command {12, 3, 1, 0.3,
+/// 0.1, 0.03}, on cpc_fig8_3.5g, pmm_fig8_slanted_3.5g and poly_fig8_3.5g
+/// (seed 0), keeping the lowest mean RMSE with no crash. Position, attitude
+/// and velocity weights and every terminal weight stay the paper's.
+pub fn tuned_stage_weights(model: &str) -> Vec<(String, f64)> {
+    let mut weights = Vec::new();
+    let mut set = |names: &[&str], weight: f64| weights.extend(names.iter().map(|n| (n.to_string(), weight)));
+    if matches!(model, "standard" | "lol") {
+        set(&["f_1", "f_2", "f_3", "f_4"], ROTOR_THRUST_WEIGHT);
+        set(&["w_x", "w_y", "w_z"], BODY_RATE_WEIGHT);
+    }
+    if model == "lol" {
+        set(&["collective"], LOL_COLLECTIVE_WEIGHT);
+        set(&["w_c_x", "w_c_y", "w_c_z"], LOL_RATE_COMMAND_WEIGHT);
+    }
+    weights
+}
 
 /// A controller as the experiments fly it: a model and its settings overrides.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,9 +84,9 @@ pub struct Tuning {
 
 impl Tuning {
     /// The documented default tuning of `model`: the paper's horizon (10 x
-    /// 0.02 s, 5 x 0.04 s, 5 x 0.08 s), the paper's weights and bounds as
-    /// declared in the model (codegen), the paper's NMPC model parameters;
-    /// lol additionally uses the paper code's integral relaxation. The
+    /// 0.02 s, 5 x 0.04 s, 5 x 0.08 s), the paper's bounds and NMPC model
+    /// parameters, the paper's weights but for [`tuned_stage_weights`]; lol
+    /// additionally uses the paper code's integral relaxation. The
     /// parameters of the model's shipped tuning file ([`TUNING_FILES`], e.g.
     /// the identified `config/tuning/lol.toml`) override the defaults.
     ///
@@ -71,11 +102,7 @@ impl Tuning {
         Self {
             model: model.to_string(),
             integral_relaxation: (model == "lol").then_some(LOL_INTEGRAL_RELAXATION_NODE),
-            stage_weights: if model == "lol" {
-                vec![("collective".to_string(), LOL_COLLECTIVE_WEIGHT)]
-            } else {
-                Vec::new()
-            },
+            stage_weights: tuned_stage_weights(model),
             terminal_weights: Vec::new(),
             params,
             params_file,
@@ -132,9 +159,9 @@ impl Tuning {
     pub fn describe(&self) -> String {
         let mut parts = vec![match self.params_file {
             Some(file) => format!(
-                "paper horizon, weights and bounds (codegen defaults); low-level model parameters identified against the plant ({file}, `lolnmpc identify`)"
+                "paper horizon, weights (but the stage weights below, from scripts/tuning-sweep) and bounds (codegen defaults); low-level model parameters identified against the plant ({file}, `lolnmpc identify`)"
             ),
-            None => "paper horizon, weights, bounds and model parameters (codegen defaults)".to_string(),
+            None => "paper horizon, weights (but the stage weights below, from scripts/tuning-sweep), bounds and model parameters (codegen defaults)".to_string(),
         }];
         if let Some(node) = self.integral_relaxation {
             parts.push(format!("integral relaxation from node {node}"));

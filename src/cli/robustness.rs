@@ -1,0 +1,117 @@
+//! `lolnmpc robustness`: every controller on a representative subset of the
+//! paper's cases under every fault scenario, the same seeds for all; prints
+//! the robustness table and writes `report.md`, `summary.json` and the flight
+//! logs.
+
+use std::path::PathBuf;
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::CliError;
+use crate::experiment::{
+    robustness_json, robustness_table, run_study, Case, RobustnessRow, Scenario, StudySpec, TrajectorySource, Tuning,
+};
+use crate::sim::VehicleConfig;
+
+/// The default cases: one per trajectory type, both shapes of figure 8 and
+/// the hypotrochoid, both acceleration levels.
+pub const DEFAULT_CASES: [&str; 3] = ["poly_fig8_2.5g", "pmm_hypotrochoid_3.5g", "cpc_fig8_slanted_3.5g"];
+
+/// Arguments of `lolnmpc robustness`.
+#[derive(clap::Args, Debug)]
+pub struct RobustnessArgs {
+    /// Print the scenarios with what each does, and exit.
+    #[arg(long)]
+    pub list: bool,
+    /// Seeds per case, scenario and controller.
+    #[arg(long, default_value_t = 1)]
+    pub seeds: u64,
+    /// Cases (comma-separated names); default poly_fig8_2.5g, pmm_hypotrochoid_3.5g, cpc_fig8_slanted_3.5g.
+    #[arg(long, value_delimiter = ',')]
+    pub cases: Vec<String>,
+    /// Scenarios (comma-separated names); default all.
+    #[arg(long, value_delimiter = ',')]
+    pub scenarios: Vec<String>,
+    /// Controllers (comma-separated model names).
+    #[arg(long, value_delimiter = ',', default_value = "standard,lol")]
+    pub models: Vec<String>,
+    /// Vehicle file (default: the paper's vehicle).
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// Output folder: report.md, summary.json, flights/.
+    #[arg(long, default_value = "results/robustness")]
+    pub out: PathBuf,
+}
+
+/// Runs `lolnmpc robustness`.
+pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
+    if args.list {
+        for scenario in Scenario::ALL {
+            println!("{:<24} {}", scenario.name(), scenario.description());
+        }
+        return Ok(());
+    }
+    let vehicle = match &args.vehicle {
+        Some(path) => VehicleConfig::from_file(path)?,
+        None => VehicleConfig::paper(),
+    };
+    let cases: Vec<Case> = if args.cases.is_empty() {
+        DEFAULT_CASES.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
+    } else {
+        args.cases.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
+    };
+    let scenarios: Vec<Scenario> = if args.scenarios.is_empty() {
+        Scenario::ALL.to_vec()
+    } else {
+        args.scenarios.iter().map(|name| Scenario::from_name(name)).collect::<Result<_, _>>()?
+    };
+    let controllers: Vec<Tuning> = args.models.iter().map(|m| Tuning::paper(m)).collect();
+    let per_scenario = cases.len() * controllers.len() * args.seeds as usize;
+    let bar = ProgressBar::new((per_scenario * scenarios.len()) as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} flights ({eta} left) {msg}")
+            .map_err(|e| e.to_string())?,
+    );
+    let mut rows = Vec::new();
+    for (i, scenario) in scenarios.iter().enumerate() {
+        bar.set_message(scenario.name());
+        let spec = StudySpec {
+            cases: cases.clone(),
+            controllers: controllers.clone(),
+            seeds: args.seeds,
+            source: TrajectorySource::generated(),
+            vehicle: vehicle.clone(),
+            scenario: *scenario,
+            log_dir: Some(args.out.join("flights")),
+        };
+        let results = run_study(&spec, &|done, _| bar.set_position((i * per_scenario + done) as u64))?;
+        rows.extend(args.models.iter().map(|m| RobustnessRow::of(*scenario, m, &results)));
+    }
+    bar.finish_and_clear();
+
+    let mut report = format!(
+        "# lolnmpc robustness study\n\nCases: {}. Seeds per case: {} (the same for every controller and scenario). \
+         RMSE is the mean over the flights; a crashed flight counts up to its crash.\n\n",
+        cases.iter().map(Case::name).collect::<Vec<_>>().join(", "),
+        args.seeds
+    );
+    report.push_str(&robustness_table(&rows));
+    report.push_str("\n## Scenarios\n\n");
+    for scenario in &scenarios {
+        report.push_str(&format!("- `{}`: {}\n", scenario.name(), scenario.description()));
+    }
+    report.push_str("\n## Crashes\n\n");
+    let crashes: Vec<String> =
+        rows.iter().flat_map(|r| r.crashes.iter().map(move |c| format!("- {} {}: {c}\n", r.scenario, r.controller))).collect();
+    report.push_str(&if crashes.is_empty() { "none\n".to_string() } else { crashes.concat() });
+    report.push_str("\n## Tuning\n\n");
+    for tuning in &controllers {
+        report.push_str(&format!("- {}\n", tuning.describe()));
+    }
+    print!("{report}");
+    std::fs::create_dir_all(&args.out)?;
+    std::fs::write(args.out.join("report.md"), &report)?;
+    std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&robustness_json(&rows))?)?;
+    eprintln!("wrote {}/report.md, summary.json and flights/", args.out.display());
+    Ok(())
+}
