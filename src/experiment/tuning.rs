@@ -45,12 +45,12 @@ pub const BODY_RATE_WEIGHT: f64 = 0.2;
 pub const LOL_RATE_COMMAND_WEIGHT: f64 = 0.1;
 
 /// The experiments' stage weight overrides of `model`, chosen per controller
-/// by the same sweep (`scripts/tuning-sweep`, docs/tuning.md): the grid
-/// rotor thrust {0.2, 0.05, 0.02, 0.01, 0.005} x body rate {2, 0.5, 0.2,
-/// 0.1} for both controllers, and for lol the rate command {12, 3, 1, 0.3,
-/// 0.1, 0.03}, on cpc_fig8_3.5g, pmm_fig8_slanted_3.5g and poly_fig8_3.5g
-/// (seed 0), keeping the lowest mean RMSE with no crash. Position, attitude
-/// and velocity weights and every terminal weight stay the paper's.
+/// by the same sweep (`scripts/tuning-sweep`, docs/tuning.md): lol's rate
+/// command over {12, 3, 1, 0.3, 0.1, 0.03}, then the same 12 (rotor thrust,
+/// body rate) points for both controllers, on cpc_fig8_3.5g,
+/// pmm_fig8_slanted_3.5g and poly_fig8_3.5g (seed 0), keeping the lowest
+/// mean RMSE with no crash. Position, attitude and velocity weights and
+/// every terminal weight stay the paper's.
 pub fn tuned_stage_weights(model: &str) -> Vec<(String, f64)> {
     let mut weights = Vec::new();
     let mut set = |names: &[&str], weight: f64| weights.extend(names.iter().map(|n| (n.to_string(), weight)));
