@@ -1,7 +1,7 @@
 //! Tuning files: bad keys and values are errors naming file and key; the
 //! shipped files parse, name real parameters and are applied by `Tuning::paper`.
 
-use lolnmpc::experiment::Tuning;
+use lolnmpc::experiment::{Tuning, MODEL_DRAG_Z};
 use lolnmpc::ident::parse_tuning_file;
 use lolnmpc::models::{lol::Lol, Model};
 
@@ -58,12 +58,14 @@ fn shipped_lol_file_names_lol_parameters_and_is_applied() {
         );
     }
     let tuning = Tuning::paper("lol");
-    assert_eq!(tuning.params, params);
+    // The file's parameters first, then the body-z drag every controller flies.
+    let drag = [("drag_z".to_string(), MODEL_DRAG_Z)];
+    assert_eq!(tuning.params, [params.as_slice(), &drag].concat());
     assert!(
         tuning.describe().contains("identified"),
         "{}",
         tuning.describe()
     );
     assert!(tuning.settings().is_ok());
-    assert!(Tuning::paper("standard").params.is_empty());
+    assert_eq!(Tuning::paper("standard").params, drag);
 }

@@ -32,7 +32,7 @@ pub use invariants::{check_command, RATE_COMMAND_LIMITS};
 pub use trajectories::{case_trajectory, pmm_speed_cap, TrajectorySource, REFERENCE_DT};
 pub use tuning::{
     tuned_stage_weights, Tuning, BODY_RATE_WEIGHT, LOL_COLLECTIVE_WEIGHT, LOL_INTEGRAL_RELAXATION_NODE,
-    LOL_RATE_COMMAND_WEIGHT, ROTOR_THRUST_WEIGHT,
+    LOL_RATE_COMMAND_WEIGHT, MODEL_DRAG_Z, ROTOR_THRUST_WEIGHT,
 };
 pub use batch::{flight_seed, run_study, FlightResult, StudySpec};
 pub use paper_table::{paper_row, PaperRow, PAPER_AVERAGE_GAIN, PAPER_MAX_GAIN, PAPER_TABLE};

@@ -65,6 +65,16 @@ pub fn tuned_stage_weights(model: &str) -> Vec<(String, f64)> {
     weights
 }
 
+/// The body-z drag coefficient (N s/m) every controller's model flies with,
+/// instead of the paper NMPC's 1.5: the plant's own body drag along z
+/// (PARAMETERS.md section 1: 0.70; rotor drag has no z component). The
+/// paper's x and y coefficients (0.38, 0.47) are kept: they lie within the
+/// plant's body plus rotor drag (0.43-0.57, 0.50-0.64 N s/m between hover
+/// and 3.5 g). Measured on the tuning cases (`scripts/tuning-sweep <model> -
+/// p.drag_z=0.7`, docs/tuning.md): mean RMSE standard 0.1110 -> 0.0931 m,
+/// lol 0.1394 -> 0.0642 m.
+pub const MODEL_DRAG_Z: f64 = 0.70;
+
 /// A controller as the experiments fly it: a model and its settings overrides.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tuning {
@@ -85,20 +95,22 @@ pub struct Tuning {
 impl Tuning {
     /// The documented default tuning of `model`: the paper's horizon (10 x
     /// 0.02 s, 5 x 0.04 s, 5 x 0.08 s), the paper's bounds and NMPC model
-    /// parameters, the paper's weights but for [`tuned_stage_weights`]; lol
-    /// additionally uses the paper code's integral relaxation. The
-    /// parameters of the model's shipped tuning file ([`TUNING_FILES`], e.g.
-    /// the identified `config/tuning/lol.toml`) override the defaults.
+    /// parameters but for the body-z drag ([`MODEL_DRAG_Z`]), the paper's
+    /// weights but for [`tuned_stage_weights`]; lol additionally uses the
+    /// paper code's integral relaxation. The parameters of the model's
+    /// shipped tuning file ([`TUNING_FILES`], e.g. the identified
+    /// `config/tuning/lol.toml`) override the defaults.
     ///
     /// # Panics
     /// If a shipped tuning file is bad (the message names the file and key);
     /// `tests/ident_tuning_file.rs` checks that every shipped file parses.
     pub fn paper(model: &str) -> Self {
-        let (params_file, params) = match shipped_params(model) {
+        let (params_file, mut params) = match shipped_params(model) {
             Ok(Some((file, params))) => (Some(file), params),
             Ok(None) => (None, Vec::new()),
             Err(message) => panic!("{message}"),
         };
+        params.push(("drag_z".to_string(), MODEL_DRAG_Z));
         Self {
             model: model.to_string(),
             integral_relaxation: (model == "lol").then_some(LOL_INTEGRAL_RELAXATION_NODE),
@@ -159,9 +171,9 @@ impl Tuning {
     pub fn describe(&self) -> String {
         let mut parts = vec![match self.params_file {
             Some(file) => format!(
-                "paper horizon, weights (but the stage weights below, from scripts/tuning-sweep) and bounds (codegen defaults); low-level model parameters identified against the plant ({file}, `lolnmpc identify`)"
+                "paper horizon, weights (but the stage weights below, from scripts/tuning-sweep) and bounds (codegen defaults); low-level model parameters identified against the plant ({file}, `lolnmpc identify`); body-z drag set to the plant's"
             ),
-            None => "paper horizon, weights (but the stage weights below, from scripts/tuning-sweep), bounds and model parameters (codegen defaults)".to_string(),
+            None => "paper horizon, weights (but the stage weights below, from scripts/tuning-sweep), bounds and model parameters (codegen defaults; body-z drag set to the plant's)".to_string(),
         }];
         if let Some(node) = self.integral_relaxation {
             parts.push(format!("integral relaxation from node {node}"));
