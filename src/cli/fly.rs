@@ -118,5 +118,8 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     );
     println!("flight log      {}", log_path.display());
     println!("figures         {}, {}", path_png.display(), error_png.display());
-    Ok(())
+    match &summary.first_violation {
+        None => Ok(()),
+        Some(first) => Err(format!("{} ticks broke the command invariants, first {first}", summary.invariant_violations).into()),
+    }
 }

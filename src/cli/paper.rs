@@ -12,7 +12,7 @@ use crate::experiment::plots::{
     MeanStd, PredictionCurve, TickTimes,
 };
 use crate::experiment::{
-    cell, compute_table, markdown_table, run_study, summary_json, Case, FlightResult, Scenario, StudySpec,
+    cell, check_invariants, compute_table, markdown_table, run_study, summary_json, Case, FlightResult, Scenario, StudySpec,
     TrajectorySource, Tuning,
 };
 use crate::sim::VehicleConfig;
@@ -107,7 +107,7 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
         args.out.display(),
         started.elapsed().as_secs_f64()
     );
-    Ok(())
+    check_invariants(&results).map_err(Into::into)
 }
 
 /// The study's figures into `dir`: a path per case, the RMSE bars, the

@@ -9,7 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::CliError;
 use crate::experiment::{
-    robustness_json, robustness_table, run_study, Case, RobustnessRow, Scenario, StudySpec, TrajectorySource, Tuning,
+    check_invariants, robustness_json, robustness_table, run_study, Case, RobustnessRow, Scenario, StudySpec, TrajectorySource, Tuning,
 };
 use crate::sim::VehicleConfig;
 
@@ -73,6 +73,7 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
             .map_err(|e| e.to_string())?,
     );
     let mut rows = Vec::new();
+    let mut broken = Vec::new();
     for (i, scenario) in scenarios.iter().enumerate() {
         bar.set_message(scenario.name());
         let spec = StudySpec {
@@ -86,6 +87,9 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
         };
         let results = run_study(&spec, &|done, _| bar.set_position((i * per_scenario + done) as u64))?;
         rows.extend(args.models.iter().map(|m| RobustnessRow::of(*scenario, m, &results)));
+        if let Err(message) = check_invariants(&results) {
+            broken.push(format!("{scenario}: {message}"));
+        }
     }
     bar.finish_and_clear();
 
@@ -113,5 +117,9 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
     std::fs::write(args.out.join("report.md"), &report)?;
     std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&robustness_json(&rows))?)?;
     eprintln!("wrote {}/report.md, summary.json and flights/", args.out.display());
-    Ok(())
+    if broken.is_empty() {
+        Ok(())
+    } else {
+        Err(broken.join("\n").into())
+    }
 }

@@ -36,4 +36,4 @@ pub use tuning::{
 };
 pub use batch::{flight_seed, run_study, FlightResult, StudySpec};
 pub use paper_table::{paper_row, PaperRow, PAPER_AVERAGE_GAIN, PAPER_MAX_GAIN, PAPER_TABLE};
-pub use report::{cell, compute_table, gain_percent, markdown_table, summary_json, CellStats};
+pub use report::{cell, check_invariants, compute_table, gain_percent, markdown_table, summary_json, CellStats};

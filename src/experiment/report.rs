@@ -143,7 +143,7 @@ pub fn markdown_table(results: &[FlightResult], cases: &[Case], baseline: &str, 
 /// Compute time and robustness per controller over every tick of the study.
 pub fn compute_table(results: &[FlightResult], controllers: &[String]) -> String {
     let mut out = String::from(
-        "| controller | ticks | median (ms) | p99 (ms) | max (ms) | fallback ticks | crashed flights | motor-saturated ticks |\n|---|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| controller | ticks | median (ms) | p99 (ms) | max (ms) | fallback ticks | solver failures | invariant violations | crashed flights | motor-saturated ticks |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for controller in controllers {
         let flights: Vec<&FlightResult> = results.iter().filter(|r| &r.controller == controller).collect();
@@ -154,17 +154,43 @@ pub fn compute_table(results: &[FlightResult], controllers: &[String]) -> String
         times.sort_by(f64::total_cmp);
         let _ = writeln!(
             out,
-            "| {controller} | {} | {:.2} | {:.2} | {:.2} | {} | {} | {} |",
+            "| {controller} | {} | {:.2} | {:.2} | {:.2} | {} | {} | {} | {} | {} |",
             times.len(),
             percentile(&times, 0.5) / 1e3,
             percentile(&times, 0.99) / 1e3,
             times[times.len() - 1] / 1e3,
             flights.iter().map(|r| r.summary.fallback_ticks).sum::<u64>(),
+            flights.iter().map(|r| r.summary.solver_failures).sum::<u64>(),
+            flights.iter().map(|r| r.summary.invariant_violations).sum::<u64>(),
             flights.iter().filter(|r| r.summary.crash.is_some()).count(),
             flights.iter().map(|r| r.summary.saturated_ticks).sum::<u64>(),
         );
     }
     out
+}
+
+/// `Err` naming every flight whose commands broke an invariant
+/// (`check_command`) and its first violation; `Ok` when none did.
+pub fn check_invariants(results: &[FlightResult]) -> Result<(), String> {
+    let broken: Vec<String> = results
+        .iter()
+        .filter(|r| r.summary.invariant_violations > 0)
+        .map(|r| {
+            format!(
+                "{} {} seed {}: {} ticks, first {}",
+                r.case,
+                r.controller,
+                r.seed,
+                r.summary.invariant_violations,
+                r.summary.first_violation.as_deref().unwrap_or("?")
+            )
+        })
+        .collect();
+    if broken.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{} flights broke the command invariants:\n{}", broken.len(), broken.join("\n")))
+    }
 }
 
 /// The JSON summary: one record per flight.
