@@ -45,9 +45,25 @@ pub struct FunctionView {
     pub summary: String,
     /// Its arguments, inputs then outputs.
     pub args: Vec<ArgView>,
+    /// The typed parameter list (`x: &[f64; NX], dt: f64, ...`).
+    pub params: String,
+    /// The argument names as a call's argument list (`x, dt, ...`).
+    pub call: String,
     /// The statements of its body.
     pub statements: Vec<String>,
+    /// Whether it also gets an AVX variant chosen at run time on x86-64
+    /// (see [`AVX_VARIANT`]); its body is then `<name>_portable`.
+    pub avx: bool,
 }
+
+/// The functions that get an AVX variant, chosen at run time on x86-64 CPUs
+/// that have it: the RK4 integrators, the bulk of each linearisation
+/// (thousands of straight-line ops with far more live values than SSE2's 16
+/// registers). AVX's three-operand encoding drops most register copies; the
+/// ops and their order are the same (Rust never fuses or reassociates float
+/// ops), so results are bit-identical. The other functions are too small
+/// for the dispatch to pay.
+const AVX_VARIANT: &[&str] = &["step", "step_sens"];
 
 /// One argument of a generated function.
 pub struct ArgView {
@@ -85,6 +101,8 @@ pub fn model_view(ir: &ModelIr, file: &str) -> Result<ModelView, IrError> {
             args.push(arg(&output.name, &size_expr(*rows, *cols), false, true, &function_path));
         }
         let body = emit::body(function, &scalar);
+        let params: Vec<String> = args.iter().map(|a| format!("{}: {}", a.name, a.typed)).collect();
+        let call: Vec<&str> = args.iter().map(|a| a.name.as_str()).collect();
         let counts: Vec<String> = body.op_counts.iter().map(|(op, n)| format!("{op} {n}")).collect();
         functions.push(FunctionView {
             name: function.name.clone(),
@@ -96,8 +114,11 @@ pub fn model_view(ir: &ModelIr, file: &str) -> Result<ModelView, IrError> {
                 function.work_size,
                 if counts.is_empty() { "no ops".to_string() } else { counts.join(", ") }
             ),
+            params: params.join(", "),
+            call: call.join(", "),
             args,
             statements: body.statements,
+            avx: AVX_VARIANT.contains(&function.name.as_str()),
         });
     }
     Ok(ModelView {

@@ -7,6 +7,7 @@
 //! [`DimensionError`]; nothing is read or written then.
 
 mod by_name;
+mod cpu;
 mod dimension_error;
 #[cfg(test)]
 mod emitter_ops;
