@@ -69,8 +69,8 @@ fn binary(op: BinaryOp, a: &str, b: &str) -> String {
 const DECLARATION_BATCH: usize = 100;
 
 /// The body of a generated function: batched declarations of the bindings,
-/// one single assignment per computed value, one assignment per dense output
-/// entry (structural zeros written as `0.0`).
+/// one single assignment per computed value, one assignment per structural
+/// nonzero of the outputs and, if asked, the structural zeros written as `0.0`.
 pub struct Body {
     /// The statements, in order.
     pub statements: Vec<String>,
@@ -79,15 +79,19 @@ pub struct Body {
 }
 
 /// Renders `function` (validated: every read slot was written before).
-/// `scalar[i]` says input `i` is passed as an `f64` rather than an array.
-pub fn body(function: &FunctionIr, scalar: &[bool]) -> Body {
+/// `scalar[i]` says input `i` is passed as an `f64` rather than an array;
+/// `writes_zeros` says the structural zeros of the outputs are written too
+/// (`Signature::writes_zeros`).
+pub fn body(function: &FunctionIr, scalar: &[bool], writes_zeros: bool) -> Body {
     let mut statements = Vec::new();
     let mut op_counts = BTreeMap::new();
     let mut slots: HashMap<usize, String> = HashMap::new();
     let mut next = 0usize;
     let dense: Vec<Vec<usize>> = function.outputs.iter().map(|o| o.dense_indices()).collect();
-    for output in &function.outputs {
-        statements.extend(zero_fills(&output.name, output.dense_len(), &output.dense_indices()));
+    if writes_zeros {
+        for output in &function.outputs {
+            statements.extend(zero_fills(&output.name, output.dense_len(), &output.dense_indices()));
+        }
     }
     for instruction in &function.instructions {
         *op_counts.entry(instruction.op_name()).or_insert(0) += 1;

@@ -100,13 +100,17 @@ pub fn model_view(ir: &ModelIr, file: &str) -> Result<ModelView, IrError> {
             }
             args.push(arg(&output.name, &size_expr(*rows, *cols), false, true, &function_path));
         }
-        let body = emit::body(function, &scalar);
+        let body = emit::body(function, &scalar, signature.writes_zeros);
         let params: Vec<String> = args.iter().map(|a| format!("{}: {}", a.name, a.typed)).collect();
         let call: Vec<&str> = args.iter().map(|a| a.name.as_str()).collect();
         let counts: Vec<String> = body.op_counts.iter().map(|(op, n)| format!("{op} {n}")).collect();
         functions.push(FunctionView {
             name: function.name.clone(),
-            doc: signature.doc.to_string(),
+            doc: if signature.writes_zeros {
+                signature.doc.to_string()
+            } else {
+                format!("{} Writes only the structural nonzeros: the rest of each output buffer must be zero.", signature.doc)
+            },
             summary: format!(
                 "{}: {} instructions, work_size {}; {}",
                 function.name,

@@ -41,6 +41,15 @@ pub struct Signature {
     pub inputs: &'static [(&'static str, Size)],
     /// Output names, rows and columns, in order.
     pub outputs: &'static [(&'static str, Size, Size)],
+    /// Whether the generated function writes the structural zeros of its
+    /// outputs (as `0.0`). If not, it writes only the structural nonzeros
+    /// (as CasADi's C does) and every other entry keeps what the caller's
+    /// buffer held, so the buffer must be zero there: allocated zeroed and
+    /// written only by this function of this model. Only the residual and
+    /// constraint Jacobians do that: they are mostly structural zeros
+    /// (`lol`: 432 of 460 in `residual_jac.jx`), and writing those took two
+    /// thirds of the function's time.
+    pub writes_zeros: bool,
 }
 
 use Size::*;
@@ -57,78 +66,91 @@ pub const SIGNATURES: &[Signature] = &[
         doc: "Continuous dynamics `xdot = f(x, u, p)`.",
         inputs: X_U_P,
         outputs: &[("xdot", Nx, One)],
+        writes_zeros: true,
     },
     Signature {
         name: "step",
         doc: "One explicit RK4 step of length `dt`.",
         inputs: STEP_INPUTS,
         outputs: &[("x_next", Nx, One)],
+        writes_zeros: true,
     },
     Signature {
         name: "step_sens",
         doc: "One RK4 step and its sensitivities `a = dx+/dx` (NX x NX), `b = dx+/du` (NX x NU).",
         inputs: STEP_INPUTS,
         outputs: &[("x_next", Nx, One), ("a", Nx, Nx), ("b", Nx, Nu)],
+        writes_zeros: true,
     },
     Signature {
         name: "residual",
         doc: "Stage residual `y(x, u; xref, uref)` (NY); the cost is `sum w_i y_i^2`.",
         inputs: RESIDUAL_INPUTS,
         outputs: &[("y", Ny, One)],
+        writes_zeros: true,
     },
     Signature {
         name: "residual_jac",
         doc: "Stage residual and its Jacobians `jx` (NY x NX), `ju` (NY x NU).",
         inputs: RESIDUAL_INPUTS,
         outputs: &[("y", Ny, One), ("jx", Ny, Nx), ("ju", Ny, Nu)],
+        writes_zeros: false,
     },
     Signature {
         name: "terminal_residual",
         doc: "Terminal residual `y_e(x; xref)` (NYE).",
         inputs: TERMINAL_INPUTS,
         outputs: &[("y", Nye, One)],
+        writes_zeros: true,
     },
     Signature {
         name: "terminal_residual_jac",
         doc: "Terminal residual and its Jacobian `jx` (NYE x NX).",
         inputs: TERMINAL_INPUTS,
         outputs: &[("y", Nye, One), ("jx", Nye, Nx)],
+        writes_zeros: false,
     },
     Signature {
         name: "constraints",
         doc: "Path constraints `h(x, u)` (NH), bounded by `CONSTRAINT_BOUNDS`.",
         inputs: X_U_P,
         outputs: &[("h", Nh, One)],
+        writes_zeros: true,
     },
     Signature {
         name: "constraints_jac",
         doc: "Path constraints and their Jacobians `jx` (NH x NX), `ju` (NH x NU).",
         inputs: X_U_P,
         outputs: &[("h", Nh, One), ("jx", Nh, Nx), ("ju", Nh, Nu)],
+        writes_zeros: false,
     },
     Signature {
         name: "command",
         doc: "The low-level command (collective thrust, body rates) from the first planned input `u0`, the current state `x0` and the predicted state at node 1, `x1`.",
         inputs: &[("x0", Nx), ("u0", Nu), ("x1", Nx), ("p", Np)],
         outputs: &[("cmd", Command, One)],
+        writes_zeros: true,
     },
     Signature {
         name: "rotor_thrusts",
         doc: "Predicted rotor thrusts (N) at `(x, u)`.",
         inputs: X_U_P,
         outputs: &[("f", Rotors, One)],
+        writes_zeros: true,
     },
     Signature {
         name: "reference",
         doc: "Stage reference `(xref, uref)` from a flat full-state reference `r`.",
         inputs: &[("r", Reference), ("p", Np)],
         outputs: &[("xref", Nx, One), ("uref", Nu, One)],
+        writes_zeros: true,
     },
     Signature {
         name: "state_from_measurement",
         doc: "Model state from a measurement vector `meas`.",
         inputs: &[("meas", Measurement), ("p", Np)],
         outputs: &[("x", Nx, One)],
+        writes_zeros: true,
     },
 ];
 

@@ -5,6 +5,12 @@
 //! column-major (nalgebra's layout): entry `(i, j)` of an `r x c` matrix is at
 //! `j * r + i`. A slice of the wrong length is misuse and returns
 //! [`DimensionError`]; nothing is read or written then.
+//!
+//! The residual and constraint Jacobians ([`Model::residual_jac`],
+//! [`Model::terminal_residual_jac`], [`Model::constraints_jac`]) write only
+//! their structural nonzeros: pass buffers that are zero elsewhere (allocated
+//! zeroed and written only by that function of that model). Every other
+//! function writes every entry of its outputs.
 
 mod by_name;
 mod cpu;
@@ -105,6 +111,9 @@ pub trait Model: Send + Sync + 'static {
     /// Stage residual `y(x, u; xref, uref)` (NY); the cost is `sum w_i y_i^2`.
     fn residual(x: &[f64], u: &[f64], p: &[f64], xref: &[f64], uref: &[f64], y: &mut [f64]) -> Result<(), DimensionError>;
     /// Stage residual and its Jacobians `jx` (NY x NX), `ju` (NY x NU).
+    ///
+    /// Writes only the structural nonzeros of the Jacobians: their buffers
+    /// must be zero elsewhere (see the [module docs](self)).
     #[allow(clippy::too_many_arguments)]
     fn residual_jac(
         x: &[f64],
@@ -119,10 +128,16 @@ pub trait Model: Send + Sync + 'static {
     /// Terminal residual `y_e(x; xref)` (NYE).
     fn terminal_residual(x: &[f64], p: &[f64], xref: &[f64], y: &mut [f64]) -> Result<(), DimensionError>;
     /// Terminal residual and its Jacobian `jx` (NYE x NX).
+    ///
+    /// Writes only the structural nonzeros of the Jacobians: their buffers
+    /// must be zero elsewhere (see the [module docs](self)).
     fn terminal_residual_jac(x: &[f64], p: &[f64], xref: &[f64], y: &mut [f64], jx: &mut [f64]) -> Result<(), DimensionError>;
     /// Path constraints `h(x, u)` (NH), bounded by [`Model::CONSTRAINT_BOUNDS`].
     fn constraints(x: &[f64], u: &[f64], p: &[f64], h: &mut [f64]) -> Result<(), DimensionError>;
     /// Path constraints and their Jacobians `jx` (NH x NX), `ju` (NH x NU).
+    ///
+    /// Writes only the structural nonzeros of the Jacobians: their buffers
+    /// must be zero elsewhere (see the [module docs](self)).
     #[allow(clippy::too_many_arguments)]
     fn constraints_jac(
         x: &[f64],

@@ -7,7 +7,10 @@ use super::dense::{gemm_nn, gemm_tn, gemv_t, set_identity};
 use super::stage_data::OcpData;
 use crate::models::{DimensionError, Model};
 
-/// Scratch buffers of [`linearise`], allocated once.
+/// Scratch buffers of [`linearise`], allocated once. The residual
+/// Jacobians write only their structural nonzeros (`Signature::writes_zeros`),
+/// so each has its own zeroed buffer: `jx`, `ju` for the stage residual,
+/// `jxe` for the terminal one.
 #[derive(Debug, Clone)]
 pub struct LineariseWork {
     x: Vec<f64>,
@@ -18,6 +21,7 @@ pub struct LineariseWork {
     y: Vec<f64>,
     jx: Vec<f64>,
     ju: Vec<f64>,
+    jxe: Vec<f64>,
     wjx: Vec<f64>,
     wju: Vec<f64>,
 }
@@ -33,8 +37,9 @@ impl LineariseWork {
             b1: vec![0.0; nx * nu],
             a_tmp: vec![0.0; nx * nx],
             y: vec![0.0; ny],
-            jx: vec![0.0; ny * nx],
-            ju: vec![0.0; ny * nu],
+            jx: vec![0.0; cfg.ny * nx],
+            ju: vec![0.0; cfg.ny * nu],
+            jxe: vec![0.0; cfg.nye * nx],
             wjx: vec![0.0; ny * nx],
             wju: vec![0.0; ny * nu],
         }
@@ -83,7 +88,7 @@ pub fn linearise<M: Model>(
 
         let x = &data.xbar[k * nx..(k + 1) * nx];
         let (xr, ur) = (&xref[k * nx..(k + 1) * nx], &uref[k * nu..(k + 1) * nu]);
-        M::residual_jac(x, u, p, xr, ur, &mut w.y[..ny], &mut w.jx[..ny * nx], &mut w.ju[..ny * nu])?;
+        M::residual_jac(x, u, p, xr, ur, &mut w.y[..ny], &mut w.jx, &mut w.ju)?;
         let scale = cfg.stage_cost_scale[k];
         weigh_rows(ny, &cfg.stage_weights, scale, &w.jx[..ny * nx], &mut w.wjx[..ny * nx]);
         weigh_rows(ny, &cfg.stage_weights, scale, &w.ju[..ny * nu], &mut w.wju[..ny * nu]);
@@ -105,9 +110,9 @@ pub fn linearise<M: Model>(
     }
     let x = &data.xbar[n * nx..(n + 1) * nx];
     let xr = &xref[n * nx..(n + 1) * nx];
-    M::terminal_residual_jac(x, cfg.stage_params(n), xr, &mut w.y[..nye], &mut w.jx[..nye * nx])?;
-    weigh_rows(nye, &cfg.terminal_weights, 1.0, &w.jx[..nye * nx], &mut w.wjx[..nye * nx]);
-    gemm_tn(nx, nx, nye, 1.0, &w.jx, &w.wjx, 0.0, &mut data.q[n * nx * nx..(n + 1) * nx * nx]);
+    M::terminal_residual_jac(x, cfg.stage_params(n), xr, &mut w.y[..nye], &mut w.jxe)?;
+    weigh_rows(nye, &cfg.terminal_weights, 1.0, &w.jxe, &mut w.wjx[..nye * nx]);
+    gemm_tn(nx, nx, nye, 1.0, &w.jxe, &w.wjx, 0.0, &mut data.q[n * nx * nx..(n + 1) * nx * nx]);
     gemv_t(nye, nx, 1.0, &w.wjx, &w.y, 0.0, &mut data.qx[n * nx..(n + 1) * nx]);
     Ok(())
 }
