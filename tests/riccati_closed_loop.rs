@@ -70,8 +70,8 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
                         solver.inputs()[k]
                     );
                 }
-                let (l, u) = solver.row_multipliers();
-                tally.active += usize::from(l.iter().chain(u).any(|v| *v > 1e-3));
+                let ((l, u), (bl, bu)) = (solver.row_multipliers(), solver.box_multipliers());
+                tally.active += usize::from(l.iter().chain(u).chain(bl).chain(bu).any(|v| *v > 1e-3));
                 tally.compared += 1;
             }
             TickStatus::PreviousPlan(Failure::Solver(s))

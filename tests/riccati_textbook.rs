@@ -22,8 +22,13 @@ impl Lcg {
 
 /// A random stable-ish OCP: `A = I + 0.1 G`, dense `B`, SPD `[Q S; S' R]`, random linear terms.
 fn random_qp(seed: u64, n: usize, nx: usize, nu: usize, ng: &[usize]) -> OcpQp {
+    random_boxed_qp(seed, n, nx, nu, &vec![Vec::new(); n + 1], ng)
+}
+
+/// [`random_qp`] with box bounds on the entries `boxes[k]` of `[u_k; x_k]` (unbounded).
+fn random_boxed_qp(seed: u64, n: usize, nx: usize, nu: usize, boxes: &[Vec<usize>], ng: &[usize]) -> OcpQp {
     let mut g = Lcg(seed);
-    let mut qp = OcpQp::new(n, nx, nu, ng).unwrap();
+    let mut qp = OcpQp::with_boxes(n, nx, nu, boxes, ng).unwrap();
     for k in 0..n {
         for j in 0..nx {
             for i in 0..nx {
@@ -81,6 +86,7 @@ fn kkt_residual(qp: &OcpQp, s: &RiccatiSolver) -> f64 {
     let (n, nx, nu) = (qp.horizon(), qp.nx(), qp.nu());
     let (x, u, pi) = (s.states(), s.inputs(), s.dynamics_multipliers());
     let (laml, lamu) = s.row_multipliers();
+    let (bl, bu) = s.box_multipliers();
     let mat = |v: &[f64], r: usize, c: usize| DMatrix::from_column_slice(r, c, v);
     let vec = |v: &[f64]| DVector::from_column_slice(v);
     let mut worst = 0.0f64;
@@ -94,6 +100,7 @@ fn kkt_residual(qp: &OcpQp, s: &RiccatiSolver) -> f64 {
         let cx = mat(qp.cx_k(k), ng, nx);
         let lam = vec(&laml[o..o + ng]) - vec(&lamu[o..o + ng]);
         let mut cw = &cx * &xk;
+        let mut stat_u = DVector::<f64>::zeros(nu);
         let mut rx = mat(&qp.q[k * nx * nx..(k + 1) * nx * nx], nx, nx) * &xk
             + vec(&qp.qx[k * nx..(k + 1) * nx])
             - cx.transpose() * &lam;
@@ -116,10 +123,38 @@ fn kkt_residual(qp: &OcpQp, s: &RiccatiSolver) -> f64 {
                 + vec(&qp.qu[k * nu..(k + 1) * nu])
                 + b.transpose() * &pik
                 - cu.transpose() * &lam;
-            ru.iter().for_each(|v| upd(*v));
+            stat_u = ru;
             let gap = a * &xk + b * &uk + vec(&qp.c[k * nx..(k + 1) * nx])
                 - vec(&x[(k + 1) * nx..(k + 2) * nx]);
             gap.iter().for_each(|v| upd(*v));
+        }
+        // Box bounds: feasibility, signs, complementarity, and their multipliers in stationarity.
+        let mut ru_box = DVector::<f64>::zeros(nu);
+        for (t, &i) in qp.box_index(k).iter().enumerate() {
+            let c = qp.box_offset(k) + t;
+            let (lo, hi, l, h) = (qp.box_lower[c], qp.box_upper[c], bl[c], bu[c]);
+            let w = if i < nu { u[k * nu + i] } else { x[k * nx + i - nu] };
+            if i < nu {
+                ru_box[i] -= l - h;
+            } else {
+                rx[i - nu] -= l - h;
+            }
+            upd((lo - w).max(0.0));
+            upd((w - hi).max(0.0));
+            upd(l.min(0.0));
+            upd(h.min(0.0));
+            if lo.is_finite() {
+                upd(l * (w - lo));
+            }
+            if hi.is_finite() {
+                upd(h * (hi - w));
+            }
+        }
+        if k < n {
+            // The input part of stationarity, with the box multipliers.
+            for j in 0..nu {
+                upd(stat_u[j] + ru_box[j]);
+            }
         }
         if k > 0 {
             rx.iter().for_each(|v| upd(*v));
@@ -310,4 +345,59 @@ fn contradictory_bounds_are_reported_infeasible() {
     let out = s.solve(&qp);
     assert_eq!(out.status, QpStatus::PrimalInfeasible, "{out:?}");
     assert!(!out.status.is_usable());
+}
+
+/// The bounds of [`boxed`] given as box bounds instead of single-entry rows.
+fn boxed_as_boxes(seed: u64, n: usize, nx: usize, nu: usize, umax: f64, xmax: f64) -> OcpQp {
+    let boxes: Vec<Vec<usize>> = (0..=n)
+        .map(|k| {
+            let mut b: Vec<usize> = if k < n { (0..nu).collect() } else { Vec::new() };
+            if k > 0 {
+                b.push(nu);
+            }
+            b
+        })
+        .collect();
+    let mut qp = random_boxed_qp(seed, n, nx, nu, &boxes, &vec![0; n + 1]);
+    qp.x0.iter_mut().for_each(|v| *v *= 0.2);
+    qp.c.iter_mut().for_each(|v| *v *= 0.1);
+    for k in 0..=n {
+        let o = qp.box_offset(k);
+        for (t, &i) in qp.box_index(k).to_vec().iter().enumerate() {
+            let m = if i < nu { umax } else { xmax };
+            (qp.box_lower[o + t], qp.box_upper[o + t]) = (-m, m);
+        }
+    }
+    qp
+}
+
+#[test]
+fn box_bounds_solve_like_the_same_bounds_as_rows() {
+    let mut active_seen = 0;
+    for seed in 10..30 {
+        let (n, nx, nu) = (12, 6, 3);
+        let (rows, boxes) = (boxed(seed, n, nx, nu, 0.3, 0.8), boxed_as_boxes(seed, n, nx, nu, 0.3, 0.8));
+        let (mut a, mut b) = (RiccatiSolver::new(&rows, &settings()), RiccatiSolver::new(&boxes, &settings()));
+        assert_eq!(a.solve(&rows).status, QpStatus::Solved, "seed {seed}");
+        assert_eq!(b.solve(&boxes).status, QpStatus::Solved, "seed {seed}");
+        let r = kkt_residual(&boxes, &b);
+        assert!(r < 1e-6, "seed {seed}: KKT residual {r:e}");
+        for (i, (ua, ub)) in a.inputs().iter().zip(b.inputs()).enumerate() {
+            assert!((ua - ub).abs() < 1e-6, "seed {seed}: u[{i}] rows {ua} vs boxes {ub}");
+        }
+        let (l, u) = b.box_multipliers();
+        active_seen += l.iter().chain(u).filter(|v| **v > 1e-4).count();
+    }
+    assert!(active_seen > 20, "too few active boxes ({active_seen}) for the test to mean anything");
+}
+
+#[test]
+fn misplaced_boxes_are_rejected_with_the_node_and_entry() {
+    // A state box at node 0 (x_0 is fixed), an input box at node N, an index out of range.
+    for (k, i) in [(0usize, 2usize), (3, 0), (1, 9)] {
+        let mut boxes = vec![Vec::new(); 4];
+        boxes[k].push(i);
+        let err = OcpQp::with_boxes(3, 2, 2, &boxes, &[0; 4]).unwrap_err();
+        assert!(err.contains(&format!("boxes[{k}][0] = {i}")), "{err}");
+    }
 }

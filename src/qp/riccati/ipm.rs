@@ -54,6 +54,7 @@ impl RiccatiSolver {
         let start = Instant::now();
         let s = &self.settings;
         let k = &mut self.kkt;
+        k.load(qp);
         k.cold_start(qp);
         let scale = k.scales(qp);
         let mut it = 0;
@@ -139,9 +140,14 @@ impl RiccatiSolver {
         self.kkt.multipliers()
     }
 
-    /// Row multipliers of the last solve (lower and upper ends; zero for infinite ends).
+    /// General-row multipliers of the last solve (lower and upper ends; zero for infinite ends).
     pub fn row_multipliers(&self) -> (&[f64], &[f64]) {
         self.kkt.row_multipliers()
+    }
+
+    /// Box-bound multipliers of the last solve (lower and upper ends; zero for infinite ends).
+    pub fn box_multipliers(&self) -> (&[f64], &[f64]) {
+        self.kkt.box_multipliers()
     }
 }
 

@@ -1,11 +1,17 @@
 //! The iterate of the interior-point method on [`OcpQp`] and the operations
 //! one iteration needs: residuals, the reduced Hessian, Newton directions
 //! through the Riccati recursion, step lengths and the update.
+//!
+//! Every inequality is one entry of flat arrays: the box bounds of all nodes
+//! first (indices `0..nb`), then the general rows (`nb..nb + ng`). A box adds
+//! a diagonal entry to the reduced Hessian and reads one variable; a general
+//! row adds `C' d C` and reads `C w`.
 
 use super::ipm::Scales;
+use super::kernels::{mul_add, profile};
 use super::recursion::{LqData, Riccati};
 use super::OcpQp;
-use crate::ocp::dense::{gemm_tn, gemv_n, gemv_t};
+use crate::ocp::dense::{gemv_n, gemv_t};
 
 /// Infinity norms of the KKT residuals and the mean complementarity.
 #[derive(Debug, Clone, Copy)]
@@ -14,9 +20,9 @@ pub(crate) struct Residuals {
     pub stat: f64,
     /// Dynamics.
     pub dyn_: f64,
-    /// Row slacks.
+    /// Inequality slacks.
     pub ineq: f64,
-    /// Mean `s * lam` over the finite row ends.
+    /// Mean `s * lam` over the finite bound ends.
     pub mu: f64,
     /// Duality gap `sum s * lam`.
     pub gap: f64,
@@ -24,10 +30,7 @@ pub(crate) struct Residuals {
 
 impl Residuals {
     pub fn is_finite(&self) -> bool {
-        self.stat.is_finite()
-            && self.dyn_.is_finite()
-            && self.ineq.is_finite()
-            && self.mu.is_finite()
+        self.stat.is_finite() && self.dyn_.is_finite() && self.ineq.is_finite() && self.mu.is_finite()
     }
 }
 
@@ -37,10 +40,17 @@ pub(crate) struct Kkt {
     n: usize,
     nx: usize,
     nu: usize,
+    /// Number of box bounds (the first entries of every inequality array).
+    nb: usize,
     active: usize,
+    ab: Vec<f64>,
+    abt: Vec<f64>,
+    range: Vec<(usize, usize)>,
     x: Vec<f64>,
     u: Vec<f64>,
     pi: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
     has_l: Vec<bool>,
     has_u: Vec<bool>,
     sl: Vec<f64>,
@@ -67,24 +77,42 @@ pub(crate) struct Kkt {
     dlamu: Vec<f64>,
     aff: [Vec<f64>; 4],
     row: Vec<f64>,
-    dcx: Vec<f64>,
-    dcu: Vec<f64>,
+    /// `[A B]' v` scratch.
+    tc: Vec<f64>,
+    /// Per node, the entries of `w_k = [x_k; u_k]` some general row reads (`nnz[k]` of them).
+    nz: Vec<usize>,
+    nnz: Vec<usize>,
+    /// `diag(d) [Cx Cu]` restricted to the `nz` columns, and its Gram matrix.
+    cc: Vec<f64>,
+    gram: Vec<f64>,
     riccati: Riccati,
 }
 
 impl Kkt {
     pub fn new(qp: &OcpQp) -> Self {
-        let (n, nx, nu, m) = (qp.horizon(), qp.nx(), qp.nu(), qp.rows());
+        let (n, nx, nu) = (qp.horizon(), qp.nx(), qp.nu());
+        let m = qp.boxes() + qp.rows();
         let ng_max = (0..=n).map(|k| qp.ng(k)).max().unwrap_or(0);
         let v = |len: usize| vec![0.0; len];
         Self {
             n,
             nx,
             nu,
+            nb: qp.boxes(),
             active: 0,
+            ab: v(n * nx * (nx + nu)),
+            abt: v(n * nx * (nx + nu)),
+            tc: v(nx + nu),
+            nz: vec![0; (n + 1) * (nx + nu)],
+            nnz: vec![0; n + 1],
+            cc: v(ng_max * (nx + nu)),
+            gram: v((nx + nu) * (nx + nu)),
+            range: vec![(0, 0); n * (nx + nu)],
             x: v((n + 1) * nx),
             u: v(n * nu),
             pi: v(n * nx),
+            lo: v(m),
+            hi: v(m),
             has_l: vec![false; m],
             has_u: vec![false; m],
             sl: v(m),
@@ -111,8 +139,6 @@ impl Kkt {
             dlamu: v(m),
             aff: [v(m), v(m), v(m), v(m)],
             row: v(m),
-            dcx: v(ng_max * nx),
-            dcu: v(ng_max * nu),
             riccati: Riccati::new(n, nx, nu),
         }
     }
@@ -129,117 +155,151 @@ impl Kkt {
         &self.pi
     }
 
+    /// Multipliers of the lower and upper ends of the box bounds.
+    pub fn box_multipliers(&self) -> (&[f64], &[f64]) {
+        (&self.laml[..self.nb], &self.lamu[..self.nb])
+    }
+
+    /// Multipliers of the lower and upper ends of the general rows.
     pub fn row_multipliers(&self) -> (&[f64], &[f64]) {
-        (&self.laml, &self.lamu)
+        (&self.laml[self.nb..], &self.lamu[self.nb..])
+    }
+
+    /// Reads the problem's dynamics (`[A B]` and its column profiles) and bounds.
+    pub fn load(&mut self, qp: &OcpQp) {
+        let (nx, nu) = (self.nx, self.nu);
+        let (xx, xu, nc) = (nx * nx, nx * nu, nx + nu);
+        for k in 0..self.n {
+            let ab = &mut self.ab[k * nx * nc..(k + 1) * nx * nc];
+            ab[..xx].copy_from_slice(&qp.a[k * xx..(k + 1) * xx]);
+            ab[xx..].copy_from_slice(&qp.b[k * xu..(k + 1) * xu]);
+            let abt = &mut self.abt[k * nx * nc..(k + 1) * nx * nc];
+            for j in 0..nc {
+                self.range[k * nc + j] = profile(&ab[j * nx..(j + 1) * nx]);
+                for i in 0..nx {
+                    abt[i * nc + j] = ab[j * nx + i];
+                }
+            }
+        }
+        for k in 0..=self.n {
+            let ng = qp.ng(k);
+            let (cx, cu) = (qp.cx_k(k), if k < self.n { qp.cu_k(k) } else { &[][..] });
+            let nz = &mut self.nz[k * nc..(k + 1) * nc];
+            let mut count = 0;
+            for j in 0..nc {
+                let col = if j < nx { &cx[j * ng..(j + 1) * ng] } else { cu.get((j - nx) * ng..(j - nx + 1) * ng).unwrap_or(&[]) };
+                if col.iter().any(|v| *v != 0.0) {
+                    nz[count] = j;
+                    count += 1;
+                }
+            }
+            self.nnz[k] = count;
+        }
+        let nb = self.nb;
+        self.lo[..nb].copy_from_slice(&qp.box_lower);
+        self.hi[..nb].copy_from_slice(&qp.box_upper);
+        self.lo[nb..].copy_from_slice(&qp.lower);
+        self.hi[nb..].copy_from_slice(&qp.upper);
+        self.active = 0;
+        for i in 0..self.lo.len() {
+            self.has_l[i] = self.lo[i].is_finite();
+            self.has_u[i] = self.hi[i].is_finite();
+            self.active += usize::from(self.has_l[i]) + usize::from(self.has_u[i]);
+        }
+    }
+
+    /// `x_{k+1} = A x_k + B u_k + c_k` from `x_0 = x0` for the current `u`.
+    fn roll_out(&mut self, qp: &OcpQp) {
+        let (nx, nu) = (self.nx, self.nu);
+        let nc = nx + nu;
+        self.x[..nx].copy_from_slice(&qp.x0);
+        for k in 0..self.n {
+            let (ab, range) = (&self.ab[k * nx * nc..(k + 1) * nx * nc], &self.range[k * nc..(k + 1) * nc]);
+            let (prev, next) = self.x.split_at_mut((k + 1) * nx);
+            let xn = &mut next[..nx];
+            xn.copy_from_slice(&qp.c[k * nx..(k + 1) * nx]);
+            mul_add(nx, ab, &range[..nx], 1.0, &prev[k * nx..], xn);
+            mul_add(nx, &ab[nx * nx..], &range[nx..], 1.0, &self.u[k * nu..(k + 1) * nu], xn);
+        }
     }
 
     /// `u = 0`, states rolled out from `x0`, `pi = 0`, slacks `max(slack, 1)`, multipliers 1.
     pub fn cold_start(&mut self, qp: &OcpQp) {
-        let nx = self.nx;
         self.u.fill(0.0);
         self.pi.fill(0.0);
-        self.x[..nx].copy_from_slice(&qp.x0);
-        for k in 0..self.n {
-            let (prev, next) = self.x.split_at_mut((k + 1) * nx);
-            let xn = &mut next[..nx];
-            xn.copy_from_slice(&qp.c[k * nx..(k + 1) * nx]);
-            gemv_n(
-                nx,
-                nx,
-                1.0,
-                &qp.a[k * nx * nx..(k + 1) * nx * nx],
-                &prev[k * nx..],
-                1.0,
-                xn,
-            );
-        }
-        self.row_values(qp);
-        self.active = 0;
-        for i in 0..qp.rows() {
-            self.has_l[i] = qp.lower[i].is_finite();
-            self.has_u[i] = qp.upper[i].is_finite();
-            let (cw, lo, hi) = (self.cw[i], qp.lower[i], qp.upper[i]);
-            self.sl[i] = if self.has_l[i] {
-                (cw - lo).max(1.0)
-            } else {
-                1.0
-            };
-            self.su[i] = if self.has_u[i] {
-                (hi - cw).max(1.0)
-            } else {
-                1.0
-            };
-            self.laml[i] = if self.has_l[i] { 1.0 } else { 0.0 };
-            self.lamu[i] = if self.has_u[i] { 1.0 } else { 0.0 };
-            self.active += usize::from(self.has_l[i]) + usize::from(self.has_u[i]);
+        self.roll_out(qp);
+        self.values(qp);
+        for i in 0..self.lo.len() {
+            let (cw, has_l, has_u) = (self.cw[i], self.has_l[i], self.has_u[i]);
+            self.sl[i] = if has_l { (cw - self.lo[i]).max(1.0) } else { 1.0 };
+            self.su[i] = if has_u { (self.hi[i] - cw).max(1.0) } else { 1.0 };
+            self.laml[i] = if has_l { 1.0 } else { 0.0 };
+            self.lamu[i] = if has_u { 1.0 } else { 0.0 };
         }
     }
 
     /// The tolerance scales of `qp`.
     pub fn scales(&self, qp: &OcpQp) -> Scales {
-        let amax = |v: &[f64]| {
-            v.iter()
-                .filter(|x| x.is_finite())
-                .fold(0.0f64, |m, x| m.max(x.abs()))
-        };
+        let amax = |v: &[f64]| v.iter().filter(|x| x.is_finite()).fold(0.0f64, |m, x| m.max(x.abs()));
         let cost = 1.0 + amax(&qp.qx).max(amax(&qp.qu));
-        let primal = 1.0
-            + amax(&qp.c)
-                .max(amax(&qp.x0))
-                .max(amax(&qp.lower))
-                .max(amax(&qp.upper));
+        let primal = 1.0 + amax(&qp.c).max(amax(&qp.x0)).max(amax(&self.lo)).max(amax(&self.hi));
         Scales { cost, primal }
     }
 
-    /// `cw = Cx x + Cu u`, node by node.
-    fn row_values(&mut self, qp: &OcpQp) {
-        let (n, nx, nu) = (self.n, self.nx, self.nu);
+    /// `out` = the values of every inequality for the step `(x, u)`: boxes read
+    /// their variable, rows `Cx x + Cu u`.
+    fn constraint_values(qp: &OcpQp, nb: usize, x: &[f64], u: &[f64], out: &mut [f64]) {
+        let (n, nx, nu) = (qp.horizon(), qp.nx(), qp.nu());
         for k in 0..=n {
-            let (o, ng) = (qp.row_offset(k), qp.ng(k));
+            let o = qp.box_offset(k);
+            for (v, &i) in out[o..o + qp.nb(k)].iter_mut().zip(qp.box_index(k)) {
+                *v = if i < nu { u[k * nu + i] } else { x[k * nx + i - nu] };
+            }
+            let (o, ng) = (nb + qp.row_offset(k), qp.ng(k));
             if ng == 0 {
                 continue;
             }
-            let cw = &mut self.cw[o..o + ng];
-            gemv_n(
-                ng,
-                nx,
-                1.0,
-                qp.cx_k(k),
-                &self.x[k * nx..(k + 1) * nx],
-                0.0,
-                cw,
-            );
+            let cw = &mut out[o..o + ng];
+            gemv_n(ng, nx, 1.0, qp.cx_k(k), &x[k * nx..(k + 1) * nx], 0.0, cw);
             if k < n {
-                gemv_n(
-                    ng,
-                    nu,
-                    1.0,
-                    qp.cu_k(k),
-                    &self.u[k * nu..(k + 1) * nu],
-                    1.0,
-                    cw,
-                );
+                gemv_n(ng, nu, 1.0, qp.cu_k(k), &u[k * nu..(k + 1) * nu], 1.0, cw);
             }
         }
     }
 
+    /// `gx += C' v`, `gu += C' v` over every inequality of node `k` (`v` over all inequalities).
+    fn add_transposed(qp: &OcpQp, nb: usize, k: usize, v: &[f64], gx: &mut [f64], gu: &mut [f64], alpha: f64) {
+        let (nx, nu) = (qp.nx(), qp.nu());
+        let o = qp.box_offset(k);
+        for (vi, &i) in v[o..o + qp.nb(k)].iter().zip(qp.box_index(k)) {
+            if i < nu {
+                gu[i] += alpha * vi;
+            } else {
+                gx[i - nu] += alpha * vi;
+            }
+        }
+        let (o, ng) = (nb + qp.row_offset(k), qp.ng(k));
+        if ng > 0 {
+            gemv_t(ng, nx, alpha, qp.cx_k(k), &v[o..o + ng], 1.0, gx);
+            if k < qp.horizon() {
+                gemv_t(ng, nu, alpha, qp.cu_k(k), &v[o..o + ng], 1.0, gu);
+            }
+        }
+    }
+
+    fn values(&mut self, qp: &OcpQp) {
+        Self::constraint_values(qp, self.nb, &self.x, &self.u, &mut self.cw);
+    }
+
     /// Every residual at the current iterate (stored for the directions).
     pub fn residuals(&mut self, qp: &OcpQp) -> Residuals {
-        let (n, nx, nu) = (self.n, self.nx, self.nu);
-        let (xx, xu, uu) = (nx * nx, nx * nu, nu * nu);
-        self.row_values(qp);
+        let (n, nx, nu, nb) = (self.n, self.nx, self.nu, self.nb);
+        let (xx, xu, uu, nc) = (nx * nx, nx * nu, nu * nu, nx + nu);
+        self.values(qp);
         let (mut ineq, mut comp) = (0.0f64, 0.0);
-        for i in 0..qp.rows() {
-            self.rl[i] = if self.has_l[i] {
-                self.cw[i] - qp.lower[i] - self.sl[i]
-            } else {
-                0.0
-            };
-            self.ru[i] = if self.has_u[i] {
-                qp.upper[i] - self.cw[i] - self.su[i]
-            } else {
-                0.0
-            };
+        for i in 0..self.lo.len() {
+            self.rl[i] = if self.has_l[i] { self.cw[i] - self.lo[i] - self.sl[i] } else { 0.0 };
+            self.ru[i] = if self.has_u[i] { self.hi[i] - self.cw[i] - self.su[i] } else { 0.0 };
             ineq = ineq.max(self.rl[i].abs()).max(self.ru[i].abs());
             comp += self.sl[i] * self.laml[i] + self.su[i] * self.lamu[i];
             self.row[i] = self.laml[i] - self.lamu[i];
@@ -247,156 +307,132 @@ impl Kkt {
         let mut stat = 0.0f64;
         let mut dyn_ = 0.0f64;
         for k in 0..=n {
-            let (o, ng) = (qp.row_offset(k), qp.ng(k));
             let xk = &self.x[k * nx..(k + 1) * nx];
             let rx = &mut self.rdx[k * nx..(k + 1) * nx];
             rx.copy_from_slice(&qp.qx[k * nx..(k + 1) * nx]);
             gemv_n(nx, nx, 1.0, &qp.q[k * xx..(k + 1) * xx], xk, 1.0, rx);
-            gemv_t(ng, nx, -1.0, qp.cx_k(k), &self.row[o..o + ng], 1.0, rx);
             if k > 0 {
-                rx.iter_mut()
-                    .zip(&self.pi[(k - 1) * nx..k * nx])
-                    .for_each(|(r, p)| *r -= p);
+                rx.iter_mut().zip(&self.pi[(k - 1) * nx..k * nx]).for_each(|(r, p)| *r -= p);
             }
             if k < n {
+                let ru = &mut self.rdu[k * nu..(k + 1) * nu];
+                let (ab, range) = (&self.ab[k * nx * nc..(k + 1) * nx * nc], &self.range[k * nc..(k + 1) * nc]);
                 let uk = &self.u[k * nu..(k + 1) * nu];
                 let pik = &self.pi[k * nx..(k + 1) * nx];
                 gemv_n(nx, nu, 1.0, &qp.s[k * xu..(k + 1) * xu], uk, 1.0, rx);
-                gemv_t(nx, nx, 1.0, &qp.a[k * xx..(k + 1) * xx], pik, 1.0, rx);
-                let ru = &mut self.rdu[k * nu..(k + 1) * nu];
+                gemv_n(nc, nx, 1.0, &self.abt[k * nx * nc..(k + 1) * nx * nc], pik, 0.0, &mut self.tc);
+                rx.iter_mut().zip(&self.tc[..nx]).for_each(|(r, t)| *r += t);
                 ru.copy_from_slice(&qp.qu[k * nu..(k + 1) * nu]);
+                ru.iter_mut().zip(&self.tc[nx..]).for_each(|(r, t)| *r += t);
                 gemv_n(nu, nu, 1.0, &qp.r[k * uu..(k + 1) * uu], uk, 1.0, ru);
                 gemv_t(nx, nu, 1.0, &qp.s[k * xu..(k + 1) * xu], xk, 1.0, ru);
-                gemv_t(nx, nu, 1.0, &qp.b[k * xu..(k + 1) * xu], pik, 1.0, ru);
-                gemv_t(ng, nu, -1.0, qp.cu_k(k), &self.row[o..o + ng], 1.0, ru);
+                Self::add_transposed(qp, nb, k, &self.row, rx, ru, -1.0);
                 stat = ru.iter().fold(stat, |m, v| m.max(v.abs()));
                 // e_k = -(A x_k + B u_k + c_k - x_{k+1}).
                 let e = &mut self.e[k * nx..(k + 1) * nx];
                 e.copy_from_slice(&self.x[(k + 1) * nx..(k + 2) * nx]);
-                e.iter_mut()
-                    .zip(&qp.c[k * nx..(k + 1) * nx])
-                    .for_each(|(v, c)| *v -= c);
-                gemv_n(nx, nx, -1.0, &qp.a[k * xx..(k + 1) * xx], xk, 1.0, e);
-                gemv_n(nx, nu, -1.0, &qp.b[k * xu..(k + 1) * xu], uk, 1.0, e);
+                e.iter_mut().zip(&qp.c[k * nx..(k + 1) * nx]).for_each(|(v, c)| *v -= c);
+                mul_add(nx, ab, &range[..nx], -1.0, xk, e);
+                mul_add(nx, &ab[xx..], &range[nx..], -1.0, uk, e);
                 dyn_ = e.iter().fold(dyn_, |m, v| m.max(v.abs()));
+            } else {
+                Self::add_transposed(qp, nb, k, &self.row, rx, &mut [], -1.0);
             }
             if k > 0 {
-                stat = self.rdx[k * nx..(k + 1) * nx]
-                    .iter()
-                    .fold(stat, |m, v| m.max(v.abs()));
+                stat = self.rdx[k * nx..(k + 1) * nx].iter().fold(stat, |m, v| m.max(v.abs()));
             }
         }
-        let mu = if self.active > 0 {
-            comp / self.active as f64
-        } else {
-            0.0
-        };
-        Residuals {
-            stat,
-            dyn_,
-            ineq,
-            mu,
-            gap: comp,
-        }
+        let mu = if self.active > 0 { comp / self.active as f64 } else { 0.0 };
+        Residuals { stat, dyn_, ineq, mu, gap: comp }
     }
 
     /// Reduced Hessian `H + C' diag(lam/s) C` and its Riccati factorisation;
     /// false if it is not positive definite.
     pub fn factorise(&mut self, qp: &OcpQp) -> bool {
-        let (n, nx, nu) = (self.n, self.nx, self.nu);
+        let (n, nx, nu, nb) = (self.n, self.nx, self.nu, self.nb);
+        let (xx, xu, uu, nc) = (nx * nx, nx * nu, nu * nu, nx + nu);
         self.hq.copy_from_slice(&qp.q);
         self.hs.copy_from_slice(&qp.s);
         self.hr.copy_from_slice(&qp.r);
-        for i in 0..qp.rows() {
-            let wl = if self.has_l[i] {
-                self.laml[i] / self.sl[i]
-            } else {
-                0.0
-            };
-            let wu = if self.has_u[i] {
-                self.lamu[i] / self.su[i]
-            } else {
-                0.0
-            };
+        for i in 0..self.lo.len() {
+            let wl = if self.has_l[i] { self.laml[i] / self.sl[i] } else { 0.0 };
+            let wu = if self.has_u[i] { self.lamu[i] / self.su[i] } else { 0.0 };
             self.row[i] = wl + wu;
         }
         for k in 0..=n {
-            let (o, ng) = (qp.row_offset(k), qp.ng(k));
+            let o = qp.box_offset(k);
+            for (d, &i) in self.row[o..o + qp.nb(k)].iter().zip(qp.box_index(k)) {
+                if i < nu {
+                    self.hr[k * uu + i * nu + i] += d;
+                } else {
+                    let j = i - nu;
+                    self.hq[k * xx + j * nx + j] += d;
+                }
+            }
+            let (o, ng) = (nb + qp.row_offset(k), qp.ng(k));
             if ng == 0 {
                 continue;
             }
+            // C' diag(d) C over the columns the rows read, scattered into [Q S; S' R].
             let d = &self.row[o..o + ng];
-            let cx = qp.cx_k(k);
-            scale_rows(ng, nx, d, cx, &mut self.dcx);
-            gemm_tn(
-                nx,
-                nx,
-                ng,
-                1.0,
-                cx,
-                &self.dcx,
-                1.0,
-                &mut self.hq[k * nx * nx..(k + 1) * nx * nx],
-            );
-            if k < n {
-                let cu = qp.cu_k(k);
-                scale_rows(ng, nu, d, cu, &mut self.dcu);
-                gemm_tn(
-                    nx,
-                    nu,
-                    ng,
-                    1.0,
-                    cx,
-                    &self.dcu,
-                    1.0,
-                    &mut self.hs[k * nx * nu..(k + 1) * nx * nu],
-                );
-                gemm_tn(
-                    nu,
-                    nu,
-                    ng,
-                    1.0,
-                    cu,
-                    &self.dcu,
-                    1.0,
-                    &mut self.hr[k * nu * nu..(k + 1) * nu * nu],
-                );
+            let (cx, cu) = (qp.cx_k(k), if k < n { qp.cu_k(k) } else { &[][..] });
+            let nz = &self.nz[k * nc..k * nc + self.nnz[k]];
+            let p = nz.len();
+            for (t, &j) in nz.iter().enumerate() {
+                let col = if j < nx { &cx[j * ng..(j + 1) * ng] } else { &cu[(j - nx) * ng..(j - nx + 1) * ng] };
+                for r in 0..ng {
+                    self.cc[t * ng + r] = col[r];
+                }
+            }
+            for b in 0..p {
+                for a in 0..=b {
+                    let mut sum = 0.0;
+                    for r in 0..ng {
+                        sum += self.cc[a * ng + r] * d[r] * self.cc[b * ng + r];
+                    }
+                    self.gram[b * p + a] = sum;
+                }
+            }
+            for (b, &jb) in nz.iter().enumerate() {
+                for (a, &ja) in nz.iter().enumerate().take(b + 1) {
+                    let v = self.gram[b * p + a];
+                    // ja <= jb: x-x into Q (both triangles), x-u into S, u-u into R (both triangles).
+                    if jb < nx {
+                        self.hq[k * xx + jb * nx + ja] += v;
+                        if ja != jb {
+                            self.hq[k * xx + ja * nx + jb] += v;
+                        }
+                    } else if ja < nx {
+                        self.hs[k * xu + (jb - nx) * nx + ja] += v;
+                    } else {
+                        let (ia, ib) = (ja - nx, jb - nx);
+                        self.hr[k * uu + ib * nu + ia] += v;
+                        if ia != ib {
+                            self.hr[k * uu + ia * nu + ib] += v;
+                        }
+                    }
+                }
             }
         }
-        let lq = LqData {
-            a: &qp.a,
-            b: &qp.b,
-            hq: &self.hq,
-            hs: &self.hs,
-            hr: &self.hr,
-        };
+        let lq = LqData { ab: &self.ab, abt: &self.abt, range: &self.range, hq: &self.hq, hs: &self.hs, hr: &self.hr };
         self.riccati.factorise(&lq)
     }
 
     /// The Newton direction for the complementarity target `target_mu`, with the
     /// Mehrotra second-order term of the stored affine direction if `corrector`.
     pub fn direction(&mut self, qp: &OcpQp, target_mu: f64, corrector: bool) {
-        let (n, nx, nu) = (self.n, self.nx, self.nu);
-        let m = qp.rows();
-        for i in 0..m {
+        let (n, nx, nu, nb) = (self.n, self.nx, self.nu, self.nb);
+        for i in 0..self.lo.len() {
             let mut ev = 0.0;
             if self.has_l[i] {
-                let rc = self.sl[i] * self.laml[i] - target_mu
-                    + if corrector {
-                        self.aff[0][i] * self.aff[2][i]
-                    } else {
-                        0.0
-                    };
+                let second = if corrector { self.aff[0][i] * self.aff[2][i] } else { 0.0 };
+                let rc = self.sl[i] * self.laml[i] - target_mu + second;
                 self.dlaml[i] = rc; // complementarity residual, kept for the recovery below
                 ev += (rc + self.laml[i] * self.rl[i]) / self.sl[i];
             }
             if self.has_u[i] {
-                let rc = self.su[i] * self.lamu[i] - target_mu
-                    + if corrector {
-                        self.aff[1][i] * self.aff[3][i]
-                    } else {
-                        0.0
-                    };
+                let second = if corrector { self.aff[1][i] * self.aff[3][i] } else { 0.0 };
+                let rc = self.su[i] * self.lamu[i] - target_mu + second;
                 self.dlamu[i] = rc;
                 ev -= (rc + self.lamu[i] * self.ru[i]) / self.su[i];
             }
@@ -405,72 +441,17 @@ impl Kkt {
         self.gx.copy_from_slice(&self.rdx);
         self.gu.copy_from_slice(&self.rdu);
         for k in 0..=n {
-            let (o, ng) = (qp.row_offset(k), qp.ng(k));
-            gemv_t(
-                ng,
-                nx,
-                1.0,
-                qp.cx_k(k),
-                &self.row[o..o + ng],
-                1.0,
-                &mut self.gx[k * nx..(k + 1) * nx],
-            );
+            let gx = &mut self.gx[k * nx..(k + 1) * nx];
             if k < n {
-                gemv_t(
-                    ng,
-                    nu,
-                    1.0,
-                    qp.cu_k(k),
-                    &self.row[o..o + ng],
-                    1.0,
-                    &mut self.gu[k * nu..(k + 1) * nu],
-                );
+                Self::add_transposed(qp, nb, k, &self.row, gx, &mut self.gu[k * nu..(k + 1) * nu], 1.0);
+            } else {
+                Self::add_transposed(qp, nb, k, &self.row, gx, &mut [], 1.0);
             }
         }
-        let lq = LqData {
-            a: &qp.a,
-            b: &qp.b,
-            hq: &self.hq,
-            hs: &self.hs,
-            hr: &self.hr,
-        };
-        self.riccati.solve(
-            &lq,
-            &self.gx,
-            &self.gu,
-            &self.e,
-            &mut self.dx,
-            &mut self.du,
-            &mut self.dpi,
-        );
-        for k in 0..=n {
-            let (o, ng) = (qp.row_offset(k), qp.ng(k));
-            if ng == 0 {
-                continue;
-            }
-            let dcw = &mut self.row[o..o + ng];
-            gemv_n(
-                ng,
-                nx,
-                1.0,
-                qp.cx_k(k),
-                &self.dx[k * nx..(k + 1) * nx],
-                0.0,
-                dcw,
-            );
-            if k < n {
-                gemv_n(
-                    ng,
-                    nu,
-                    1.0,
-                    qp.cu_k(k),
-                    &self.du[k * nu..(k + 1) * nu],
-                    1.0,
-                    dcw,
-                );
-            }
-        }
-        for i in 0..m {
+        let lq = LqData { ab: &self.ab, abt: &self.abt, range: &self.range, hq: &self.hq, hs: &self.hs, hr: &self.hr };
+        self.riccati.solve(&lq, &self.gx, &self.gu, &self.e, &mut self.dx, &mut self.du, &mut self.dpi);
+        Self::constraint_values(qp, nb, &self.dx, &self.du, &mut self.row);
+        for i in 0..self.lo.len() {
             if self.has_l[i] {
                 self.dsl[i] = self.rl[i] + self.row[i];
                 self.dlaml[i] = -(self.dlaml[i] + self.laml[i] * self.dsl[i]) / self.sl[i];
@@ -489,12 +470,7 @@ impl Kkt {
     /// The largest step in `[0, 1]` keeping every slack and multiplier nonnegative.
     pub fn max_step(&self) -> f64 {
         let mut alpha = 1.0f64;
-        for (v, d) in [
-            (&self.sl, &self.dsl),
-            (&self.su, &self.dsu),
-            (&self.laml, &self.dlaml),
-            (&self.lamu, &self.dlamu),
-        ] {
+        for (v, d) in [(&self.sl, &self.dsl), (&self.su, &self.dsu), (&self.laml, &self.dlaml), (&self.lamu, &self.dlamu)] {
             for (vi, di) in v.iter().zip(d.iter()) {
                 if *di < 0.0 {
                     alpha = alpha.min(-vi / di);
@@ -550,20 +526,8 @@ impl Kkt {
         finite
     }
 
-    /// The largest row multiplier.
+    /// The largest bound multiplier.
     pub fn max_dual(&self) -> f64 {
-        self.laml
-            .iter()
-            .chain(&self.lamu)
-            .fold(0.0f64, |m, v| m.max(*v))
-    }
-}
-
-/// `out = diag(d) c` for `c: rows x cols`.
-fn scale_rows(rows: usize, cols: usize, d: &[f64], c: &[f64], out: &mut [f64]) {
-    for j in 0..cols {
-        for i in 0..rows {
-            out[j * rows + i] = d[i] * c[j * rows + i];
-        }
+        self.laml.iter().chain(&self.lamu).fold(0.0f64, |m, v| m.max(*v))
     }
 }

@@ -8,6 +8,7 @@
 //! [`RiccatiSolver::new`] a solve allocates nothing.
 
 mod ipm;
+mod kernels;
 mod kkt;
 mod problem;
 mod recursion;

@@ -1,11 +1,14 @@
 //! The OCP-structured QP in stage-wise form, the data the Riccati solver reads.
 
 /// `min sum_k 1/2 [x;u]' [Q S; S' R] [x;u] + qx' x + qu' u + 1/2 x_N' Q_N x_N + qx_N' x_N`
-/// subject to `x_0 = x0`, `x_{k+1} = A_k x_k + B_k u_k + c_k` and, at every
-/// node `k = 0..=N`, `lower_k <= Cx_k x_k + Cu_k u_k <= upper_k` (`Cu_N` is empty).
+/// subject to `x_0 = x0`, `x_{k+1} = A_k x_k + B_k u_k + c_k`, at every node
+/// `k = 0..=N` the box bounds `box_lower <= w_k[i] <= box_upper` on chosen
+/// entries `i` of `w_k = [u_k; x_k]` (inputs first, as in HPIPM's `idxb`) and
+/// the general rows `lower_k <= Cx_k x_k + Cu_k u_k <= upper_k` (`Cu_N` is empty).
 ///
-/// Matrices are flat column-major blocks. A bound end that is infinite is
-/// ignored; box bounds are rows with a single entry.
+/// Box bounds cost the solver a diagonal term, general rows a dense product:
+/// give every single-variable bound as a box. Matrices are flat column-major
+/// blocks. A bound end that is infinite is ignored.
 #[derive(Debug, Clone)]
 pub struct OcpQp {
     n: usize,
@@ -13,6 +16,8 @@ pub struct OcpQp {
     nu: usize,
     ng: Vec<usize>,
     row_offset: Vec<usize>,
+    box_offset: Vec<usize>,
+    box_index: Vec<usize>,
     /// `A_k`, `N` blocks of `NX x NX`.
     pub a: Vec<f64>,
     /// `B_k`, `N` blocks of `NX x NU`.
@@ -31,43 +36,73 @@ pub struct OcpQp {
     pub qu: Vec<f64>,
     /// The fixed initial state.
     pub x0: Vec<f64>,
+    /// Lower ends of every box bound, node after node (`-inf` for none).
+    pub box_lower: Vec<f64>,
+    /// Upper ends of every box bound, node after node (`+inf` for none).
+    pub box_upper: Vec<f64>,
     /// `Cx_k`, one `ng_k x NX` block per node, concatenated.
     pub cx: Vec<f64>,
     /// `Cu_k`, one `ng_k x NU` block per node `k < N`, concatenated.
     pub cu: Vec<f64>,
-    /// Lower ends of every row, node after node (`-inf` for none).
+    /// Lower ends of every general row, node after node (`-inf` for none).
     pub lower: Vec<f64>,
-    /// Upper ends of every row, node after node (`+inf` for none).
+    /// Upper ends of every general row, node after node (`+inf` for none).
     pub upper: Vec<f64>,
 }
 
 impl OcpQp {
-    /// Zero data for horizon `n`, `nx` states, `nu` inputs and `ng[k]` rows at
-    /// node `k` (`ng.len() == n + 1`); every row starts unbounded.
+    /// Zero data for horizon `n`, `nx` states, `nu` inputs, no box bounds and
+    /// `ng[k]` general rows at node `k` (`ng.len() == n + 1`); every row starts unbounded.
     pub fn new(n: usize, nx: usize, nu: usize, ng: &[usize]) -> Result<Self, String> {
-        if ng.len() != n + 1 {
+        Self::with_boxes(n, nx, nu, &vec![Vec::new(); n + 1], ng)
+    }
+
+    /// Zero data as [`OcpQp::new`], plus box bounds: `boxes[k]` lists the
+    /// entries of `w_k = [u_k; x_k]` bounded at node `k` (index `i < NU` is
+    /// input `i`, `i >= NU` is state `i - NU`; node `N` has states only, node 0
+    /// inputs only since `x_0` is fixed). Every box starts unbounded.
+    pub fn with_boxes(n: usize, nx: usize, nu: usize, boxes: &[Vec<usize>], ng: &[usize]) -> Result<Self, String> {
+        if ng.len() != n + 1 || boxes.len() != n + 1 {
             return Err(format!(
-                "OcpQp::new: ng has {} entries, expected N + 1 = {}",
+                "OcpQp: ng has {} entries and boxes {}, expected N + 1 = {} each",
                 ng.len(),
+                boxes.len(),
                 n + 1
             ));
         }
         if n == 0 || nx == 0 || nu == 0 {
-            return Err(format!(
-                "OcpQp::new: found N = {n}, NX = {nx}, NU = {nu}, expected all >= 1"
-            ));
+            return Err(format!("OcpQp: found N = {n}, NX = {nx}, NU = {nu}, expected all >= 1"));
         }
-        let mut row_offset = vec![0; n + 2];
-        for k in 0..=n {
-            row_offset[k + 1] = row_offset[k] + ng[k];
+        for (k, idx) in boxes.iter().enumerate() {
+            let (lo, hi) = match k {
+                0 => (0, nu),
+                _ if k == n => (nu, nu + nx),
+                _ => (0, nu + nx),
+            };
+            for (j, &i) in idx.iter().enumerate() {
+                if !(lo..hi).contains(&i) || idx[..j].contains(&i) {
+                    return Err(format!(
+                        "OcpQp: boxes[{k}][{j}] = {i}, expected a distinct index of w_{k} in {lo}..{hi}"
+                    ));
+                }
+            }
         }
-        let m = row_offset[n + 1];
-        let m_u = row_offset[n];
+        let offsets = |len: &dyn Fn(usize) -> usize| {
+            let mut o = vec![0; n + 2];
+            for k in 0..=n {
+                o[k + 1] = o[k] + len(k);
+            }
+            o
+        };
+        let row_offset = offsets(&|k| ng[k]);
+        let box_offset = offsets(&|k| boxes[k].len());
+        let (m, m_u, nb) = (row_offset[n + 1], row_offset[n], box_offset[n + 1]);
         Ok(Self {
             n,
             nx,
             nu,
             ng: ng.to_vec(),
+            box_index: boxes.concat(),
             a: vec![0.0; n * nx * nx],
             b: vec![0.0; n * nx * nu],
             c: vec![0.0; n * nx],
@@ -77,11 +112,14 @@ impl OcpQp {
             qx: vec![0.0; (n + 1) * nx],
             qu: vec![0.0; n * nu],
             x0: vec![0.0; nx],
+            box_lower: vec![f64::NEG_INFINITY; nb],
+            box_upper: vec![f64::INFINITY; nb],
             cx: vec![0.0; m * nx],
             cu: vec![0.0; m_u * nu],
             lower: vec![f64::NEG_INFINITY; m],
             upper: vec![f64::INFINITY; m],
             row_offset,
+            box_offset,
         })
     }
 
@@ -100,19 +138,39 @@ impl OcpQp {
         self.nu
     }
 
-    /// Rows at node `k`.
+    /// General rows at node `k`.
     pub fn ng(&self, k: usize) -> usize {
         self.ng[k]
     }
 
-    /// Index of node `k`'s first row among all rows.
+    /// Index of node `k`'s first general row among all rows.
     pub fn row_offset(&self, k: usize) -> usize {
         self.row_offset[k]
     }
 
-    /// Total number of rows.
+    /// Total number of general rows.
     pub fn rows(&self) -> usize {
         self.row_offset[self.n + 1]
+    }
+
+    /// Box bounds at node `k`.
+    pub fn nb(&self, k: usize) -> usize {
+        self.box_offset[k + 1] - self.box_offset[k]
+    }
+
+    /// Index of node `k`'s first box among all boxes.
+    pub fn box_offset(&self, k: usize) -> usize {
+        self.box_offset[k]
+    }
+
+    /// Total number of box bounds.
+    pub fn boxes(&self) -> usize {
+        self.box_offset[self.n + 1]
+    }
+
+    /// The bounded entries of `w_k = [u_k; x_k]` at node `k`.
+    pub fn box_index(&self, k: usize) -> &[usize] {
+        &self.box_index[self.box_offset[k]..self.box_offset[k + 1]]
     }
 
     /// `Cx_k` (`ng_k x NX`).
@@ -138,10 +196,9 @@ impl OcpQp {
     /// Whether every number (bounds excepted, which may be infinite but not NaN) is finite.
     pub fn is_finite(&self) -> bool {
         let data = [
-            &self.a, &self.b, &self.c, &self.q, &self.s, &self.r, &self.qx, &self.qu, &self.x0,
-            &self.cx, &self.cu,
+            &self.a, &self.b, &self.c, &self.q, &self.s, &self.r, &self.qx, &self.qu, &self.x0, &self.cx, &self.cu,
         ];
         data.iter().all(|v| v.iter().all(|x| x.is_finite()))
-            && self.lower.iter().chain(&self.upper).all(|x| !x.is_nan())
+            && self.lower.iter().chain(&self.upper).chain(&self.box_lower).chain(&self.box_upper).all(|x| !x.is_nan())
     }
 }

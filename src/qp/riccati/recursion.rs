@@ -2,11 +2,14 @@
 //! one interior-point step: factorise once per iteration, then solve for any
 //! number of right-hand sides (predictor and corrector).
 //!
-//! With stage Hessian `[Q S; S' R]` and `P_N = Q_N`, backwards:
-//! `Rbar = R + B' P B = L L'`, `M = S + A' P B`, `Y = M L^-T`,
-//! `P_k = Q + A' P A - Y Y'`. The step is `du = -Rbar^-1 (M' dx + rbar)`.
+//! With `[A B]` the stage's dynamics, `P_N = Q_N` and the stage Hessian
+//! `[Q S; S' R]`, backwards: `G = [A B]' P_{k+1} [A B]` (upper triangle, the
+//! zero runs of `A`'s and `B`'s columns skipped), `Rbar = R + G_uu = L L'`,
+//! `M = S + G_xu`, `Y = M L^-T`, `P_k = Q + G_xx - Y Y'`. The step is
+//! `du = -Rbar^-1 (M' dx + rbar)`.
 
-use crate::ocp::dense::{axpy, gemm_nn, gemm_tn, gemv_n, gemv_t};
+use super::kernels::{gram_upper, mul_add, mul_profiled};
+use crate::ocp::dense::{axpy, gemv_n, gemv_t};
 
 /// Factor storage of one horizon, allocated once.
 #[derive(Debug, Clone)]
@@ -18,26 +21,39 @@ pub(crate) struct Riccati {
     l: Vec<f64>,
     m: Vec<f64>,
     y: Vec<f64>,
-    pa: Vec<f64>,
-    pat: Vec<f64>,
-    pb: Vec<f64>,
+    w: Vec<f64>,
+    g: Vec<f64>,
     plin: Vec<f64>,
     rbar: Vec<f64>,
     t: Vec<f64>,
+    tc: Vec<f64>,
     v: Vec<f64>,
 }
 
 /// The stage Hessians and dynamics the recursion reads.
 pub(crate) struct LqData<'a> {
-    pub a: &'a [f64],
-    pub b: &'a [f64],
+    /// `[A_k B_k]`, `N` blocks of `NX x (NX + NU)`.
+    pub ab: &'a [f64],
+    /// `[A_k B_k]'`, `N` blocks of `(NX + NU) x NX`.
+    pub abt: &'a [f64],
+    /// The nonzero row range of every column of `[A_k B_k]`, `N` blocks of `NX + NU`.
+    pub range: &'a [(usize, usize)],
     pub hq: &'a [f64],
     pub hs: &'a [f64],
     pub hr: &'a [f64],
 }
 
+impl LqData<'_> {
+    fn stage(&self, k: usize, nx: usize, nu: usize) -> (&[f64], &[f64], &[(usize, usize)]) {
+        let nc = nx + nu;
+        let block = k * nx * nc..(k + 1) * nx * nc;
+        (&self.ab[block.clone()], &self.abt[block], &self.range[k * nc..(k + 1) * nc])
+    }
+}
+
 impl Riccati {
     pub fn new(n: usize, nx: usize, nu: usize) -> Self {
+        let nc = nx + nu;
         Self {
             n,
             nx,
@@ -46,12 +62,12 @@ impl Riccati {
             l: vec![0.0; n * nu * nu],
             m: vec![0.0; n * nx * nu],
             y: vec![0.0; n * nx * nu],
-            pa: vec![0.0; nx * nx],
-            pat: vec![0.0; nx * nx],
-            pb: vec![0.0; nx * nu],
+            w: vec![0.0; nx * nc],
+            g: vec![0.0; nc * nc],
             plin: vec![0.0; (n + 1) * nx],
             rbar: vec![0.0; n * nu],
             t: vec![0.0; nx],
+            tc: vec![0.0; nc],
             v: vec![0.0; nu],
         }
     }
@@ -59,28 +75,41 @@ impl Riccati {
     /// Factorises; false if some `Rbar_k` is not positive definite.
     pub fn factorise(&mut self, d: &LqData) -> bool {
         let (n, nx, nu) = (self.n, self.nx, self.nu);
-        let (xx, xu, uu) = (nx * nx, nx * nu, nu * nu);
+        let (xx, xu, uu, nc) = (nx * nx, nx * nu, nu * nu, nx + nu);
         self.p[n * xx..].copy_from_slice(&d.hq[n * xx..(n + 1) * xx]);
         for k in (0..n).rev() {
             let (head, tail) = self.p.split_at_mut((k + 1) * xx);
             let p_next = &tail[..xx];
-            let (a, b) = (&d.a[k * xx..(k + 1) * xx], &d.b[k * xu..(k + 1) * xu]);
-            gemm_nn(nx, nu, nx, 1.0, p_next, b, 0.0, &mut self.pb);
+            let (ab, abt, range) = d.stage(k, nx, nu);
+            // At k = 0 only the input columns matter (x_0 is fixed).
+            let j_min = if k == 0 { nx } else { 0 };
+            mul_profiled(
+                nx,
+                nc - j_min,
+                p_next,
+                &ab[j_min * nx..],
+                &range[j_min..],
+                &mut self.w[j_min * nx..],
+            );
+            gram_upper(nx, nc, abt, range, &self.w, j_min, &mut self.g);
+            let g = &self.g;
             let l = &mut self.l[k * uu..(k + 1) * uu];
-            l.copy_from_slice(&d.hr[k * uu..(k + 1) * uu]);
-            gemm_tn(nu, nu, nx, 1.0, b, &self.pb, 1.0, l);
+            let hr = &d.hr[k * uu..(k + 1) * uu];
+            for c in 0..nu {
+                for r in c..nu {
+                    l[c * nu + r] = hr[c * nu + r] + g[(nx + r) * nc + nx + c];
+                }
+            }
             if !cholesky(nu, l) {
                 return false;
             }
             let m = &mut self.m[k * xu..(k + 1) * xu];
-            m.copy_from_slice(&d.hs[k * xu..(k + 1) * xu]);
-            if k == 0 {
-                gemm_tn(nx, nu, nx, 1.0, a, &self.pb, 1.0, m);
-            } else {
-                // (P A)' = A' P: products with it skip the zeros of the sparse A and B.
-                gemm_nn(nx, nx, nx, 1.0, p_next, a, 0.0, &mut self.pa);
-                transpose(nx, &self.pa, &mut self.pat);
-                gemm_nn(nx, nu, nx, 1.0, &self.pat, b, 1.0, m);
+            let hs = &d.hs[k * xu..(k + 1) * xu];
+            for c in 0..nu {
+                let gc = &g[(nx + c) * nc..(nx + c) * nc + nx];
+                for ((mi, hi), gi) in m[c * nx..(c + 1) * nx].iter_mut().zip(&hs[c * nx..]).zip(gc) {
+                    *mi = hi + gi;
+                }
             }
             let y = &mut self.y[k * xu..(k + 1) * xu];
             y.copy_from_slice(m);
@@ -89,14 +118,22 @@ impl Riccati {
                 break;
             }
             let p = &mut head[k * xx..];
-            p.copy_from_slice(&d.hq[k * xx..(k + 1) * xx]);
-            gemm_nn(nx, nx, nx, 1.0, &self.pat, a, 1.0, p);
+            let hq = &d.hq[k * xx..(k + 1) * xx];
             for j in 0..nx {
+                let pj = &mut p[j * nx..j * nx + j + 1];
+                for ((pi, hi), gi) in pj.iter_mut().zip(&hq[j * nx..]).zip(&g[j * nc..]) {
+                    *pi = hi + gi;
+                }
                 for c in 0..nu {
                     let yjc = y[c * nx + j];
                     if yjc != 0.0 {
-                        axpy(-yjc, &y[c * nx..(c + 1) * nx], &mut p[j * nx..(j + 1) * nx]);
+                        axpy(-yjc, &y[c * nx..c * nx + j + 1], pj);
                     }
+                }
+            }
+            for j in 0..nx {
+                for i in j + 1..nx {
+                    p[j * nx + i] = p[i * nx + j];
                 }
             }
         }
@@ -118,35 +155,29 @@ impl Riccati {
         dpi: &mut [f64],
     ) {
         let (n, nx, nu) = (self.n, self.nx, self.nu);
-        let (xx, xu, uu) = (nx * nx, nx * nu, nu * nu);
+        let (xx, xu, uu, nc) = (nx * nx, nx * nu, nu * nu, nx + nu);
         self.plin[n * nx..].copy_from_slice(&gx[n * nx..(n + 1) * nx]);
         for k in (0..n).rev() {
+            let (_, abt, _) = d.stage(k, nx, nu);
             let (head, tail) = self.plin.split_at_mut((k + 1) * nx);
             self.t.copy_from_slice(&tail[..nx]);
-            gemv_n(
-                nx,
-                nx,
-                1.0,
-                &self.p[(k + 1) * xx..(k + 2) * xx],
-                &e[k * nx..(k + 1) * nx],
-                1.0,
-                &mut self.t,
-            );
+            gemv_n(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], &e[k * nx..(k + 1) * nx], 1.0, &mut self.t);
+            // tc = [A B]' t.
+            gemv_n(nc, nx, 1.0, abt, &self.t, 0.0, &mut self.tc);
             let rb = &mut self.rbar[k * nu..(k + 1) * nu];
-            rb.copy_from_slice(&gu[k * nu..(k + 1) * nu]);
-            gemv_t(nx, nu, 1.0, &d.b[k * xu..(k + 1) * xu], &self.t, 1.0, rb);
+            rb.iter_mut().zip(&gu[k * nu..(k + 1) * nu]).zip(&self.tc[nx..]).for_each(|((r, g), t)| *r = g + t);
             if k == 0 {
                 break;
             }
             self.v.copy_from_slice(rb);
             solve_lower(nu, &self.l[k * uu..(k + 1) * uu], &mut self.v);
             let p = &mut head[k * nx..];
-            p.copy_from_slice(&gx[k * nx..(k + 1) * nx]);
-            gemv_t(nx, nx, 1.0, &d.a[k * xx..(k + 1) * xx], &self.t, 1.0, p);
+            p.iter_mut().zip(&gx[k * nx..(k + 1) * nx]).zip(&self.tc[..nx]).for_each(|((p, g), t)| *p = g + t);
             gemv_n(nx, nu, -1.0, &self.y[k * xu..(k + 1) * xu], &self.v, 1.0, p);
         }
         dx[..nx].fill(0.0);
         for k in 0..n {
+            let (ab, _, range) = d.stage(k, nx, nu);
             let (prev, next) = dx.split_at_mut((k + 1) * nx);
             let dxk = &prev[k * nx..];
             let duk = &mut du[k * nu..(k + 1) * nu];
@@ -158,28 +189,11 @@ impl Riccati {
             duk.iter_mut().for_each(|v| *v = -*v);
             let xn = &mut next[..nx];
             xn.copy_from_slice(&e[k * nx..(k + 1) * nx]);
-            gemv_n(nx, nx, 1.0, &d.a[k * xx..(k + 1) * xx], dxk, 1.0, xn);
-            gemv_n(nx, nu, 1.0, &d.b[k * xu..(k + 1) * xu], duk, 1.0, xn);
+            mul_add(nx, ab, &range[..nx], 1.0, dxk, xn);
+            mul_add(nx, &ab[xx..], &range[nx..], 1.0, duk, xn);
             let pik = &mut dpi[k * nx..(k + 1) * nx];
             pik.copy_from_slice(&self.plin[(k + 1) * nx..(k + 2) * nx]);
-            gemv_n(
-                nx,
-                nx,
-                1.0,
-                &self.p[(k + 1) * xx..(k + 2) * xx],
-                xn,
-                1.0,
-                pik,
-            );
-        }
-    }
-}
-
-/// `out = a'` for the `n x n` `a`.
-fn transpose(n: usize, a: &[f64], out: &mut [f64]) {
-    for j in 0..n {
-        for i in 0..n {
-            out[i * n + j] = a[j * n + i];
+            gemv_n(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], xn, 1.0, pik);
         }
     }
 }

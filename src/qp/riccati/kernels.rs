@@ -1,0 +1,190 @@
+//! Dense stage kernels of the Riccati recursion on flat column-major blocks
+//! whose columns are zero outside a row range (the column profile): the
+//! sensitivities of a cascaded model (position driven by velocity driven by
+//! attitude driven by rates ...) have long zero runs, and every product here
+//! skips them. Products are register-tiled (4 x 4 outputs per pass) so the
+//! inner loops vectorise without packing.
+
+/// The row range `[lo, hi)` outside which the `rows`-long column `col` is zero
+/// (`(0, 0)` for a zero column).
+pub(crate) fn profile(col: &[f64]) -> (usize, usize) {
+    match col.iter().position(|v| *v != 0.0) {
+        None => (0, 0),
+        Some(lo) => (lo, col.iter().rposition(|v| *v != 0.0).map_or(lo, |h| h) + 1),
+    }
+}
+
+/// `w[:, j] = p * c[:, j]` for the `n x n` `p` and the `n x nc` `c` whose
+/// column `j` is zero outside `range[j]`.
+pub(crate) fn mul_profiled(n: usize, nc: usize, p: &[f64], c: &[f64], range: &[(usize, usize)], w: &mut [f64]) {
+    let mut j = 0;
+    while j < nc {
+        let nr = if j + 4 <= nc { 4 } else { 1 };
+        let (lo, hi) = union(&range[j..j + nr]);
+        let mut i = 0;
+        while i < n {
+            let mr = if i + 4 <= n { 4 } else { 1 };
+            let t = Tile { a: p, lda: n, i, b: c, ldb: n, j, lo, hi };
+            match (mr, nr) {
+                (4, 4) => t.run::<4, 4>(w, n),
+                (4, _) => t.run::<4, 1>(w, n),
+                (_, 4) => t.run::<1, 4>(w, n),
+                _ => t.run::<1, 1>(w, n),
+            }
+            i += mr;
+        }
+        j += nr;
+    }
+}
+
+/// The upper triangle, from column `j_min` on, of `g = c' w` (`nc x nc`) for
+/// the `n x nc` `c` (column `i` zero outside `range[i]`), given `ct = c'`
+/// (`nc x n`), and the `n x nc` `w`; a few entries below the diagonal are
+/// written too.
+pub(crate) fn gram_upper(
+    n: usize,
+    nc: usize,
+    ct: &[f64],
+    range: &[(usize, usize)],
+    w: &[f64],
+    j_min: usize,
+    g: &mut [f64],
+) {
+    let mut i = 0;
+    while i < nc {
+        let mr = if i + 4 <= nc { 4 } else { 1 };
+        let (lo, hi) = union(&range[i..i + mr]);
+        let mut j = i.max(j_min);
+        while j < nc {
+            let nr = if j + 4 <= nc { 4 } else { 1 };
+            let t = Tile { a: ct, lda: nc, i, b: w, ldb: n, j, lo, hi };
+            match (mr, nr) {
+                (4, 4) => t.run::<4, 4>(g, nc),
+                (4, _) => t.run::<4, 1>(g, nc),
+                (_, 4) => t.run::<1, 4>(g, nc),
+                _ => t.run::<1, 1>(g, nc),
+            }
+            j += nr;
+        }
+        i += mr;
+    }
+}
+
+/// The smallest row range holding every range in `r`.
+fn union(r: &[(usize, usize)]) -> (usize, usize) {
+    let lo = r.iter().filter(|r| r.1 > r.0).map(|r| r.0).min().unwrap_or(0);
+    let hi = r.iter().map(|r| r.1).max().unwrap_or(0);
+    (lo, hi.max(lo))
+}
+
+/// One output tile `out[i.., j..] = sum_{l in lo..hi} a[i.., l] * b[l, j..]`
+/// of column-major `a` (leading dimension `lda`) and `b` (`ldb`).
+struct Tile<'a> {
+    a: &'a [f64],
+    lda: usize,
+    i: usize,
+    b: &'a [f64],
+    ldb: usize,
+    j: usize,
+    lo: usize,
+    hi: usize,
+}
+
+impl Tile<'_> {
+    /// Computes the `MR x NR` tile into `out` (leading dimension `ldo`).
+    #[inline(always)]
+    fn run<const MR: usize, const NR: usize>(&self, out: &mut [f64], ldo: usize) {
+        let mut acc = [[0.0f64; MR]; NR];
+        let cols: [&[f64]; NR] = std::array::from_fn(|t| &self.b[(self.j + t) * self.ldb..(self.j + t + 1) * self.ldb]);
+        for l in self.lo..self.hi {
+            let o = l * self.lda + self.i;
+            let al: &[f64; MR] = match self.a[o..o + MR].try_into() {
+                Ok(v) => v,
+                Err(_) => return,
+            };
+            for t in 0..NR {
+                let bv = cols[t][l];
+                for r in 0..MR {
+                    acc[t][r] += al[r] * bv;
+                }
+            }
+        }
+        for t in 0..NR {
+            let o = (self.j + t) * ldo + self.i;
+            out[o..o + MR].copy_from_slice(&acc[t]);
+        }
+    }
+}
+
+/// `y += alpha * c * v` for the `n x nk` `c` (column `j` zero outside `range[j]`).
+pub(crate) fn mul_add(n: usize, c: &[f64], range: &[(usize, usize)], alpha: f64, v: &[f64], y: &mut [f64]) {
+    for (j, (&vj, &(lo, hi))) in v.iter().zip(range).enumerate() {
+        let s = alpha * vj;
+        if s != 0.0 && hi > lo {
+            let col = &c[j * n + lo..j * n + hi];
+            for (yi, ci) in y[lo..hi].iter_mut().zip(col) {
+                *yi += s * ci;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic `r x c` matrix with zero runs at the column ends.
+    fn profiled(r: usize, c: usize) -> (Vec<f64>, Vec<(usize, usize)>) {
+        let mut m = vec![0.0; r * c];
+        for j in 0..c {
+            for i in (j % 3)..r.saturating_sub(j % 2) {
+                m[j * r + i] = ((i * 7 + j * 3) % 11) as f64 - 5.0 + 0.5;
+            }
+        }
+        let range = (0..c).map(|j| profile(&m[j * r..(j + 1) * r])).collect();
+        (m, range)
+    }
+
+    fn naive_mul(r: usize, k: usize, c: usize, a: &[f64], b: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; r * c];
+        for j in 0..c {
+            for i in 0..r {
+                out[j * r + i] = (0..k).map(|l| a[l * r + i] * b[j * k + l]).sum();
+            }
+        }
+        out
+    }
+
+    // Against the textbook triple loop, at sizes that exercise the tile remainders.
+    #[test]
+    fn profiled_products_match_the_triple_loop() {
+        for (n, nc) in [(5, 7), (8, 12), (13, 17), (3, 2)] {
+            let (p, _) = profiled(n, n);
+            let (c, range) = profiled(n, nc);
+            let mut w = vec![f64::NAN; n * nc];
+            mul_profiled(n, nc, &p, &c, &range, &mut w);
+            let expect = naive_mul(n, n, nc, &p, &c);
+            assert_eq!(w, expect, "mul {n}x{nc}");
+            let mut ct = vec![0.0; nc * n];
+            for j in 0..nc {
+                for i in 0..n {
+                    ct[i * nc + j] = c[j * n + i];
+                }
+            }
+            let mut g = vec![f64::NAN; nc * nc];
+            gram_upper(n, nc, &ct, &range, &w, 0, &mut g);
+            let full = naive_mul(nc, n, nc, &ct, &w);
+            for j in 0..nc {
+                for i in 0..=j {
+                    let (a, b) = (g[j * nc + i], full[j * nc + i]);
+                    assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "gram {n}x{nc} ({i},{j}): {a} vs {b}");
+                }
+            }
+            let v: Vec<f64> = (0..nc).map(|j| j as f64 - 2.0).collect();
+            let mut y = vec![1.0; n];
+            mul_add(n, &c, &range, 2.0, &v, &mut y);
+            let cv = naive_mul(n, nc, 1, &c, &v);
+            assert!(y.iter().zip(&cv).all(|(a, b)| (a - (1.0 + 2.0 * b)).abs() < 1e-12));
+        }
+    }
+}
