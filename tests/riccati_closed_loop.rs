@@ -2,6 +2,9 @@
 //! as its own plant, Clarabel in the loop); at every tick the same
 //! linearisation is handed stage-wise to the Riccati solver, whose input
 //! deltas must match Clarabel's and whose status must agree on usability.
+//! The solver runs twice per tick: warm started from its previous tick
+//! (the default) and cold; both must match, and warm must take fewer
+//! iterations on average.
 
 mod common;
 
@@ -14,6 +17,7 @@ use lolnmpc::models::standard::Standard;
 use lolnmpc::models::Model;
 use lolnmpc::ocp::{fill_stage_qp, stage_qp, QpFormulation};
 use lolnmpc::qp::riccati::RiccatiSolver;
+use lolnmpc::qp::SolverSettings;
 
 /// Counters of one comparison run.
 #[derive(Default)]
@@ -23,6 +27,7 @@ struct Tally {
     worst: f64,
     solve_us: Vec<f64>,
     iterations: Vec<u32>,
+    cold_iterations: Vec<u32>,
 }
 
 /// Flies `seconds` from `x0` towards hover at `target`, comparing every tick.
@@ -36,6 +41,9 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
     let (n, nu) = (cfg.horizon(), cfg.nu);
     let mut sqp = stage_qp(&cfg).unwrap();
     let mut solver = RiccatiSolver::new(&sqp, settings.solver());
+    assert!(settings.solver().warm_start, "the default settings warm start");
+    let cold_settings = SolverSettings { warm_start: false, ..settings.solver().clone() };
+    let mut cold = RiccatiSolver::new(&sqp, &cold_settings);
     let r = hover_reference::<M>(target);
     let window: Vec<f64> = (0..=n).flat_map(|_| r.iter().copied()).collect();
     let q = group::<M>("q");
@@ -50,6 +58,9 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
         let ours = solver.solve(&sqp);
         tally.solve_us.push(t.elapsed().as_secs_f64() * 1e6);
         tally.iterations.push(ours.iterations);
+        let cold_out = cold.solve(&sqp);
+        tally.cold_iterations.push(cold_out.iterations);
+        assert_eq!(cold_out.status.is_usable(), ours.status.is_usable(), "{}: tick {i}: warm {ours:?}, cold {cold_out:?}", M::NAME);
         match out.status {
             TickStatus::Solved | TickStatus::AlmostSolved => {
                 assert!(
@@ -60,6 +71,8 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
                 );
                 let scale = 1.0 + solver.inputs().iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 for k in 0..n * nu {
+                    let (warm, cold) = (solver.inputs()[k], cold.inputs()[k]);
+                    assert!((warm - cold).abs() / scale < 1e-4, "{}: tick {i}, du[{k}]: warm {warm} vs cold {cold}", M::NAME);
                     let clarabel = nmpc.planned_inputs()[k] - data.ubar[k];
                     let diff = (solver.inputs()[k] - clarabel).abs() / scale;
                     tally.worst = tally.worst.max(diff);
@@ -109,15 +122,17 @@ fn flights<M: Model>() {
     compare::<M>(&hover_state::<M>(start), [0.0, -1.0, 2.5], 1.0, &mut tally);
     tally.solve_us.sort_by(f64::total_cmp);
     let med = tally.solve_us[tally.solve_us.len() / 2];
-    tally.iterations.sort();
-    let med_it = tally.iterations[tally.iterations.len() / 2];
+    let mean = |v: &[u32]| v.iter().map(|&i| f64::from(i)).sum::<f64>() / v.len() as f64;
+    let (warm_it, cold_it) = (mean(&tally.iterations), mean(&tally.cold_iterations));
+    let max_it = tally.iterations.iter().max().copied().unwrap_or(0);
     println!(
-        "{}: {} ticks compared, {} with active rows, worst relative du difference {:.2e}, Riccati solve median {med:.0} us, {med_it} iterations",
+        "{}: {} ticks compared, {} with active bounds, worst relative du difference {:.2e}, Riccati solve median {med:.0} us, iterations mean {warm_it:.2} warm (max {max_it}) vs {cold_it:.2} cold",
         M::NAME,
         tally.compared,
         tally.active,
         tally.worst
     );
+    assert!(warm_it < cold_it, "warm start: {warm_it:.2} iterations on average, cold {cold_it:.2}");
     assert!(
         tally.compared >= 250,
         "only {} ticks compared",

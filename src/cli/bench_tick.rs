@@ -47,6 +47,12 @@ pub struct BenchTickArgs {
     /// Iterative refinement of Clarabel's KKT solves (`true` or `false`).
     #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
     iterative_refinement: bool,
+    /// Warm start of the Riccati solver from the previous tick (`true` or `false`).
+    #[arg(long, default_value_t = SolverSettings::default().warm_start, action = clap::ArgAction::Set)]
+    warm_start: bool,
+    /// Smallest slack and multiplier of a warm start.
+    #[arg(long, default_value_t = SolverSettings::default().warm_start_floor)]
+    warm_start_floor: f64,
 }
 
 /// Runs the subcommand.
@@ -118,6 +124,8 @@ impl ModelVisitor for Bench<'_> {
             "load_average_1min": std::fs::read_to_string("/proc/loadavg").ok().and_then(|s| s.split(' ').next()?.parse::<f64>().ok()),
             "cores": std::thread::available_parallelism().map(|n| n.get()).ok(),
             "iterative_refinement": self.args.iterative_refinement,
+            "warm_start": self.args.warm_start,
+            "warm_start_floor": self.args.warm_start_floor,
             "warmup_ticks": self.args.warmup,
             "timed_ticks": self.args.ticks,
             "formulations": results,
@@ -127,7 +135,12 @@ impl ModelVisitor for Bench<'_> {
 
 /// Flies warm-up plus timed ticks with one formulation and summarises them.
 fn fly<M: Model>(args: &BenchTickArgs, formulation: QpFormulation) -> Result<Value, CliError> {
-    let solver = SolverSettings { iterative_refinement: args.iterative_refinement, ..SolverSettings::default() };
+    let solver = SolverSettings {
+        iterative_refinement: args.iterative_refinement,
+        warm_start: args.warm_start,
+        warm_start_floor: args.warm_start_floor,
+        ..SolverSettings::default()
+    };
     let settings =
         NmpcSettings::builder().intervals(grid_for(args.horizon)).formulation(formulation).solver(solver).build()?;
     let mut nmpc = Nmpc::<M>::new(&settings)?;
@@ -186,7 +199,11 @@ fn fly<M: Model>(args: &BenchTickArgs, formulation: QpFormulation) -> Result<Val
         "linearise_us": phase(1),
         "assemble_us": phase(2),
         "solve_us": phase(3),
-        "iterations": { "median": iterations.get(iterations.len() / 2), "max": iterations.last() },
+        "iterations": {
+            "median": iterations.get(iterations.len() / 2),
+            "mean": iterations.iter().map(|&i| f64::from(i)).sum::<f64>() / n,
+            "max": iterations.last(),
+        },
         "ticks_not_solved": not_solved,
         "thread_cpu_us_per_tick_mean": cpu_per_tick_us,
         "position_rmse_m": (sq_err / n).sqrt(),

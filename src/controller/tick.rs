@@ -74,6 +74,10 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
         let outcome;
         if let Some((sqp, solver)) = &mut self.structured {
             fill_stage_qp(&self.cfg, &self.data, sqp);
+            if !self.guess.valid {
+                // Linearised around the measurement, not the previous solution: nothing to warm start from.
+                solver.reset();
+            }
             t_asm = Instant::now();
             timing.assemble = t_asm - t_lin;
             outcome = solver.solve(sqp);

@@ -18,6 +18,13 @@ pub struct SolverSettings {
     pub iterative_refinement: bool,
     /// Ruiz equilibration of the data (computed once, from the first tick's QP). Default `true`.
     pub equilibrate: bool,
+    /// Structured (Riccati) solver only: start each solve from the previous
+    /// solve's bound multipliers and dynamics multipliers (node by node), with
+    /// slacks and multipliers raised to at least [`SolverSettings::warm_start_floor`];
+    /// the first solve, and any after an unusable one, start cold. Default `true`.
+    pub warm_start: bool,
+    /// Smallest slack and multiplier of a warm start. Default `1e-3` (on the closed-loop QPs of tests/riccati_closed_loop.rs, 1e-2 takes more iterations on average and 1e-4 a larger maximum).
+    pub warm_start_floor: f64,
 }
 
 impl Default for SolverSettings {
@@ -30,6 +37,8 @@ impl Default for SolverSettings {
             time_limit: f64::INFINITY,
             iterative_refinement: true,
             equilibrate: true,
+            warm_start: true,
+            warm_start_floor: 1e-3,
         }
     }
 }
@@ -42,6 +51,7 @@ impl SolverSettings {
             ("solver.tol_gap_abs", self.tol_gap_abs),
             ("solver.tol_gap_rel", self.tol_gap_rel),
             ("solver.tol_feas", self.tol_feas),
+            ("solver.warm_start_floor", self.warm_start_floor),
         ] {
             if !(value.is_finite() && value > 0.0) {
                 return Some((field, value.to_string(), positive));

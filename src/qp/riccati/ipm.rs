@@ -37,6 +37,8 @@ const STEP_FRACTION: f64 = 0.995;
 pub struct RiccatiSolver {
     settings: SolverSettings,
     kkt: Kkt,
+    /// Whether the iterate holds a usable solution to warm start from.
+    warm: bool,
 }
 
 impl RiccatiSolver {
@@ -45,17 +47,34 @@ impl RiccatiSolver {
         Self {
             settings: settings.clone(),
             kkt: Kkt::new(qp),
+            warm: false,
         }
     }
 
-    /// Solves `qp` (same shape as at construction) from a cold start at
-    /// `u = 0` rolled out through the dynamics, slacks and multipliers at 1.
+    /// Solves `qp` (same shape as at construction) from `u = 0` rolled out
+    /// through the dynamics: cold (slacks and multipliers at least 1), or warm
+    /// from the previous solution's multipliers (see [`SolverSettings::warm_start`]).
     pub fn solve(&mut self, qp: &OcpQp) -> QpOutcome {
+        let outcome = self.solve_from_start(qp);
+        self.warm = self.settings.warm_start && outcome.status.is_usable();
+        outcome
+    }
+
+    /// Forgets the previous solution: the next solve starts cold.
+    pub fn reset(&mut self) {
+        self.warm = false;
+    }
+
+    fn solve_from_start(&mut self, qp: &OcpQp) -> QpOutcome {
         let start = Instant::now();
         let s = &self.settings;
         let k = &mut self.kkt;
         k.load(qp);
-        k.cold_start(qp);
+        if self.warm {
+            k.warm_start(qp, s.warm_start_floor);
+        } else {
+            k.cold_start(qp);
+        }
         let scale = k.scales(qp);
         let mut it = 0;
         loop {

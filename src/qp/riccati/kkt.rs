@@ -238,6 +238,23 @@ impl Kkt {
         }
     }
 
+    /// `u = 0` (the previous solution, once the caller has moved the
+    /// linearisation onto it), states rolled out, the previous `pi` and bound
+    /// multipliers kept, slacks from the rolled-out values; every slack and
+    /// multiplier at least `floor`.
+    pub fn warm_start(&mut self, qp: &OcpQp, floor: f64) {
+        self.u.fill(0.0);
+        self.roll_out(qp);
+        self.values(qp);
+        for i in 0..self.lo.len() {
+            let (cw, has_l, has_u) = (self.cw[i], self.has_l[i], self.has_u[i]);
+            self.sl[i] = if has_l { (cw - self.lo[i]).max(floor) } else { 1.0 };
+            self.su[i] = if has_u { (self.hi[i] - cw).max(floor) } else { 1.0 };
+            self.laml[i] = if has_l { self.laml[i].max(floor) } else { 0.0 };
+            self.lamu[i] = if has_u { self.lamu[i].max(floor) } else { 0.0 };
+        }
+    }
+
     /// The tolerance scales of `qp`.
     pub fn scales(&self, qp: &OcpQp) -> Scales {
         let amax = |v: &[f64]| v.iter().filter(|x| x.is_finite()).fold(0.0f64, |m, x| m.max(x.abs()));
