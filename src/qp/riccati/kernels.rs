@@ -4,6 +4,10 @@
 //! attitude driven by rates ...) have long zero runs, and every product here
 //! skips them. Products are register-tiled (4 x 4 outputs per pass) so the
 //! inner loops vectorise without packing.
+//!
+//! [`Kernels`] picks, once, between the portable build (x86-64 baseline
+//! SSE2, or whatever the target guarantees) and, on x86-64 CPUs that have
+//! them, the same loops compiled for AVX2 with fused multiply-adds.
 
 /// The row range `[lo, hi)` outside which the `rows`-long column `col` is zero
 /// (`(0, 0)` for a zero column).
@@ -14,9 +18,104 @@ pub(crate) fn profile(col: &[f64]) -> (usize, usize) {
     }
 }
 
-/// `w[:, j] = p * c[:, j]` for the `n x n` `p` and the `n x nc` `c` whose
-/// column `j` is zero outside `range[j]`.
-pub(crate) fn mul_profiled(n: usize, nc: usize, p: &[f64], c: &[f64], range: &[(usize, usize)], w: &mut [f64]) {
+/// The kernel set of this CPU.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Kernels {
+    fma: bool,
+}
+
+impl Kernels {
+    /// AVX2 + FMA where the CPU has them, else the portable loops.
+    pub fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        let fma = std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma");
+        #[cfg(not(target_arch = "x86_64"))]
+        let fma = false;
+        Self { fma }
+    }
+
+    /// The portable loops only.
+    #[cfg(test)]
+    pub fn portable() -> Self {
+        Self { fma: false }
+    }
+
+    /// `w[:, j] = p * c[:, j]` for the `n x n` `p` and the `n x nc` `c` whose
+    /// column `j` is zero outside `range[j]`.
+    pub fn mul_profiled(self, n: usize, nc: usize, p: &[f64], c: &[f64], range: &[(usize, usize)], w: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.fma {
+            // SAFETY: `fma` is set only where the CPU reports AVX2 and FMA.
+            return unsafe { x86::mul_profiled(n, nc, p, c, range, w) };
+        }
+        mul_profiled::<false>(n, nc, p, c, range, w)
+    }
+
+    /// The upper triangle, from column `j_min` on, of `g = c' w` (`nc x nc`) for
+    /// the `n x nc` `c` (column `i` zero outside `range[i]`), given `ct = c'`
+    /// (`nc x n`), and the `n x nc` `w`; a few entries below the diagonal are
+    /// written too.
+    #[allow(clippy::too_many_arguments)]
+    pub fn gram_upper(
+        self,
+        n: usize,
+        nc: usize,
+        ct: &[f64],
+        range: &[(usize, usize)],
+        w: &[f64],
+        j_min: usize,
+        g: &mut [f64],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if self.fma {
+            // SAFETY: as in `mul_profiled`.
+            return unsafe { x86::gram_upper(n, nc, ct, range, w, j_min, g) };
+        }
+        gram_upper::<false>(n, nc, ct, range, w, j_min, g)
+    }
+
+    /// `y = alpha * a x + beta * y` for the `m x n` column-major `a`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn gemv(self, m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], beta: f64, y: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.fma {
+            // SAFETY: as in `mul_profiled`.
+            return unsafe { x86::gemv(m, n, alpha, a, x, beta, y) };
+        }
+        gemv::<false>(m, n, alpha, a, x, beta, y)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    //! The kernels compiled for AVX2 + FMA (callers check the CPU first).
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn mul_profiled(n: usize, nc: usize, p: &[f64], c: &[f64], range: &[(usize, usize)], w: &mut [f64]) {
+        super::mul_profiled::<true>(n, nc, p, c, range, w)
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn gram_upper(
+        n: usize,
+        nc: usize,
+        ct: &[f64],
+        range: &[(usize, usize)],
+        w: &[f64],
+        j_min: usize,
+        g: &mut [f64],
+    ) {
+        super::gram_upper::<true>(n, nc, ct, range, w, j_min, g)
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn gemv(m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], beta: f64, y: &mut [f64]) {
+        super::gemv::<true>(m, n, alpha, a, x, beta, y)
+    }
+}
+
+#[inline(always)]
+fn mul_profiled<const F: bool>(n: usize, nc: usize, p: &[f64], c: &[f64], range: &[(usize, usize)], w: &mut [f64]) {
     let mut j = 0;
     while j < nc {
         let nr = if j + 4 <= nc { 4 } else { 1 };
@@ -26,10 +125,10 @@ pub(crate) fn mul_profiled(n: usize, nc: usize, p: &[f64], c: &[f64], range: &[(
             let mr = if i + 4 <= n { 4 } else { 1 };
             let t = Tile { a: p, lda: n, i, b: c, ldb: n, j, lo, hi };
             match (mr, nr) {
-                (4, 4) => t.run::<4, 4>(w, n),
-                (4, _) => t.run::<4, 1>(w, n),
-                (_, 4) => t.run::<1, 4>(w, n),
-                _ => t.run::<1, 1>(w, n),
+                (4, 4) => t.store(&t.run::<4, 4, F>(), w, n),
+                (4, _) => t.store(&t.run::<4, 1, F>(), w, n),
+                (_, 4) => t.store(&t.run::<1, 4, F>(), w, n),
+                _ => t.store(&t.run::<1, 1, F>(), w, n),
             }
             i += mr;
         }
@@ -37,11 +136,8 @@ pub(crate) fn mul_profiled(n: usize, nc: usize, p: &[f64], c: &[f64], range: &[(
     }
 }
 
-/// The upper triangle, from column `j_min` on, of `g = c' w` (`nc x nc`) for
-/// the `n x nc` `c` (column `i` zero outside `range[i]`), given `ct = c'`
-/// (`nc x n`), and the `n x nc` `w`; a few entries below the diagonal are
-/// written too.
-pub(crate) fn gram_upper(
+#[inline(always)]
+fn gram_upper<const F: bool>(
     n: usize,
     nc: usize,
     ct: &[f64],
@@ -59,15 +155,40 @@ pub(crate) fn gram_upper(
             let nr = if j + 4 <= nc { 4 } else { 1 };
             let t = Tile { a: ct, lda: nc, i, b: w, ldb: n, j, lo, hi };
             match (mr, nr) {
-                (4, 4) => t.run::<4, 4>(g, nc),
-                (4, _) => t.run::<4, 1>(g, nc),
-                (_, 4) => t.run::<1, 4>(g, nc),
-                _ => t.run::<1, 1>(g, nc),
+                (4, 4) => t.store(&t.run::<4, 4, F>(), g, nc),
+                (4, _) => t.store(&t.run::<4, 1, F>(), g, nc),
+                (_, 4) => t.store(&t.run::<1, 4, F>(), g, nc),
+                _ => t.store(&t.run::<1, 1, F>(), g, nc),
             }
             j += nr;
         }
         i += mr;
     }
+}
+
+#[inline(always)]
+fn gemv<const F: bool>(m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], beta: f64, y: &mut [f64]) {
+    let mut i = 0;
+    while i < m {
+        let t = Tile { a, lda: m, i, b: x, ldb: n, j: 0, lo: 0, hi: n };
+        let rows = match m - i {
+            r if r >= 16 => gemv_rows::<16, F>(&t, alpha, beta, y),
+            r if r >= 8 => gemv_rows::<8, F>(&t, alpha, beta, y),
+            r if r >= 4 => gemv_rows::<4, F>(&t, alpha, beta, y),
+            _ => gemv_rows::<1, F>(&t, alpha, beta, y),
+        };
+        i += rows;
+    }
+}
+
+/// `MR` rows of [`gemv`] from row `t.i`; returns `MR`.
+#[inline(always)]
+fn gemv_rows<const MR: usize, const F: bool>(t: &Tile, alpha: f64, beta: f64, y: &mut [f64]) -> usize {
+    let acc = t.run::<MR, 1, F>();
+    for (yr, ar) in y[t.i..t.i + MR].iter_mut().zip(&acc[0]) {
+        *yr = if beta == 0.0 { alpha * ar } else { alpha * ar + beta * *yr };
+    }
+    MR
 }
 
 /// The smallest row range holding every range in `r`.
@@ -91,27 +212,31 @@ struct Tile<'a> {
 }
 
 impl Tile<'_> {
-    /// Computes the `MR x NR` tile into `out` (leading dimension `ldo`).
+    /// The `MR x NR` tile (`[column][row]`), with fused multiply-adds if `F`.
     #[inline(always)]
-    fn run<const MR: usize, const NR: usize>(&self, out: &mut [f64], ldo: usize) {
+    fn run<const MR: usize, const NR: usize, const F: bool>(&self) -> [[f64; MR]; NR] {
         let mut acc = [[0.0f64; MR]; NR];
         let cols: [&[f64]; NR] = std::array::from_fn(|t| &self.b[(self.j + t) * self.ldb..(self.j + t + 1) * self.ldb]);
+        let mut o = self.lo * self.lda + self.i;
         for l in self.lo..self.hi {
-            let o = l * self.lda + self.i;
-            let al: &[f64; MR] = match self.a[o..o + MR].try_into() {
-                Ok(v) => v,
-                Err(_) => return,
-            };
+            let Some(al) = self.a.get(o..o + MR) else { break };
             for t in 0..NR {
                 let bv = cols[t][l];
                 for r in 0..MR {
-                    acc[t][r] += al[r] * bv;
+                    acc[t][r] = if F { al[r].mul_add(bv, acc[t][r]) } else { acc[t][r] + al[r] * bv };
                 }
             }
+            o += self.lda;
         }
-        for t in 0..NR {
+        acc
+    }
+
+    /// Writes a tile at `(i, j)` of `out` (leading dimension `ldo`).
+    #[inline(always)]
+    fn store<const MR: usize, const NR: usize>(&self, acc: &[[f64; MR]; NR], out: &mut [f64], ldo: usize) {
+        for (t, col) in acc.iter().enumerate() {
             let o = (self.j + t) * ldo + self.i;
-            out[o..o + MR].copy_from_slice(&acc[t]);
+            out[o..o + MR].copy_from_slice(col);
         }
     }
 }
@@ -155,36 +280,45 @@ mod tests {
         out
     }
 
-    // Against the textbook triple loop, at sizes that exercise the tile remainders.
+    fn close(a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-12 * (1.0 + y.abs()))
+    }
+
+    // Against the textbook triple loop, at sizes that exercise the tile
+    // remainders, for the portable loops and for this CPU's kernel set.
     #[test]
     fn profiled_products_match_the_triple_loop() {
-        for (n, nc) in [(5, 7), (8, 12), (13, 17), (3, 2)] {
-            let (p, _) = profiled(n, n);
-            let (c, range) = profiled(n, nc);
-            let mut w = vec![f64::NAN; n * nc];
-            mul_profiled(n, nc, &p, &c, &range, &mut w);
-            let expect = naive_mul(n, n, nc, &p, &c);
-            assert_eq!(w, expect, "mul {n}x{nc}");
-            let mut ct = vec![0.0; nc * n];
-            for j in 0..nc {
-                for i in 0..n {
-                    ct[i * nc + j] = c[j * n + i];
+        for kernels in [Kernels::portable(), Kernels::detect()] {
+            for (n, nc) in [(5, 7), (8, 12), (13, 17), (3, 2), (20, 24)] {
+                let (p, _) = profiled(n, n);
+                let (c, range) = profiled(n, nc);
+                let mut w = vec![f64::NAN; n * nc];
+                kernels.mul_profiled(n, nc, &p, &c, &range, &mut w);
+                assert!(close(&w, &naive_mul(n, n, nc, &p, &c)), "{kernels:?}: mul {n}x{nc}");
+                let mut ct = vec![0.0; nc * n];
+                for j in 0..nc {
+                    for i in 0..n {
+                        ct[i * nc + j] = c[j * n + i];
+                    }
                 }
-            }
-            let mut g = vec![f64::NAN; nc * nc];
-            gram_upper(n, nc, &ct, &range, &w, 0, &mut g);
-            let full = naive_mul(nc, n, nc, &ct, &w);
-            for j in 0..nc {
-                for i in 0..=j {
-                    let (a, b) = (g[j * nc + i], full[j * nc + i]);
-                    assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "gram {n}x{nc} ({i},{j}): {a} vs {b}");
+                let mut g = vec![f64::NAN; nc * nc];
+                kernels.gram_upper(n, nc, &ct, &range, &w, 0, &mut g);
+                let full = naive_mul(nc, n, nc, &ct, &w);
+                for j in 0..nc {
+                    for i in 0..=j {
+                        let (a, b) = (g[j * nc + i], full[j * nc + i]);
+                        assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "gram {n}x{nc} ({i},{j}): {a} vs {b}");
+                    }
                 }
+                let v: Vec<f64> = (0..nc).map(|j| j as f64 - 2.0).collect();
+                let mut y = vec![1.0; n];
+                mul_add(n, &c, &range, 2.0, &v, &mut y);
+                let cv = naive_mul(n, nc, 1, &c, &v);
+                assert!(y.iter().zip(&cv).all(|(a, b)| (a - (1.0 + 2.0 * b)).abs() < 1e-12));
+                let mut z = vec![1.0; n];
+                kernels.gemv(n, nc, -0.5, &c, &v, 3.0, &mut z);
+                assert!(z.iter().zip(&cv).all(|(a, b)| (a - (3.0 - 0.5 * b)).abs() < 1e-12), "{kernels:?}: gemv {n}x{nc}");
             }
-            let v: Vec<f64> = (0..nc).map(|j| j as f64 - 2.0).collect();
-            let mut y = vec![1.0; n];
-            mul_add(n, &c, &range, 2.0, &v, &mut y);
-            let cv = naive_mul(n, nc, 1, &c, &v);
-            assert!(y.iter().zip(&cv).all(|(a, b)| (a - (1.0 + 2.0 * b)).abs() < 1e-12));
         }
     }
 }

@@ -8,7 +8,7 @@
 //! row adds `C' d C` and reads `C w`.
 
 use super::ipm::Scales;
-use super::kernels::{mul_add, profile};
+use super::kernels::{mul_add, profile, Kernels};
 use super::recursion::{LqData, Riccati};
 use super::OcpQp;
 use crate::ocp::dense::{gemv_n, gemv_t};
@@ -37,6 +37,7 @@ impl Residuals {
 /// A primal-dual iterate and every scratch buffer, sized at construction.
 #[derive(Debug, Clone)]
 pub(crate) struct Kkt {
+    kernels: Kernels,
     n: usize,
     nx: usize,
     nu: usize,
@@ -95,6 +96,7 @@ impl Kkt {
         let ng_max = (0..=n).map(|k| qp.ng(k)).max().unwrap_or(0);
         let v = |len: usize| vec![0.0; len];
         Self {
+            kernels: Kernels::detect(),
             n,
             nx,
             nu,
@@ -327,7 +329,7 @@ impl Kkt {
             let xk = &self.x[k * nx..(k + 1) * nx];
             let rx = &mut self.rdx[k * nx..(k + 1) * nx];
             rx.copy_from_slice(&qp.qx[k * nx..(k + 1) * nx]);
-            gemv_n(nx, nx, 1.0, &qp.q[k * xx..(k + 1) * xx], xk, 1.0, rx);
+            self.kernels.gemv(nx, nx, 1.0, &qp.q[k * xx..(k + 1) * xx], xk, 1.0, rx);
             if k > 0 {
                 rx.iter_mut().zip(&self.pi[(k - 1) * nx..k * nx]).for_each(|(r, p)| *r -= p);
             }
@@ -337,7 +339,7 @@ impl Kkt {
                 let uk = &self.u[k * nu..(k + 1) * nu];
                 let pik = &self.pi[k * nx..(k + 1) * nx];
                 gemv_n(nx, nu, 1.0, &qp.s[k * xu..(k + 1) * xu], uk, 1.0, rx);
-                gemv_n(nc, nx, 1.0, &self.abt[k * nx * nc..(k + 1) * nx * nc], pik, 0.0, &mut self.tc);
+                self.kernels.gemv(nc, nx, 1.0, &self.abt[k * nx * nc..(k + 1) * nx * nc], pik, 0.0, &mut self.tc);
                 rx.iter_mut().zip(&self.tc[..nx]).for_each(|(r, t)| *r += t);
                 ru.copy_from_slice(&qp.qu[k * nu..(k + 1) * nu]);
                 ru.iter_mut().zip(&self.tc[nx..]).for_each(|(r, t)| *r += t);

@@ -8,12 +8,13 @@
 //! `M = S + G_xu`, `Y = M L^-T`, `P_k = Q + G_xx - Y Y'`. The step is
 //! `du = -Rbar^-1 (M' dx + rbar)`.
 
-use super::kernels::{gram_upper, mul_add, mul_profiled};
-use crate::ocp::dense::{axpy, gemv_n, gemv_t};
+use super::kernels::{mul_add, Kernels};
+use crate::ocp::dense::{axpy, gemv_t};
 
 /// Factor storage of one horizon, allocated once.
 #[derive(Debug, Clone)]
 pub(crate) struct Riccati {
+    kernels: Kernels,
     n: usize,
     nx: usize,
     nu: usize,
@@ -55,6 +56,7 @@ impl Riccati {
     pub fn new(n: usize, nx: usize, nu: usize) -> Self {
         let nc = nx + nu;
         Self {
+            kernels: Kernels::detect(),
             n,
             nx,
             nu,
@@ -83,7 +85,7 @@ impl Riccati {
             let (ab, abt, range) = d.stage(k, nx, nu);
             // At k = 0 only the input columns matter (x_0 is fixed).
             let j_min = if k == 0 { nx } else { 0 };
-            mul_profiled(
+            self.kernels.mul_profiled(
                 nx,
                 nc - j_min,
                 p_next,
@@ -91,7 +93,7 @@ impl Riccati {
                 &range[j_min..],
                 &mut self.w[j_min * nx..],
             );
-            gram_upper(nx, nc, abt, range, &self.w, j_min, &mut self.g);
+            self.kernels.gram_upper(nx, nc, abt, range, &self.w, j_min, &mut self.g);
             let g = &self.g;
             let l = &mut self.l[k * uu..(k + 1) * uu];
             let hr = &d.hr[k * uu..(k + 1) * uu];
@@ -161,9 +163,9 @@ impl Riccati {
             let (_, abt, _) = d.stage(k, nx, nu);
             let (head, tail) = self.plin.split_at_mut((k + 1) * nx);
             self.t.copy_from_slice(&tail[..nx]);
-            gemv_n(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], &e[k * nx..(k + 1) * nx], 1.0, &mut self.t);
+            self.kernels.gemv(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], &e[k * nx..(k + 1) * nx], 1.0, &mut self.t);
             // tc = [A B]' t.
-            gemv_n(nc, nx, 1.0, abt, &self.t, 0.0, &mut self.tc);
+            self.kernels.gemv(nc, nx, 1.0, abt, &self.t, 0.0, &mut self.tc);
             let rb = &mut self.rbar[k * nu..(k + 1) * nu];
             rb.iter_mut().zip(&gu[k * nu..(k + 1) * nu]).zip(&self.tc[nx..]).for_each(|((r, g), t)| *r = g + t);
             if k == 0 {
@@ -173,7 +175,7 @@ impl Riccati {
             solve_lower(nu, &self.l[k * uu..(k + 1) * uu], &mut self.v);
             let p = &mut head[k * nx..];
             p.iter_mut().zip(&gx[k * nx..(k + 1) * nx]).zip(&self.tc[..nx]).for_each(|((p, g), t)| *p = g + t);
-            gemv_n(nx, nu, -1.0, &self.y[k * xu..(k + 1) * xu], &self.v, 1.0, p);
+            self.kernels.gemv(nx, nu, -1.0, &self.y[k * xu..(k + 1) * xu], &self.v, 1.0, p);
         }
         dx[..nx].fill(0.0);
         for k in 0..n {
@@ -193,7 +195,7 @@ impl Riccati {
             mul_add(nx, &ab[xx..], &range[nx..], 1.0, duk, xn);
             let pik = &mut dpi[k * nx..(k + 1) * nx];
             pik.copy_from_slice(&self.plin[(k + 1) * nx..(k + 2) * nx]);
-            gemv_n(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], xn, 1.0, pik);
+            self.kernels.gemv(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], xn, 1.0, pik);
         }
     }
 }
