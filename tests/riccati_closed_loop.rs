@@ -41,8 +41,14 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
     let (n, nu) = (cfg.horizon(), cfg.nu);
     let mut sqp = stage_qp(&cfg).unwrap();
     let mut solver = RiccatiSolver::new(&sqp, settings.solver());
-    assert!(settings.solver().warm_start, "the default settings warm start");
-    let cold_settings = SolverSettings { warm_start: false, ..settings.solver().clone() };
+    assert!(
+        settings.solver().warm_start,
+        "the default settings warm start"
+    );
+    let cold_settings = SolverSettings {
+        warm_start: false,
+        ..settings.solver().clone()
+    };
     let mut cold = RiccatiSolver::new(&sqp, &cold_settings);
     let r = hover_reference::<M>(target);
     let window: Vec<f64> = (0..=n).flat_map(|_| r.iter().copied()).collect();
@@ -60,7 +66,12 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
         tally.iterations.push(ours.iterations);
         let cold_out = cold.solve(&sqp);
         tally.cold_iterations.push(cold_out.iterations);
-        assert_eq!(cold_out.status.is_usable(), ours.status.is_usable(), "{}: tick {i}: warm {ours:?}, cold {cold_out:?}", M::NAME);
+        assert_eq!(
+            cold_out.status.is_usable(),
+            ours.status.is_usable(),
+            "{}: tick {i}: warm {ours:?}, cold {cold_out:?}",
+            M::NAME
+        );
         match out.status {
             TickStatus::Solved | TickStatus::AlmostSolved => {
                 assert!(
@@ -72,7 +83,11 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
                 let scale = 1.0 + solver.inputs().iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 for k in 0..n * nu {
                     let (warm, cold) = (solver.inputs()[k], cold.inputs()[k]);
-                    assert!((warm - cold).abs() / scale < 1e-4, "{}: tick {i}, du[{k}]: warm {warm} vs cold {cold}", M::NAME);
+                    assert!(
+                        (warm - cold).abs() / scale < 1e-4,
+                        "{}: tick {i}, du[{k}]: warm {warm} vs cold {cold}",
+                        M::NAME
+                    );
                     let clarabel = nmpc.planned_inputs()[k] - data.ubar[k];
                     let diff = (solver.inputs()[k] - clarabel).abs() / scale;
                     tally.worst = tally.worst.max(diff);
@@ -84,7 +99,8 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
                     );
                 }
                 let ((l, u), (bl, bu)) = (solver.row_multipliers(), solver.box_multipliers());
-                tally.active += usize::from(l.iter().chain(u).chain(bl).chain(bu).any(|v| *v > 1e-3));
+                tally.active +=
+                    usize::from(l.iter().chain(u).chain(bl).chain(bu).any(|v| *v > 1e-3));
                 tally.compared += 1;
             }
             TickStatus::PreviousPlan(Failure::Solver(s))
@@ -132,7 +148,10 @@ fn flights<M: Model>() {
         tally.active,
         tally.worst
     );
-    assert!(warm_it < cold_it, "warm start: {warm_it:.2} iterations on average, cold {cold_it:.2}");
+    assert!(
+        warm_it < cold_it,
+        "warm start: {warm_it:.2} iterations on average, cold {cold_it:.2}"
+    );
     assert!(
         tally.compared >= 250,
         "only {} ticks compared",

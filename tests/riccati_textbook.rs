@@ -26,7 +26,14 @@ fn random_qp(seed: u64, n: usize, nx: usize, nu: usize, ng: &[usize]) -> OcpQp {
 }
 
 /// [`random_qp`] with box bounds on the entries `boxes[k]` of `[u_k; x_k]` (unbounded).
-fn random_boxed_qp(seed: u64, n: usize, nx: usize, nu: usize, boxes: &[Vec<usize>], ng: &[usize]) -> OcpQp {
+fn random_boxed_qp(
+    seed: u64,
+    n: usize,
+    nx: usize,
+    nu: usize,
+    boxes: &[Vec<usize>],
+    ng: &[usize],
+) -> OcpQp {
     let mut g = Lcg(seed);
     let mut qp = OcpQp::with_boxes(n, nx, nu, boxes, ng).unwrap();
     for k in 0..n {
@@ -133,7 +140,11 @@ fn kkt_residual(qp: &OcpQp, s: &RiccatiSolver) -> f64 {
         for (t, &i) in qp.box_index(k).iter().enumerate() {
             let c = qp.box_offset(k) + t;
             let (lo, hi, l, h) = (qp.box_lower[c], qp.box_upper[c], bl[c], bu[c]);
-            let w = if i < nu { u[k * nu + i] } else { x[k * nx + i - nu] };
+            let w = if i < nu {
+                u[k * nu + i]
+            } else {
+                x[k * nx + i - nu]
+            };
             if i < nu {
                 ru_box[i] -= l - h;
             } else {
@@ -376,19 +387,31 @@ fn box_bounds_solve_like_the_same_bounds_as_rows() {
     let mut active_seen = 0;
     for seed in 10..30 {
         let (n, nx, nu) = (12, 6, 3);
-        let (rows, boxes) = (boxed(seed, n, nx, nu, 0.3, 0.8), boxed_as_boxes(seed, n, nx, nu, 0.3, 0.8));
-        let (mut a, mut b) = (RiccatiSolver::new(&rows, &settings()), RiccatiSolver::new(&boxes, &settings()));
+        let (rows, boxes) = (
+            boxed(seed, n, nx, nu, 0.3, 0.8),
+            boxed_as_boxes(seed, n, nx, nu, 0.3, 0.8),
+        );
+        let (mut a, mut b) = (
+            RiccatiSolver::new(&rows, &settings()),
+            RiccatiSolver::new(&boxes, &settings()),
+        );
         assert_eq!(a.solve(&rows).status, QpStatus::Solved, "seed {seed}");
         assert_eq!(b.solve(&boxes).status, QpStatus::Solved, "seed {seed}");
         let r = kkt_residual(&boxes, &b);
         assert!(r < 1e-6, "seed {seed}: KKT residual {r:e}");
         for (i, (ua, ub)) in a.inputs().iter().zip(b.inputs()).enumerate() {
-            assert!((ua - ub).abs() < 1e-6, "seed {seed}: u[{i}] rows {ua} vs boxes {ub}");
+            assert!(
+                (ua - ub).abs() < 1e-6,
+                "seed {seed}: u[{i}] rows {ua} vs boxes {ub}"
+            );
         }
         let (l, u) = b.box_multipliers();
         active_seen += l.iter().chain(u).filter(|v| **v > 1e-4).count();
     }
-    assert!(active_seen > 20, "too few active boxes ({active_seen}) for the test to mean anything");
+    assert!(
+        active_seen > 20,
+        "too few active boxes ({active_seen}) for the test to mean anything"
+    );
 }
 
 #[test]

@@ -12,8 +12,14 @@ use crate::qp::riccati::OcpQp;
 /// An empty stage-wise QP with `cfg`'s shape.
 pub fn stage_qp(cfg: &OcpConfig) -> Result<OcpQp, String> {
     let (n, nu) = (cfg.horizon(), cfg.nu);
-    let inputs: Vec<usize> = (0..nu).filter(|&i| is_active(&cfg.input_bounds[i])).collect();
-    let n_paths = cfg.constraint_bounds.iter().filter(|b| is_active(b)).count();
+    let inputs: Vec<usize> = (0..nu)
+        .filter(|&i| is_active(&cfg.input_bounds[i]))
+        .collect();
+    let n_paths = cfg
+        .constraint_bounds
+        .iter()
+        .filter(|b| is_active(b))
+        .count();
     let boxes: Vec<Vec<usize>> = (0..=n)
         .map(|k| {
             let mut idx = if k < n { inputs.clone() } else { Vec::new() };
@@ -44,7 +50,12 @@ pub fn fill_stage_qp(cfg: &OcpConfig, data: &OcpData, qp: &mut OcpQp) {
         let mut o = qp.box_offset(k);
         if k < n {
             let ubar = data.ubar_k(k);
-            for (i, b) in cfg.input_bounds.iter().enumerate().filter(|(_, b)| is_active(b)) {
+            for (i, b) in cfg
+                .input_bounds
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| is_active(b))
+            {
                 (qp.box_lower[o], qp.box_upper[o]) = (b.lower - ubar[i], b.upper - ubar[i]);
                 o += 1;
             }
@@ -59,7 +70,13 @@ pub fn fill_stage_qp(cfg: &OcpConfig, data: &OcpData, qp: &mut OcpQp) {
         if k < n {
             let (o, ng) = (qp.row_offset(k), qp.ng(k));
             let (h, hx, hu) = (data.h_k(k), data.hx_k(k), data.hu_k(k));
-            for (row, (r, b)) in cfg.constraint_bounds.iter().enumerate().filter(|(_, b)| is_active(b)).enumerate() {
+            for (row, (r, b)) in cfg
+                .constraint_bounds
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| is_active(b))
+                .enumerate()
+            {
                 for j in 0..nx {
                     qp.cx_k_mut(k)[j * ng + row] = hx[j * nh + r];
                 }

@@ -14,7 +14,10 @@
 pub(crate) fn profile(col: &[f64]) -> (usize, usize) {
     match col.iter().position(|v| *v != 0.0) {
         None => (0, 0),
-        Some(lo) => (lo, col.iter().rposition(|v| *v != 0.0).map_or(lo, |h| h) + 1),
+        Some(lo) => (
+            lo,
+            col.iter().rposition(|v| *v != 0.0).map_or(lo, |h| h) + 1,
+        ),
     }
 }
 
@@ -28,7 +31,8 @@ impl Kernels {
     /// AVX2 + FMA where the CPU has them, else the portable loops.
     pub fn detect() -> Self {
         #[cfg(target_arch = "x86_64")]
-        let fma = std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma");
+        let fma = std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma");
         #[cfg(not(target_arch = "x86_64"))]
         let fma = false;
         Self { fma }
@@ -42,7 +46,15 @@ impl Kernels {
 
     /// `w[:, j] = p * c[:, j]` for the `n x n` `p` and the `n x nc` `c` whose
     /// column `j` is zero outside `range[j]`.
-    pub fn mul_profiled(self, n: usize, nc: usize, p: &[f64], c: &[f64], range: &[(usize, usize)], w: &mut [f64]) {
+    pub fn mul_profiled(
+        self,
+        n: usize,
+        nc: usize,
+        p: &[f64],
+        c: &[f64],
+        range: &[(usize, usize)],
+        w: &mut [f64],
+    ) {
         #[cfg(target_arch = "x86_64")]
         if self.fma {
             // SAFETY: `fma` is set only where the CPU reports AVX2 and FMA.
@@ -76,7 +88,16 @@ impl Kernels {
 
     /// `y = alpha * a x + beta * y` for the `m x n` column-major `a`.
     #[allow(clippy::too_many_arguments)]
-    pub fn gemv(self, m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], beta: f64, y: &mut [f64]) {
+    pub fn gemv(
+        self,
+        m: usize,
+        n: usize,
+        alpha: f64,
+        a: &[f64],
+        x: &[f64],
+        beta: f64,
+        y: &mut [f64],
+    ) {
         #[cfg(target_arch = "x86_64")]
         if self.fma {
             // SAFETY: as in `mul_profiled`.
@@ -91,7 +112,14 @@ mod x86 {
     //! The kernels compiled for AVX2 + FMA (callers check the CPU first).
 
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn mul_profiled(n: usize, nc: usize, p: &[f64], c: &[f64], range: &[(usize, usize)], w: &mut [f64]) {
+    pub(super) fn mul_profiled(
+        n: usize,
+        nc: usize,
+        p: &[f64],
+        c: &[f64],
+        range: &[(usize, usize)],
+        w: &mut [f64],
+    ) {
         super::mul_profiled::<true>(n, nc, p, c, range, w)
     }
 
@@ -109,13 +137,28 @@ mod x86 {
     }
 
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn gemv(m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], beta: f64, y: &mut [f64]) {
+    pub(super) fn gemv(
+        m: usize,
+        n: usize,
+        alpha: f64,
+        a: &[f64],
+        x: &[f64],
+        beta: f64,
+        y: &mut [f64],
+    ) {
         super::gemv::<true>(m, n, alpha, a, x, beta, y)
     }
 }
 
 #[inline(always)]
-fn mul_profiled<const F: bool>(n: usize, nc: usize, p: &[f64], c: &[f64], range: &[(usize, usize)], w: &mut [f64]) {
+fn mul_profiled<const F: bool>(
+    n: usize,
+    nc: usize,
+    p: &[f64],
+    c: &[f64],
+    range: &[(usize, usize)],
+    w: &mut [f64],
+) {
     let mut j = 0;
     while j < nc {
         let nr = if j + 4 <= nc { 4 } else { 1 };
@@ -123,7 +166,16 @@ fn mul_profiled<const F: bool>(n: usize, nc: usize, p: &[f64], c: &[f64], range:
         let mut i = 0;
         while i < n {
             let mr = if i + 4 <= n { 4 } else { 1 };
-            let t = Tile { a: p, lda: n, i, b: c, ldb: n, j, lo, hi };
+            let t = Tile {
+                a: p,
+                lda: n,
+                i,
+                b: c,
+                ldb: n,
+                j,
+                lo,
+                hi,
+            };
             match (mr, nr) {
                 (4, 4) => t.store(&t.run::<4, 4, F>(), w, n),
                 (4, _) => t.store(&t.run::<4, 1, F>(), w, n),
@@ -153,7 +205,16 @@ fn gram_upper<const F: bool>(
         let mut j = i.max(j_min);
         while j < nc {
             let nr = if j + 4 <= nc { 4 } else { 1 };
-            let t = Tile { a: ct, lda: nc, i, b: w, ldb: n, j, lo, hi };
+            let t = Tile {
+                a: ct,
+                lda: nc,
+                i,
+                b: w,
+                ldb: n,
+                j,
+                lo,
+                hi,
+            };
             match (mr, nr) {
                 (4, 4) => t.store(&t.run::<4, 4, F>(), g, nc),
                 (4, _) => t.store(&t.run::<4, 1, F>(), g, nc),
@@ -167,10 +228,27 @@ fn gram_upper<const F: bool>(
 }
 
 #[inline(always)]
-fn gemv<const F: bool>(m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], beta: f64, y: &mut [f64]) {
+fn gemv<const F: bool>(
+    m: usize,
+    n: usize,
+    alpha: f64,
+    a: &[f64],
+    x: &[f64],
+    beta: f64,
+    y: &mut [f64],
+) {
     let mut i = 0;
     while i < m {
-        let t = Tile { a, lda: m, i, b: x, ldb: n, j: 0, lo: 0, hi: n };
+        let t = Tile {
+            a,
+            lda: m,
+            i,
+            b: x,
+            ldb: n,
+            j: 0,
+            lo: 0,
+            hi: n,
+        };
         let rows = match m - i {
             r if r >= 16 => gemv_rows::<16, F>(&t, alpha, beta, y),
             r if r >= 8 => gemv_rows::<8, F>(&t, alpha, beta, y),
@@ -183,17 +261,31 @@ fn gemv<const F: bool>(m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], bet
 
 /// `MR` rows of [`gemv`] from row `t.i`; returns `MR`.
 #[inline(always)]
-fn gemv_rows<const MR: usize, const F: bool>(t: &Tile, alpha: f64, beta: f64, y: &mut [f64]) -> usize {
+fn gemv_rows<const MR: usize, const F: bool>(
+    t: &Tile,
+    alpha: f64,
+    beta: f64,
+    y: &mut [f64],
+) -> usize {
     let acc = t.run::<MR, 1, F>();
     for (yr, ar) in y[t.i..t.i + MR].iter_mut().zip(&acc[0]) {
-        *yr = if beta == 0.0 { alpha * ar } else { alpha * ar + beta * *yr };
+        *yr = if beta == 0.0 {
+            alpha * ar
+        } else {
+            alpha * ar + beta * *yr
+        };
     }
     MR
 }
 
 /// The smallest row range holding every range in `r`.
 fn union(r: &[(usize, usize)]) -> (usize, usize) {
-    let lo = r.iter().filter(|r| r.1 > r.0).map(|r| r.0).min().unwrap_or(0);
+    let lo = r
+        .iter()
+        .filter(|r| r.1 > r.0)
+        .map(|r| r.0)
+        .min()
+        .unwrap_or(0);
     let hi = r.iter().map(|r| r.1).max().unwrap_or(0);
     (lo, hi.max(lo))
 }
@@ -216,14 +308,21 @@ impl Tile<'_> {
     #[inline(always)]
     fn run<const MR: usize, const NR: usize, const F: bool>(&self) -> [[f64; MR]; NR] {
         let mut acc = [[0.0f64; MR]; NR];
-        let cols: [&[f64]; NR] = std::array::from_fn(|t| &self.b[(self.j + t) * self.ldb..(self.j + t + 1) * self.ldb]);
+        let cols: [&[f64]; NR] =
+            std::array::from_fn(|t| &self.b[(self.j + t) * self.ldb..(self.j + t + 1) * self.ldb]);
         let mut o = self.lo * self.lda + self.i;
         for l in self.lo..self.hi {
-            let Some(al) = self.a.get(o..o + MR) else { break };
+            let Some(al) = self.a.get(o..o + MR) else {
+                break;
+            };
             for t in 0..NR {
                 let bv = cols[t][l];
                 for r in 0..MR {
-                    acc[t][r] = if F { al[r].mul_add(bv, acc[t][r]) } else { acc[t][r] + al[r] * bv };
+                    acc[t][r] = if F {
+                        al[r].mul_add(bv, acc[t][r])
+                    } else {
+                        acc[t][r] + al[r] * bv
+                    };
                 }
             }
             o += self.lda;
@@ -233,7 +332,12 @@ impl Tile<'_> {
 
     /// Writes a tile at `(i, j)` of `out` (leading dimension `ldo`).
     #[inline(always)]
-    fn store<const MR: usize, const NR: usize>(&self, acc: &[[f64; MR]; NR], out: &mut [f64], ldo: usize) {
+    fn store<const MR: usize, const NR: usize>(
+        &self,
+        acc: &[[f64; MR]; NR],
+        out: &mut [f64],
+        ldo: usize,
+    ) {
         for (t, col) in acc.iter().enumerate() {
             let o = (self.j + t) * ldo + self.i;
             out[o..o + MR].copy_from_slice(col);
@@ -242,7 +346,14 @@ impl Tile<'_> {
 }
 
 /// `y += alpha * c * v` for the `n x nk` `c` (column `j` zero outside `range[j]`).
-pub(crate) fn mul_add(n: usize, c: &[f64], range: &[(usize, usize)], alpha: f64, v: &[f64], y: &mut [f64]) {
+pub(crate) fn mul_add(
+    n: usize,
+    c: &[f64],
+    range: &[(usize, usize)],
+    alpha: f64,
+    v: &[f64],
+    y: &mut [f64],
+) {
     for (j, (&vj, &(lo, hi))) in v.iter().zip(range).enumerate() {
         let s = alpha * vj;
         if s != 0.0 && hi > lo {
@@ -281,7 +392,10 @@ mod tests {
     }
 
     fn close(a: &[f64], b: &[f64]) -> bool {
-        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-12 * (1.0 + y.abs()))
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(x, y)| (x - y).abs() <= 1e-12 * (1.0 + y.abs()))
     }
 
     // Against the textbook triple loop, at sizes that exercise the tile
@@ -294,7 +408,10 @@ mod tests {
                 let (c, range) = profiled(n, nc);
                 let mut w = vec![f64::NAN; n * nc];
                 kernels.mul_profiled(n, nc, &p, &c, &range, &mut w);
-                assert!(close(&w, &naive_mul(n, n, nc, &p, &c)), "{kernels:?}: mul {n}x{nc}");
+                assert!(
+                    close(&w, &naive_mul(n, n, nc, &p, &c)),
+                    "{kernels:?}: mul {n}x{nc}"
+                );
                 let mut ct = vec![0.0; nc * n];
                 for j in 0..nc {
                     for i in 0..n {
@@ -307,17 +424,28 @@ mod tests {
                 for j in 0..nc {
                     for i in 0..=j {
                         let (a, b) = (g[j * nc + i], full[j * nc + i]);
-                        assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "gram {n}x{nc} ({i},{j}): {a} vs {b}");
+                        assert!(
+                            (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                            "gram {n}x{nc} ({i},{j}): {a} vs {b}"
+                        );
                     }
                 }
                 let v: Vec<f64> = (0..nc).map(|j| j as f64 - 2.0).collect();
                 let mut y = vec![1.0; n];
                 mul_add(n, &c, &range, 2.0, &v, &mut y);
                 let cv = naive_mul(n, nc, 1, &c, &v);
-                assert!(y.iter().zip(&cv).all(|(a, b)| (a - (1.0 + 2.0 * b)).abs() < 1e-12));
+                assert!(y
+                    .iter()
+                    .zip(&cv)
+                    .all(|(a, b)| (a - (1.0 + 2.0 * b)).abs() < 1e-12));
                 let mut z = vec![1.0; n];
                 kernels.gemv(n, nc, -0.5, &c, &v, 3.0, &mut z);
-                assert!(z.iter().zip(&cv).all(|(a, b)| (a - (3.0 - 0.5 * b)).abs() < 1e-12), "{kernels:?}: gemv {n}x{nc}");
+                assert!(
+                    z.iter()
+                        .zip(&cv)
+                        .all(|(a, b)| (a - (3.0 - 0.5 * b)).abs() < 1e-12),
+                    "{kernels:?}: gemv {n}x{nc}"
+                );
             }
         }
     }

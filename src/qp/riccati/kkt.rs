@@ -30,7 +30,10 @@ pub(crate) struct Residuals {
 
 impl Residuals {
     pub fn is_finite(&self) -> bool {
-        self.stat.is_finite() && self.dyn_.is_finite() && self.ineq.is_finite() && self.mu.is_finite()
+        self.stat.is_finite()
+            && self.dyn_.is_finite()
+            && self.ineq.is_finite()
+            && self.mu.is_finite()
     }
 }
 
@@ -189,7 +192,11 @@ impl Kkt {
             let nz = &mut self.nz[k * nc..(k + 1) * nc];
             let mut count = 0;
             for j in 0..nc {
-                let col = if j < nx { &cx[j * ng..(j + 1) * ng] } else { cu.get((j - nx) * ng..(j - nx + 1) * ng).unwrap_or(&[]) };
+                let col = if j < nx {
+                    &cx[j * ng..(j + 1) * ng]
+                } else {
+                    cu.get((j - nx) * ng..(j - nx + 1) * ng).unwrap_or(&[])
+                };
                 if col.iter().any(|v| *v != 0.0) {
                     nz[count] = j;
                     count += 1;
@@ -216,12 +223,22 @@ impl Kkt {
         let nc = nx + nu;
         self.x[..nx].copy_from_slice(&qp.x0);
         for k in 0..self.n {
-            let (ab, range) = (&self.ab[k * nx * nc..(k + 1) * nx * nc], &self.range[k * nc..(k + 1) * nc]);
+            let (ab, range) = (
+                &self.ab[k * nx * nc..(k + 1) * nx * nc],
+                &self.range[k * nc..(k + 1) * nc],
+            );
             let (prev, next) = self.x.split_at_mut((k + 1) * nx);
             let xn = &mut next[..nx];
             xn.copy_from_slice(&qp.c[k * nx..(k + 1) * nx]);
             mul_add(nx, ab, &range[..nx], 1.0, &prev[k * nx..], xn);
-            mul_add(nx, &ab[nx * nx..], &range[nx..], 1.0, &self.u[k * nu..(k + 1) * nu], xn);
+            mul_add(
+                nx,
+                &ab[nx * nx..],
+                &range[nx..],
+                1.0,
+                &self.u[k * nu..(k + 1) * nu],
+                xn,
+            );
         }
     }
 
@@ -233,8 +250,16 @@ impl Kkt {
         self.values(qp);
         for i in 0..self.lo.len() {
             let (cw, has_l, has_u) = (self.cw[i], self.has_l[i], self.has_u[i]);
-            self.sl[i] = if has_l { (cw - self.lo[i]).max(1.0) } else { 1.0 };
-            self.su[i] = if has_u { (self.hi[i] - cw).max(1.0) } else { 1.0 };
+            self.sl[i] = if has_l {
+                (cw - self.lo[i]).max(1.0)
+            } else {
+                1.0
+            };
+            self.su[i] = if has_u {
+                (self.hi[i] - cw).max(1.0)
+            } else {
+                1.0
+            };
             self.laml[i] = if has_l { 1.0 } else { 0.0 };
             self.lamu[i] = if has_u { 1.0 } else { 0.0 };
         }
@@ -250,8 +275,16 @@ impl Kkt {
         self.values(qp);
         for i in 0..self.lo.len() {
             let (cw, has_l, has_u) = (self.cw[i], self.has_l[i], self.has_u[i]);
-            self.sl[i] = if has_l { (cw - self.lo[i]).max(floor) } else { 1.0 };
-            self.su[i] = if has_u { (self.hi[i] - cw).max(floor) } else { 1.0 };
+            self.sl[i] = if has_l {
+                (cw - self.lo[i]).max(floor)
+            } else {
+                1.0
+            };
+            self.su[i] = if has_u {
+                (self.hi[i] - cw).max(floor)
+            } else {
+                1.0
+            };
             self.laml[i] = if has_l { self.laml[i].max(floor) } else { 0.0 };
             self.lamu[i] = if has_u { self.lamu[i].max(floor) } else { 0.0 };
         }
@@ -259,9 +292,17 @@ impl Kkt {
 
     /// The tolerance scales of `qp`.
     pub fn scales(&self, qp: &OcpQp) -> Scales {
-        let amax = |v: &[f64]| v.iter().filter(|x| x.is_finite()).fold(0.0f64, |m, x| m.max(x.abs()));
+        let amax = |v: &[f64]| {
+            v.iter()
+                .filter(|x| x.is_finite())
+                .fold(0.0f64, |m, x| m.max(x.abs()))
+        };
         let cost = 1.0 + amax(&qp.qx).max(amax(&qp.qu));
-        let primal = 1.0 + amax(&qp.c).max(amax(&qp.x0)).max(amax(&self.lo)).max(amax(&self.hi));
+        let primal = 1.0
+            + amax(&qp.c)
+                .max(amax(&qp.x0))
+                .max(amax(&self.lo))
+                .max(amax(&self.hi));
         Scales { cost, primal }
     }
 
@@ -272,7 +313,11 @@ impl Kkt {
         for k in 0..=n {
             let o = qp.box_offset(k);
             for (v, &i) in out[o..o + qp.nb(k)].iter_mut().zip(qp.box_index(k)) {
-                *v = if i < nu { u[k * nu + i] } else { x[k * nx + i - nu] };
+                *v = if i < nu {
+                    u[k * nu + i]
+                } else {
+                    x[k * nx + i - nu]
+                };
             }
             let (o, ng) = (nb + qp.row_offset(k), qp.ng(k));
             if ng == 0 {
@@ -287,7 +332,15 @@ impl Kkt {
     }
 
     /// `gx += C' v`, `gu += C' v` over every inequality of node `k` (`v` over all inequalities).
-    fn add_transposed(qp: &OcpQp, nb: usize, k: usize, v: &[f64], gx: &mut [f64], gu: &mut [f64], alpha: f64) {
+    fn add_transposed(
+        qp: &OcpQp,
+        nb: usize,
+        k: usize,
+        v: &[f64],
+        gx: &mut [f64],
+        gu: &mut [f64],
+        alpha: f64,
+    ) {
         let (nx, nu) = (qp.nx(), qp.nu());
         let o = qp.box_offset(k);
         for (vi, &i) in v[o..o + qp.nb(k)].iter().zip(qp.box_index(k)) {
@@ -317,8 +370,16 @@ impl Kkt {
         self.values(qp);
         let (mut ineq, mut comp) = (0.0f64, 0.0);
         for i in 0..self.lo.len() {
-            self.rl[i] = if self.has_l[i] { self.cw[i] - self.lo[i] - self.sl[i] } else { 0.0 };
-            self.ru[i] = if self.has_u[i] { self.hi[i] - self.cw[i] - self.su[i] } else { 0.0 };
+            self.rl[i] = if self.has_l[i] {
+                self.cw[i] - self.lo[i] - self.sl[i]
+            } else {
+                0.0
+            };
+            self.ru[i] = if self.has_u[i] {
+                self.hi[i] - self.cw[i] - self.su[i]
+            } else {
+                0.0
+            };
             ineq = ineq.max(self.rl[i].abs()).max(self.ru[i].abs());
             comp += self.sl[i] * self.laml[i] + self.su[i] * self.lamu[i];
             self.row[i] = self.laml[i] - self.lamu[i];
@@ -329,17 +390,31 @@ impl Kkt {
             let xk = &self.x[k * nx..(k + 1) * nx];
             let rx = &mut self.rdx[k * nx..(k + 1) * nx];
             rx.copy_from_slice(&qp.qx[k * nx..(k + 1) * nx]);
-            self.kernels.gemv(nx, nx, 1.0, &qp.q[k * xx..(k + 1) * xx], xk, 1.0, rx);
+            self.kernels
+                .gemv(nx, nx, 1.0, &qp.q[k * xx..(k + 1) * xx], xk, 1.0, rx);
             if k > 0 {
-                rx.iter_mut().zip(&self.pi[(k - 1) * nx..k * nx]).for_each(|(r, p)| *r -= p);
+                rx.iter_mut()
+                    .zip(&self.pi[(k - 1) * nx..k * nx])
+                    .for_each(|(r, p)| *r -= p);
             }
             if k < n {
                 let ru = &mut self.rdu[k * nu..(k + 1) * nu];
-                let (ab, range) = (&self.ab[k * nx * nc..(k + 1) * nx * nc], &self.range[k * nc..(k + 1) * nc]);
+                let (ab, range) = (
+                    &self.ab[k * nx * nc..(k + 1) * nx * nc],
+                    &self.range[k * nc..(k + 1) * nc],
+                );
                 let uk = &self.u[k * nu..(k + 1) * nu];
                 let pik = &self.pi[k * nx..(k + 1) * nx];
                 gemv_n(nx, nu, 1.0, &qp.s[k * xu..(k + 1) * xu], uk, 1.0, rx);
-                self.kernels.gemv(nc, nx, 1.0, &self.abt[k * nx * nc..(k + 1) * nx * nc], pik, 0.0, &mut self.tc);
+                self.kernels.gemv(
+                    nc,
+                    nx,
+                    1.0,
+                    &self.abt[k * nx * nc..(k + 1) * nx * nc],
+                    pik,
+                    0.0,
+                    &mut self.tc,
+                );
                 rx.iter_mut().zip(&self.tc[..nx]).for_each(|(r, t)| *r += t);
                 ru.copy_from_slice(&qp.qu[k * nu..(k + 1) * nu]);
                 ru.iter_mut().zip(&self.tc[nx..]).for_each(|(r, t)| *r += t);
@@ -350,7 +425,9 @@ impl Kkt {
                 // e_k = -(A x_k + B u_k + c_k - x_{k+1}).
                 let e = &mut self.e[k * nx..(k + 1) * nx];
                 e.copy_from_slice(&self.x[(k + 1) * nx..(k + 2) * nx]);
-                e.iter_mut().zip(&qp.c[k * nx..(k + 1) * nx]).for_each(|(v, c)| *v -= c);
+                e.iter_mut()
+                    .zip(&qp.c[k * nx..(k + 1) * nx])
+                    .for_each(|(v, c)| *v -= c);
                 mul_add(nx, ab, &range[..nx], -1.0, xk, e);
                 mul_add(nx, &ab[xx..], &range[nx..], -1.0, uk, e);
                 dyn_ = e.iter().fold(dyn_, |m, v| m.max(v.abs()));
@@ -358,11 +435,23 @@ impl Kkt {
                 Self::add_transposed(qp, nb, k, &self.row, rx, &mut [], -1.0);
             }
             if k > 0 {
-                stat = self.rdx[k * nx..(k + 1) * nx].iter().fold(stat, |m, v| m.max(v.abs()));
+                stat = self.rdx[k * nx..(k + 1) * nx]
+                    .iter()
+                    .fold(stat, |m, v| m.max(v.abs()));
             }
         }
-        let mu = if self.active > 0 { comp / self.active as f64 } else { 0.0 };
-        Residuals { stat, dyn_, ineq, mu, gap: comp }
+        let mu = if self.active > 0 {
+            comp / self.active as f64
+        } else {
+            0.0
+        };
+        Residuals {
+            stat,
+            dyn_,
+            ineq,
+            mu,
+            gap: comp,
+        }
     }
 
     /// Reduced Hessian `H + C' diag(lam/s) C` and its Riccati factorisation;
@@ -374,8 +463,16 @@ impl Kkt {
         self.hs.copy_from_slice(&qp.s);
         self.hr.copy_from_slice(&qp.r);
         for i in 0..self.lo.len() {
-            let wl = if self.has_l[i] { self.laml[i] / self.sl[i] } else { 0.0 };
-            let wu = if self.has_u[i] { self.lamu[i] / self.su[i] } else { 0.0 };
+            let wl = if self.has_l[i] {
+                self.laml[i] / self.sl[i]
+            } else {
+                0.0
+            };
+            let wu = if self.has_u[i] {
+                self.lamu[i] / self.su[i]
+            } else {
+                0.0
+            };
             self.row[i] = wl + wu;
         }
         for k in 0..=n {
@@ -398,7 +495,11 @@ impl Kkt {
             let nz = &self.nz[k * nc..k * nc + self.nnz[k]];
             let p = nz.len();
             for (t, &j) in nz.iter().enumerate() {
-                let col = if j < nx { &cx[j * ng..(j + 1) * ng] } else { &cu[(j - nx) * ng..(j - nx + 1) * ng] };
+                let col = if j < nx {
+                    &cx[j * ng..(j + 1) * ng]
+                } else {
+                    &cu[(j - nx) * ng..(j - nx + 1) * ng]
+                };
                 for r in 0..ng {
                     self.cc[t * ng + r] = col[r];
                 }
@@ -433,7 +534,14 @@ impl Kkt {
                 }
             }
         }
-        let lq = LqData { ab: &self.ab, abt: &self.abt, range: &self.range, hq: &self.hq, hs: &self.hs, hr: &self.hr };
+        let lq = LqData {
+            ab: &self.ab,
+            abt: &self.abt,
+            range: &self.range,
+            hq: &self.hq,
+            hs: &self.hs,
+            hr: &self.hr,
+        };
         self.riccati.factorise(&lq)
     }
 
@@ -444,13 +552,21 @@ impl Kkt {
         for i in 0..self.lo.len() {
             let mut ev = 0.0;
             if self.has_l[i] {
-                let second = if corrector { self.aff[0][i] * self.aff[2][i] } else { 0.0 };
+                let second = if corrector {
+                    self.aff[0][i] * self.aff[2][i]
+                } else {
+                    0.0
+                };
                 let rc = self.sl[i] * self.laml[i] - target_mu + second;
                 self.dlaml[i] = rc; // complementarity residual, kept for the recovery below
                 ev += (rc + self.laml[i] * self.rl[i]) / self.sl[i];
             }
             if self.has_u[i] {
-                let second = if corrector { self.aff[1][i] * self.aff[3][i] } else { 0.0 };
+                let second = if corrector {
+                    self.aff[1][i] * self.aff[3][i]
+                } else {
+                    0.0
+                };
                 let rc = self.su[i] * self.lamu[i] - target_mu + second;
                 self.dlamu[i] = rc;
                 ev -= (rc + self.lamu[i] * self.ru[i]) / self.su[i];
@@ -462,13 +578,36 @@ impl Kkt {
         for k in 0..=n {
             let gx = &mut self.gx[k * nx..(k + 1) * nx];
             if k < n {
-                Self::add_transposed(qp, nb, k, &self.row, gx, &mut self.gu[k * nu..(k + 1) * nu], 1.0);
+                Self::add_transposed(
+                    qp,
+                    nb,
+                    k,
+                    &self.row,
+                    gx,
+                    &mut self.gu[k * nu..(k + 1) * nu],
+                    1.0,
+                );
             } else {
                 Self::add_transposed(qp, nb, k, &self.row, gx, &mut [], 1.0);
             }
         }
-        let lq = LqData { ab: &self.ab, abt: &self.abt, range: &self.range, hq: &self.hq, hs: &self.hs, hr: &self.hr };
-        self.riccati.solve(&lq, &self.gx, &self.gu, &self.e, &mut self.dx, &mut self.du, &mut self.dpi);
+        let lq = LqData {
+            ab: &self.ab,
+            abt: &self.abt,
+            range: &self.range,
+            hq: &self.hq,
+            hs: &self.hs,
+            hr: &self.hr,
+        };
+        self.riccati.solve(
+            &lq,
+            &self.gx,
+            &self.gu,
+            &self.e,
+            &mut self.dx,
+            &mut self.du,
+            &mut self.dpi,
+        );
         Self::constraint_values(qp, nb, &self.dx, &self.du, &mut self.row);
         for i in 0..self.lo.len() {
             if self.has_l[i] {
@@ -489,7 +628,12 @@ impl Kkt {
     /// The largest step in `[0, 1]` keeping every slack and multiplier nonnegative.
     pub fn max_step(&self) -> f64 {
         let mut alpha = 1.0f64;
-        for (v, d) in [(&self.sl, &self.dsl), (&self.su, &self.dsu), (&self.laml, &self.dlaml), (&self.lamu, &self.dlamu)] {
+        for (v, d) in [
+            (&self.sl, &self.dsl),
+            (&self.su, &self.dsu),
+            (&self.laml, &self.dlaml),
+            (&self.lamu, &self.dlamu),
+        ] {
             for (vi, di) in v.iter().zip(d.iter()) {
                 if *di < 0.0 {
                     alpha = alpha.min(-vi / di);
@@ -547,6 +691,9 @@ impl Kkt {
 
     /// The largest bound multiplier.
     pub fn max_dual(&self) -> f64 {
-        self.laml.iter().chain(&self.lamu).fold(0.0f64, |m, v| m.max(*v))
+        self.laml
+            .iter()
+            .chain(&self.lamu)
+            .fold(0.0f64, |m, v| m.max(*v))
     }
 }

@@ -61,7 +61,13 @@ impl OcpQp {
     /// entries of `w_k = [u_k; x_k]` bounded at node `k` (index `i < NU` is
     /// input `i`, `i >= NU` is state `i - NU`; node `N` has states only, node 0
     /// inputs only since `x_0` is fixed). Every box starts unbounded.
-    pub fn with_boxes(n: usize, nx: usize, nu: usize, boxes: &[Vec<usize>], ng: &[usize]) -> Result<Self, String> {
+    pub fn with_boxes(
+        n: usize,
+        nx: usize,
+        nu: usize,
+        boxes: &[Vec<usize>],
+        ng: &[usize],
+    ) -> Result<Self, String> {
         if ng.len() != n + 1 || boxes.len() != n + 1 {
             return Err(format!(
                 "OcpQp: ng has {} entries and boxes {}, expected N + 1 = {} each",
@@ -71,7 +77,9 @@ impl OcpQp {
             ));
         }
         if n == 0 || nx == 0 || nu == 0 {
-            return Err(format!("OcpQp: found N = {n}, NX = {nx}, NU = {nu}, expected all >= 1"));
+            return Err(format!(
+                "OcpQp: found N = {n}, NX = {nx}, NU = {nu}, expected all >= 1"
+            ));
         }
         for (k, idx) in boxes.iter().enumerate() {
             let (lo, hi) = match k {
@@ -196,9 +204,16 @@ impl OcpQp {
     /// Whether every number (bounds excepted, which may be infinite but not NaN) is finite.
     pub fn is_finite(&self) -> bool {
         let data = [
-            &self.a, &self.b, &self.c, &self.q, &self.s, &self.r, &self.qx, &self.qu, &self.x0, &self.cx, &self.cu,
+            &self.a, &self.b, &self.c, &self.q, &self.s, &self.r, &self.qx, &self.qu, &self.x0,
+            &self.cx, &self.cu,
         ];
         data.iter().all(|v| v.iter().all(|x| x.is_finite()))
-            && self.lower.iter().chain(&self.upper).chain(&self.box_lower).chain(&self.box_upper).all(|x| !x.is_nan())
+            && self
+                .lower
+                .iter()
+                .chain(&self.upper)
+                .chain(&self.box_lower)
+                .chain(&self.box_upper)
+                .all(|x| !x.is_nan())
     }
 }

@@ -48,7 +48,11 @@ impl LqData<'_> {
     fn stage(&self, k: usize, nx: usize, nu: usize) -> (&[f64], &[f64], &[(usize, usize)]) {
         let nc = nx + nu;
         let block = k * nx * nc..(k + 1) * nx * nc;
-        (&self.ab[block.clone()], &self.abt[block], &self.range[k * nc..(k + 1) * nc])
+        (
+            &self.ab[block.clone()],
+            &self.abt[block],
+            &self.range[k * nc..(k + 1) * nc],
+        )
     }
 }
 
@@ -93,7 +97,8 @@ impl Riccati {
                 &range[j_min..],
                 &mut self.w[j_min * nx..],
             );
-            self.kernels.gram_upper(nx, nc, abt, range, &self.w, j_min, &mut self.g);
+            self.kernels
+                .gram_upper(nx, nc, abt, range, &self.w, j_min, &mut self.g);
             let g = &self.g;
             let l = &mut self.l[k * uu..(k + 1) * uu];
             let hr = &d.hr[k * uu..(k + 1) * uu];
@@ -109,7 +114,11 @@ impl Riccati {
             let hs = &d.hs[k * xu..(k + 1) * xu];
             for c in 0..nu {
                 let gc = &g[(nx + c) * nc..(nx + c) * nc + nx];
-                for ((mi, hi), gi) in m[c * nx..(c + 1) * nx].iter_mut().zip(&hs[c * nx..]).zip(gc) {
+                for ((mi, hi), gi) in m[c * nx..(c + 1) * nx]
+                    .iter_mut()
+                    .zip(&hs[c * nx..])
+                    .zip(gc)
+                {
                     *mi = hi + gi;
                 }
             }
@@ -163,19 +172,35 @@ impl Riccati {
             let (_, abt, _) = d.stage(k, nx, nu);
             let (head, tail) = self.plin.split_at_mut((k + 1) * nx);
             self.t.copy_from_slice(&tail[..nx]);
-            self.kernels.gemv(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], &e[k * nx..(k + 1) * nx], 1.0, &mut self.t);
+            self.kernels.gemv(
+                nx,
+                nx,
+                1.0,
+                &self.p[(k + 1) * xx..(k + 2) * xx],
+                &e[k * nx..(k + 1) * nx],
+                1.0,
+                &mut self.t,
+            );
             // tc = [A B]' t.
-            self.kernels.gemv(nc, nx, 1.0, abt, &self.t, 0.0, &mut self.tc);
+            self.kernels
+                .gemv(nc, nx, 1.0, abt, &self.t, 0.0, &mut self.tc);
             let rb = &mut self.rbar[k * nu..(k + 1) * nu];
-            rb.iter_mut().zip(&gu[k * nu..(k + 1) * nu]).zip(&self.tc[nx..]).for_each(|((r, g), t)| *r = g + t);
+            rb.iter_mut()
+                .zip(&gu[k * nu..(k + 1) * nu])
+                .zip(&self.tc[nx..])
+                .for_each(|((r, g), t)| *r = g + t);
             if k == 0 {
                 break;
             }
             self.v.copy_from_slice(rb);
             solve_lower(nu, &self.l[k * uu..(k + 1) * uu], &mut self.v);
             let p = &mut head[k * nx..];
-            p.iter_mut().zip(&gx[k * nx..(k + 1) * nx]).zip(&self.tc[..nx]).for_each(|((p, g), t)| *p = g + t);
-            self.kernels.gemv(nx, nu, -1.0, &self.y[k * xu..(k + 1) * xu], &self.v, 1.0, p);
+            p.iter_mut()
+                .zip(&gx[k * nx..(k + 1) * nx])
+                .zip(&self.tc[..nx])
+                .for_each(|((p, g), t)| *p = g + t);
+            self.kernels
+                .gemv(nx, nu, -1.0, &self.y[k * xu..(k + 1) * xu], &self.v, 1.0, p);
         }
         dx[..nx].fill(0.0);
         for k in 0..n {
@@ -195,7 +220,15 @@ impl Riccati {
             mul_add(nx, &ab[xx..], &range[nx..], 1.0, duk, xn);
             let pik = &mut dpi[k * nx..(k + 1) * nx];
             pik.copy_from_slice(&self.plin[(k + 1) * nx..(k + 2) * nx]);
-            self.kernels.gemv(nx, nx, 1.0, &self.p[(k + 1) * xx..(k + 2) * xx], xn, 1.0, pik);
+            self.kernels.gemv(
+                nx,
+                nx,
+                1.0,
+                &self.p[(k + 1) * xx..(k + 2) * xx],
+                xn,
+                1.0,
+                pik,
+            );
         }
     }
 }
