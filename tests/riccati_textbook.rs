@@ -98,8 +98,8 @@ fn kkt_residual(qp: &OcpQp, s: &RiccatiSolver) -> f64 {
     let vec = |v: &[f64]| DVector::from_column_slice(v);
     let mut worst = 0.0f64;
     let mut upd = |v: f64| worst = worst.max(v.abs());
-    for i in 0..nx {
-        upd(x[i] - qp.x0[i]);
+    for (xi, x0i) in x[..nx].iter().zip(&qp.x0) {
+        upd(xi - x0i);
     }
     for k in 0..=n {
         let (o, ng) = (qp.row_offset(k), qp.ng(k));

@@ -1,9 +1,17 @@
 //! Mehrotra predictor-corrector interior-point method on [`OcpQp`], every
 //! Newton step a Riccati recursion ([`super::recursion`]).
 //!
-//! Each finite row end `i` gets a slack and a multiplier: `Cw - lower = s_l`,
-//! `upper - Cw = s_u`, `s, lam > 0`. The Newton system is reduced to an LQ
-//! problem with Hessian `H + C' diag(lam_l/s_l + lam_u/s_u) C`.
+//! Each finite bound end `i` (box or general row) gets a slack and a
+//! multiplier: `Cw - lower = s_l`, `upper - Cw = s_u`, `s, lam > 0`. The
+//! Newton system is reduced to an LQ problem with Hessian
+//! `H + C' diag(lam_l/s_l + lam_u/s_u) C` (for a box, one diagonal entry).
+//!
+//! Start: cold from `u = 0` rolled out, slacks and multipliers at least 1; or,
+//! with [`SolverSettings::warm_start`] after a usable solve, the same primal
+//! point (the caller has moved the linearisation onto the previous solution)
+//! with the previous multipliers, slacks and multipliers floored at
+//! [`SolverSettings::warm_start_floor`] (on closed-loop data ~4 instead of ~6
+//! iterations, tests/riccati_closed_loop.rs).
 //!
 //! Convergence: stationarity within `tol_feas` times `1 + max |linear cost|`,
 //! dynamics and rows within `tol_feas` times `1 + max |data|`, and the duality

@@ -305,6 +305,8 @@ struct Tile<'a> {
 
 impl Tile<'_> {
     /// The `MR x NR` tile (`[column][row]`), with fused multiply-adds if `F`.
+    // `l` walks `a` by columns and every `b` column by rows at once.
+    #[allow(clippy::needless_range_loop)]
     #[inline(always)]
     fn run<const MR: usize, const NR: usize, const F: bool>(&self) -> [[f64; MR]; NR] {
         let mut acc = [[0.0f64; MR]; NR];

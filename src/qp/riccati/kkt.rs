@@ -500,17 +500,16 @@ impl Kkt {
                 } else {
                     &cu[(j - nx) * ng..(j - nx + 1) * ng]
                 };
-                for r in 0..ng {
-                    self.cc[t * ng + r] = col[r];
-                }
+                self.cc[t * ng..(t + 1) * ng].copy_from_slice(col);
             }
             for b in 0..p {
                 for a in 0..=b {
-                    let mut sum = 0.0;
-                    for r in 0..ng {
-                        sum += self.cc[a * ng + r] * d[r] * self.cc[b * ng + r];
-                    }
-                    self.gram[b * p + a] = sum;
+                    let (ca, cb) = (
+                        &self.cc[a * ng..(a + 1) * ng],
+                        &self.cc[b * ng..(b + 1) * ng],
+                    );
+                    self.gram[b * p + a] =
+                        ca.iter().zip(d).zip(cb).map(|((x, w), y)| x * w * y).sum();
                 }
             }
             for (b, &jb) in nz.iter().enumerate() {
