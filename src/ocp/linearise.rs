@@ -3,13 +3,15 @@
 //! the Gauss-Newton cost `J' W J`, `J' W y`.
 
 use super::config::OcpConfig;
-use super::dense::{gemm_nn, gemm_tn, gemv_t, set_identity};
+use super::dense::{gemv_t, set_identity};
+use super::kernels::Kernels;
 use super::stage_data::OcpData;
 use crate::models::{DimensionError, Model};
 
 /// Scratch buffers of [`linearise`], allocated once.
 #[derive(Debug, Clone)]
 pub struct LineariseWork {
+    kernels: Kernels,
     x: Vec<f64>,
     x_next: Vec<f64>,
     a1: Vec<f64>,
@@ -20,6 +22,9 @@ pub struct LineariseWork {
     ju: Vec<f64>,
     wjx: Vec<f64>,
     wju: Vec<f64>,
+    /// `jx'` and `ju'` (the products below read them by columns).
+    jxt: Vec<f64>,
+    jut: Vec<f64>,
 }
 
 impl LineariseWork {
@@ -27,6 +32,7 @@ impl LineariseWork {
     pub fn new(cfg: &OcpConfig) -> Self {
         let (nx, nu, ny) = (cfg.nx, cfg.nu, cfg.ny.max(cfg.nye));
         Self {
+            kernels: Kernels::detect(),
             x: vec![0.0; nx],
             x_next: vec![0.0; nx],
             a1: vec![0.0; nx * nx],
@@ -37,6 +43,8 @@ impl LineariseWork {
             ju: vec![0.0; ny * nu],
             wjx: vec![0.0; ny * nx],
             wju: vec![0.0; ny * nu],
+            jxt: vec![0.0; ny * nx],
+            jut: vec![0.0; ny * nu],
         }
     }
 }
@@ -67,11 +75,11 @@ pub fn linearise<M: Model>(
             for _ in 0..steps {
                 M::step_sens(&w.x, u, p, h, &mut w.x_next, &mut w.a1, &mut w.b1)?;
                 // B <- A1 B + B1, A <- A1 A.
-                gemm_nn(nx, nu, nx, 1.0, &w.a1, b, 0.0, &mut w.a_tmp[..nx * nu]);
+                w.kernels.gemm(nx, nu, nx, &w.a1, b, &mut w.a_tmp[..nx * nu]);
                 for (bi, (t, b1)) in b.iter_mut().zip(w.a_tmp.iter().zip(&w.b1)) {
                     *bi = t + b1;
                 }
-                gemm_nn(nx, nx, nx, 1.0, &w.a1, a, 0.0, &mut w.a_tmp);
+                w.kernels.gemm(nx, nx, nx, &w.a1, a, &mut w.a_tmp);
                 a.copy_from_slice(&w.a_tmp);
                 w.x.copy_from_slice(&w.x_next);
             }
@@ -87,9 +95,11 @@ pub fn linearise<M: Model>(
         let scale = cfg.stage_cost_scale[k];
         weigh_rows(ny, &cfg.stage_weights, scale, &w.jx[..ny * nx], &mut w.wjx[..ny * nx]);
         weigh_rows(ny, &cfg.stage_weights, scale, &w.ju[..ny * nu], &mut w.wju[..ny * nu]);
-        gemm_tn(nx, nx, ny, 1.0, &w.jx, &w.wjx, 0.0, &mut data.q[k * nx * nx..(k + 1) * nx * nx]);
-        gemm_tn(nx, nu, ny, 1.0, &w.jx, &w.wju, 0.0, &mut data.s[k * nx * nu..(k + 1) * nx * nu]);
-        gemm_tn(nu, nu, ny, 1.0, &w.ju, &w.wju, 0.0, &mut data.r[k * nu * nu..(k + 1) * nu * nu]);
+        transpose(ny, nx, &w.jx, &mut w.jxt);
+        transpose(ny, nu, &w.ju, &mut w.jut);
+        w.kernels.gemm(nx, nx, ny, &w.jxt, &w.wjx, &mut data.q[k * nx * nx..(k + 1) * nx * nx]);
+        w.kernels.gemm(nx, nu, ny, &w.jxt, &w.wju, &mut data.s[k * nx * nu..(k + 1) * nx * nu]);
+        w.kernels.gemm(nu, nu, ny, &w.jut, &w.wju, &mut data.r[k * nu * nu..(k + 1) * nu * nu]);
         gemv_t(ny, nx, 1.0, &w.wjx, &w.y, 0.0, &mut data.qx[k * nx..(k + 1) * nx]);
         gemv_t(ny, nu, 1.0, &w.wju, &w.y, 0.0, &mut data.qu[k * nu..(k + 1) * nu]);
 
@@ -107,9 +117,19 @@ pub fn linearise<M: Model>(
     let xr = &xref[n * nx..(n + 1) * nx];
     M::terminal_residual_jac(x, cfg.stage_params(n), xr, &mut w.y[..nye], &mut w.jx[..nye * nx])?;
     weigh_rows(nye, &cfg.terminal_weights, 1.0, &w.jx[..nye * nx], &mut w.wjx[..nye * nx]);
-    gemm_tn(nx, nx, nye, 1.0, &w.jx, &w.wjx, 0.0, &mut data.q[n * nx * nx..(n + 1) * nx * nx]);
+    transpose(nye, nx, &w.jx, &mut w.jxt);
+    w.kernels.gemm(nx, nx, nye, &w.jxt, &w.wjx, &mut data.q[n * nx * nx..(n + 1) * nx * nx]);
     gemv_t(nye, nx, 1.0, &w.wjx, &w.y, 0.0, &mut data.qx[n * nx..(n + 1) * nx]);
     Ok(())
+}
+
+/// `out = j'` for the column-major `rows x cols` `j`.
+fn transpose(rows: usize, cols: usize, j: &[f64], out: &mut [f64]) {
+    for c in 0..cols {
+        for r in 0..rows {
+            out[r * cols + c] = j[c * rows + r];
+        }
+    }
 }
 
 /// `out = scale * diag(weights) * j` for a column-major `rows x cols` matrix `j`.

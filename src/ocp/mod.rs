@@ -6,6 +6,7 @@ mod assemble;
 mod condense;
 mod config;
 pub(crate) mod dense;
+pub(crate) mod kernels;
 mod formulation;
 mod grid;
 mod layout;

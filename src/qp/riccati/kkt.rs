@@ -8,7 +8,7 @@
 //! row adds `C' d C` and reads `C w`.
 
 use super::ipm::Scales;
-use super::kernels::{mul_add, profile, Kernels};
+use crate::ocp::kernels::{mul_add, profile, Kernels};
 use super::recursion::{LqData, Riccati};
 use super::OcpQp;
 use crate::ocp::dense::{gemv_n, gemv_t};

@@ -8,7 +8,6 @@
 //! [`RiccatiSolver::new`] a solve allocates nothing.
 
 mod ipm;
-mod kernels;
 mod kkt;
 mod problem;
 mod recursion;

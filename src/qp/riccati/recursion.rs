@@ -8,7 +8,7 @@
 //! `M = S + G_xu`, `Y = M L^-T`, `P_k = Q + G_xx - Y Y'`. The step is
 //! `du = -Rbar^-1 (M' dx + rbar)`.
 
-use super::kernels::{mul_add, Kernels};
+use crate::ocp::kernels::{mul_add, Kernels};
 use crate::ocp::dense::{axpy, gemv_t};
 
 /// Factor storage of one horizon, allocated once.

@@ -1,4 +1,4 @@
-//! Dense stage kernels of the Riccati recursion on flat column-major blocks
+//! Dense stage kernels (the Riccati recursion's, the linearisation's) on flat column-major blocks
 //! whose columns are zero outside a row range (the column profile): the
 //! sensitivities of a cascaded model (position driven by velocity driven by
 //! attitude driven by rates ...) have long zero runs, and every product here
@@ -86,6 +86,17 @@ impl Kernels {
         gram_upper::<false>(n, nc, ct, range, w, j_min, g)
     }
 
+    /// `out = a b` for the `m x k` `a` and the `k x n` `b` (column-major).
+    #[allow(clippy::too_many_arguments)]
+    pub fn gemm(self, m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.fma {
+            // SAFETY: as in `mul_profiled`.
+            return unsafe { x86::gemm(m, n, k, a, b, out) };
+        }
+        gemm::<false>(m, n, k, a, b, out)
+    }
+
     /// `y = alpha * a x + beta * y` for the `m x n` column-major `a`.
     #[allow(clippy::too_many_arguments)]
     pub fn gemv(
@@ -134,6 +145,11 @@ mod x86 {
         g: &mut [f64],
     ) {
         super::gram_upper::<true>(n, nc, ct, range, w, j_min, g)
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn gemm(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
+        super::gemm::<true>(m, n, k, a, b, out)
     }
 
     #[target_feature(enable = "avx2,fma")]
@@ -224,6 +240,36 @@ fn gram_upper<const F: bool>(
             j += nr;
         }
         i += mr;
+    }
+}
+
+#[inline(always)]
+fn gemm<const F: bool>(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
+    let mut j = 0;
+    while j < n {
+        let nr = if j + 4 <= n { 4 } else { 1 };
+        let mut i = 0;
+        while i < m {
+            let mr = if i + 4 <= m { 4 } else { 1 };
+            let t = Tile {
+                a,
+                lda: m,
+                i,
+                b,
+                ldb: k,
+                j,
+                lo: 0,
+                hi: k,
+            };
+            match (mr, nr) {
+                (4, 4) => t.store(&t.run::<4, 4, F>(), out, m),
+                (4, _) => t.store(&t.run::<4, 1, F>(), out, m),
+                (_, 4) => t.store(&t.run::<1, 4, F>(), out, m),
+                _ => t.store(&t.run::<1, 1, F>(), out, m),
+            }
+            i += mr;
+        }
+        j += nr;
     }
 }
 
@@ -440,6 +486,12 @@ mod tests {
                     .iter()
                     .zip(&cv)
                     .all(|(a, b)| (a - (1.0 + 2.0 * b)).abs() < 1e-12));
+                let mut wg = vec![f64::NAN; n * nc];
+                kernels.gemm(n, nc, n, &p, &c, &mut wg);
+                assert!(
+                    close(&wg, &naive_mul(n, n, nc, &p, &c)),
+                    "{kernels:?}: gemm {n}x{nc}"
+                );
                 let mut z = vec![1.0; n];
                 kernels.gemv(n, nc, -0.5, &c, &v, 3.0, &mut z);
                 assert!(
