@@ -93,7 +93,7 @@ pub struct NmpcSettingsBuilder {
     /// QP formulation. Default [`QpFormulation::Riccati`] (the structured
     /// interior-point solver: it matches Clarabel on closed-loop data,
     /// tests/riccati_closed_loop.rs, and `lolnmpc bench-tick` at N = 20 measures
-    /// about 8x (lol) and 12x (standard) less CPU per tick than with the fastest
+    /// about 10x (lol) and 12x (standard) less CPU per tick than with the fastest
     /// Clarabel formulation, partial condensing with blocks of 5).
     formulation: QpFormulation,
     /// QP solver settings. Default [`SolverSettings::default`].
