@@ -1,9 +1,17 @@
 //! Mehrotra predictor-corrector interior-point method on [`OcpQp`], every
 //! Newton step a Riccati recursion ([`super::recursion`]).
 //!
-//! Each finite row end `i` gets a slack and a multiplier: `Cw - lower = s_l`,
-//! `upper - Cw = s_u`, `s, lam > 0`. The Newton system is reduced to an LQ
-//! problem with Hessian `H + C' diag(lam_l/s_l + lam_u/s_u) C`.
+//! Each finite bound end `i` (box or general row) gets a slack and a
+//! multiplier: `Cw - lower = s_l`, `upper - Cw = s_u`, `s, lam > 0`. The
+//! Newton system is reduced to an LQ problem with Hessian
+//! `H + C' diag(lam_l/s_l + lam_u/s_u) C` (for a box, one diagonal entry).
+//!
+//! Start: cold from `u = 0` rolled out, slacks and multipliers at least 1; or,
+//! with [`SolverSettings::warm_start`] after a usable solve, the same primal
+//! point (the caller has moved the linearisation onto the previous solution)
+//! with the previous multipliers, slacks and multipliers floored at
+//! [`SolverSettings::warm_start_floor`] (on closed-loop data ~4 instead of ~6
+//! iterations, tests/riccati_closed_loop.rs).
 //!
 //! Convergence: stationarity within `tol_feas` times `1 + max |linear cost|`,
 //! dynamics and rows within `tol_feas` times `1 + max |data|`, and the duality
@@ -37,6 +45,8 @@ const STEP_FRACTION: f64 = 0.995;
 pub struct RiccatiSolver {
     settings: SolverSettings,
     kkt: Kkt,
+    /// Whether the iterate holds a usable solution to warm start from.
+    warm: bool,
 }
 
 impl RiccatiSolver {
@@ -45,16 +55,34 @@ impl RiccatiSolver {
         Self {
             settings: settings.clone(),
             kkt: Kkt::new(qp),
+            warm: false,
         }
     }
 
-    /// Solves `qp` (same shape as at construction) from a cold start at
-    /// `u = 0` rolled out through the dynamics, slacks and multipliers at 1.
+    /// Solves `qp` (same shape as at construction) from `u = 0` rolled out
+    /// through the dynamics: cold (slacks and multipliers at least 1), or warm
+    /// from the previous solution's multipliers (see [`SolverSettings::warm_start`]).
     pub fn solve(&mut self, qp: &OcpQp) -> QpOutcome {
+        let outcome = self.solve_from_start(qp);
+        self.warm = self.settings.warm_start && outcome.status.is_usable();
+        outcome
+    }
+
+    /// Forgets the previous solution: the next solve starts cold.
+    pub fn reset(&mut self) {
+        self.warm = false;
+    }
+
+    fn solve_from_start(&mut self, qp: &OcpQp) -> QpOutcome {
         let start = Instant::now();
         let s = &self.settings;
         let k = &mut self.kkt;
-        k.cold_start(qp);
+        k.load(qp);
+        if self.warm {
+            k.warm_start(qp, s.warm_start_floor);
+        } else {
+            k.cold_start(qp);
+        }
         let scale = k.scales(qp);
         let mut it = 0;
         loop {
@@ -139,9 +167,14 @@ impl RiccatiSolver {
         self.kkt.multipliers()
     }
 
-    /// Row multipliers of the last solve (lower and upper ends; zero for infinite ends).
+    /// General-row multipliers of the last solve (lower and upper ends; zero for infinite ends).
     pub fn row_multipliers(&self) -> (&[f64], &[f64]) {
         self.kkt.row_multipliers()
+    }
+
+    /// Box-bound multipliers of the last solve (lower and upper ends; zero for infinite ends).
+    pub fn box_multipliers(&self) -> (&[f64], &[f64]) {
+        self.kkt.box_multipliers()
     }
 }
 
