@@ -33,7 +33,7 @@ fn full_trajectory() -> Trajectory {
             );
             s.jerk = Some(Vector3::new(x * 7.0, -1.0 / 7.0, 5e-324));
             s.snap = Some(Vector3::new(-x, x * x, 1.0 / 9.0));
-            s.q = Some(Vector4::new(0.5, -0.5, 0.5, x));
+            s.q = Some(Vector4::new(0.5, -0.5, 0.5, x).normalize());
             s.w = Some(Vector3::new(x.cos(), x.sin(), x.tan()));
             s.f = Some(Vector4::new(1.0 / 3.0, 2.0 / 3.0, x, std::f64::consts::PI));
             s.heading = x * 3.0;

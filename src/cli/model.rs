@@ -50,13 +50,20 @@ pub fn run(args: ModelArgs) -> Result<(), CliError> {
         ModelCommand::Eval { name } => {
             let mut text = String::new();
             std::io::stdin().read_to_string(&mut text)?;
-            let result = visit_model(&name, Eval { text: &text }).ok_or_else(|| -> CliError {
-                format!("unknown model `{name}` (generated models: {})", MODEL_NAMES.join(", ")).into()
-            })?;
-            println!("{}", result?);
+            println!("{}", eval_json(&name, &text)?);
             Ok(())
         }
     }
+}
+
+/// What `lolnmpc model eval <name>` prints for the JSON point `text` (the
+/// command's stdin, described in its help): every function of model `name`
+/// evaluated at that point, as one JSON object. Errors name the field, what
+/// was found and what was expected.
+pub fn eval_json(name: &str, text: &str) -> Result<String, CliError> {
+    visit_model(name, Eval { text }).ok_or_else(|| -> CliError {
+        format!("unknown model `{name}` (generated models: {})", MODEL_NAMES.join(", ")).into()
+    })?
 }
 
 /// Evaluates every function of a model at the point in `text`.

@@ -21,6 +21,7 @@ pub(crate) fn resolve<M: Model>(settings: &NmpcSettings) -> Result<OcpConfig, Nm
         overrides("terminal_weight", M::TERMINAL_RESIDUAL_NAMES, M::TERMINAL_WEIGHTS, &settings.terminal_weights)?;
     let input_bounds = overrides("input_bound", M::INPUT_NAMES, M::INPUT_BOUNDS, &settings.input_bounds)?;
     let params = overrides("param", M::PARAM_NAMES, M::PARAM_DEFAULTS, &settings.params)?;
+    check_physical_params(M::PARAM_NAMES, M::PARAM_UNITS, &params)?;
 
     let mut state_bounds: Vec<(usize, Bound)> = M::STATE_BOUNDS.to_vec();
     for (name, bound) in &settings.state_bounds {
@@ -91,6 +92,40 @@ pub(crate) fn hover_command<M: Model>(params: &[f64]) -> Result<[f64; crate::mod
     let mass = params[index_of("param", M::PARAM_NAMES, "mass")?];
     let gravity = params[index_of("param", M::PARAM_NAMES, "gravity")?];
     Ok([mass * gravity, 0.0, 0.0, 0.0])
+}
+
+/// The parameters that are physical magnitudes, by name, and whether they
+/// must be strictly positive (`true`) or only non-negative: a model that has
+/// one of these names means the quantity the name says.
+const PHYSICAL_PARAMS: &[(&str, bool)] = &[
+    ("mass", true),
+    ("inertia_x", true),
+    ("inertia_y", true),
+    ("inertia_z", true),
+    ("gravity", true),
+    ("f_max", true),
+    ("k_mot", true),
+    ("k_mot_f", true),
+    ("arm_x", true),
+    ("arm_y", true),
+    ("drag_x", false),
+    ("drag_y", false),
+    ("drag_z", false),
+    ("kappa", false),
+];
+
+/// Rejects a negative (or zero, where it must be positive) mass, inertia,
+/// gravity, thrust, time constant, arm or drag: values the model would
+/// silently fly with.
+fn check_physical_params(names: &[&str], units: &[&str], params: &[f64]) -> Result<(), NmpcError> {
+    for ((name, unit), &value) in names.iter().zip(units).zip(params) {
+        let Some(&(_, positive)) = PHYSICAL_PARAMS.iter().find(|(n, _)| n == name) else { continue };
+        if (positive && value <= 0.0) || value < 0.0 {
+            let expected = if positive { "a value > 0" } else { "a value >= 0" };
+            return Err(NmpcError::setting(format!("param.{name}"), format!("{value} {unit}"), expected));
+        }
+    }
+    Ok(())
 }
 
 /// `defaults` with the named entries replaced.

@@ -36,7 +36,7 @@ pub struct VehicleConfig {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationConfig {
-    /// Fixed RK4 step rate of the physics (Hz, >= 1000, a whole multiple of the rate loop).
+    /// Fixed RK4 step rate of the physics (Hz, in [1000, 1e6], a whole multiple of the rate loop).
     pub physics_rate_hz: f64,
     /// Gravitational acceleration along world -z (m/s^2).
     pub gravity_m_s2: f64,
@@ -154,7 +154,7 @@ pub struct AxisGains {
 pub struct SensingConfig {
     /// Rate of the state samples (Hz).
     pub state_rate_hz: f64,
-    /// Age of a sample when it is published (s).
+    /// Age of a sample when it is published (s, in [0, 1]).
     pub latency_s: f64,
     /// Position noise standard deviation, per component (m).
     pub position_noise_m: f64,

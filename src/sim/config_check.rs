@@ -12,6 +12,14 @@ const PX4_QUAD_X: [(f64, f64, Spin, &str); 4] = [
     (-1.0, -1.0, Spin::Cw, "rear-right"),
 ];
 
+/// The accepted physics step rates (Hz).
+const MIN_PHYSICS_RATE_HZ: f64 = 1000.0;
+const MAX_PHYSICS_RATE_HZ: f64 = 1e6;
+
+/// The longest measurement latency (s): the sensing keeps one snapshot per
+/// physics step of it.
+const MAX_LATENCY_S: f64 = 1.0;
+
 /// Requires `value > 0` (and finite).
 fn positive(key: &str, value: f64) -> Result<(), ConfigError> {
     if value.is_finite() && value > 0.0 {
@@ -104,13 +112,14 @@ impl VehicleConfig {
     /// Checks every value against its physical range; the error names the key.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let sim = &self.simulation;
-        if !(sim.physics_rate_hz.is_finite() && sim.physics_rate_hz >= 1000.0) {
-            return Err(ConfigError::invalid(
-                "simulation.physics_rate_hz",
-                sim.physics_rate_hz,
-                "a rate >= 1000 Hz",
-            ));
-        }
+        // Above 1 MHz the step would be under a microsecond, and the physics
+        // clock counts whole nanoseconds.
+        within(
+            "simulation.physics_rate_hz",
+            sim.physics_rate_hz,
+            MIN_PHYSICS_RATE_HZ,
+            MAX_PHYSICS_RATE_HZ,
+        )?;
         positive("simulation.gravity_m_s2", sim.gravity_m_s2)?;
 
         positive("body.mass_kg", self.body.mass_kg)?;
@@ -164,7 +173,7 @@ impl VehicleConfig {
             0.0,
             sim.physics_rate_hz,
         )?;
-        non_negative("sensing.latency_s", sensing.latency_s)?;
+        within("sensing.latency_s", sensing.latency_s, 0.0, MAX_LATENCY_S)?;
         non_negative("sensing.position_noise_m", sensing.position_noise_m)?;
         non_negative("sensing.attitude_noise_rad", sensing.attitude_noise_rad)?;
         non_negative("sensing.velocity_noise_m_s", sensing.velocity_noise_m_s)?;

@@ -3,7 +3,13 @@
 
 use std::path::Path;
 
+use nalgebra::Vector4;
+
+use super::trajectory::MAX_DURATION_S;
 use super::TrajError;
+
+/// How far from 1 the norm of a quaternion read from a file may be.
+pub(crate) const QUATERNION_NORM_TOLERANCE: f64 = 1e-3;
 
 /// The text of `path`, or an I/O error naming it.
 pub(crate) fn read_text(path: &Path) -> Result<String, TrajError> {
@@ -79,22 +85,53 @@ pub(crate) fn parse_row(
 }
 
 /// Checks that time `t` (column `column` of line `line_no`) strictly
-/// increases after `previous`.
+/// increases after `previous` and lies within [`MAX_DURATION_S`] of `first`,
+/// the first row's time.
 pub(crate) fn check_time(
     path: &Path,
     line_no: usize,
     column: usize,
     t: f64,
     previous: Option<f64>,
+    first: Option<f64>,
 ) -> Result<(), TrajError> {
-    match previous {
-        Some(p) if t <= p => Err(TrajError::format(
+    match (previous, first) {
+        (Some(p), _) if t <= p => Err(TrajError::format(
             path,
             line_no,
             column,
             format!("time {t} after {p}"),
             "strictly increasing time (no repeated or decreasing time)",
         )),
+        (_, Some(t0)) if !(t - t0 <= MAX_DURATION_S) => Err(TrajError::format(
+            path,
+            line_no,
+            column,
+            format!("time {t}, {} s after the first row's {t0}", t - t0),
+            format!("a trajectory of at most {MAX_DURATION_S} s"),
+        )),
         _ => Ok(()),
+    }
+}
+
+/// Checks that the quaternion `q` (its `w` in column `column` of line
+/// `line_no`) has unit norm within [`QUATERNION_NORM_TOLERANCE`].
+pub(crate) fn check_quaternion(
+    path: &Path,
+    line_no: usize,
+    column: usize,
+    q: &Vector4<f64>,
+) -> Result<(), TrajError> {
+    let norm = q.norm();
+    if (norm - 1.0).abs() <= QUATERNION_NORM_TOLERANCE {
+        Ok(())
+    } else {
+        Err(TrajError::format(
+            path,
+            line_no,
+            column,
+            format!("a quaternion of norm {norm}"),
+            format!("a unit quaternion (norm 1 within {QUATERNION_NORM_TOLERANCE})"),
+        ))
     }
 }

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use nalgebra::{Vector3, Vector4};
 
-use super::csv_fields::{check_time, fields, numbered_lines, parse_row, read_text};
+use super::csv_fields::{check_quaternion, check_time, fields, numbered_lines, parse_row, read_text};
 use super::sample::Sample;
 use super::{Fields, TrajError, Trajectory};
 
@@ -154,18 +154,22 @@ pub fn parse_native_csv(path: &Path, text: &str) -> Result<Trajectory, TrajError
         }
     }
     let mut samples = Vec::new();
-    let mut previous = None;
+    let (mut previous, mut first) = (None, None);
     for (no, line) in lines {
         let x = parse_row(path, no, line, names.len(), false)?;
         let v3 = |c: &[usize]| Vector3::new(x[c[0]], x[c[1]], x[c[2]]);
         let v4 = |c: &[usize]| Vector4::new(x[c[0]], x[c[1]], x[c[2]], x[c[3]]);
         let t = x[req[0]];
-        check_time(path, no, req[0] + 1, t, previous)?;
+        check_time(path, no, req[0] + 1, t, previous, first)?;
         previous = Some(t);
+        first = first.or(Some(t));
         let mut s = Sample::kinematic(t, v3(&req[1..4]), v3(&req[4..7]), v3(&req[7..10]));
         s.jerk = groups[0].as_deref().map(v3);
         s.snap = groups[1].as_deref().map(v3);
         s.q = groups[2].as_deref().map(v4);
+        if let (Some(q), Some(c)) = (&s.q, &groups[2]) {
+            check_quaternion(path, no, c[0] + 1, q)?;
+        }
         s.w = groups[3].as_deref().map(v3);
         s.f = groups[4].as_deref().map(v4);
         if let Some(h) = &groups[5] {

@@ -11,7 +11,7 @@ use std::path::Path;
 
 use nalgebra::{Vector3, Vector4};
 
-use super::csv_fields::{check_time, fields, numbered_lines, parse_row, read_text};
+use super::csv_fields::{check_quaternion, check_time, fields, numbered_lines, parse_row, read_text};
 use super::csv_native::parse_native_csv;
 use super::sample::Sample;
 use super::{TrajError, Trajectory};
@@ -32,15 +32,16 @@ pub enum TrajFormat {
     Poly,
 }
 
-/// Detects the format from the first non-empty line: a header with `a_lin_x`
-/// is cpc, another header (first field `t`) native; without a header, 10
-/// fields are pmm and 14 values with a trailing comma poly.
+/// Detects the format from the first non-empty line: a header (a line with a
+/// field `t`, in any column) with `a_lin_x` is cpc, another header native;
+/// without a header, 10 fields are pmm and 14 values with a trailing comma
+/// poly.
 pub fn detect_format(path: &Path, text: &str) -> Result<TrajFormat, TrajError> {
     let (no, first) = numbered_lines(text)
         .next()
         .ok_or_else(|| TrajError::format(path, 1, 0, "an empty file", "a trajectory"))?;
     let f = fields(first);
-    if f[0] == "t" {
+    if f.contains(&"t") {
         return Ok(if f.contains(&"a_lin_x") {
             TrajFormat::Cpc
         } else {
@@ -55,20 +56,25 @@ pub fn detect_format(path: &Path, text: &str) -> Result<TrajFormat, TrajError> {
             no,
             0,
             format!("{n} fields and no header"),
-            "a header starting with `t` (native, cpc), 10 fields (pmm) or 14 values with a trailing comma (poly)",
+            "a header with a column `t` (native, cpc), 10 fields (pmm) or 14 values with a trailing comma (poly)",
         )),
     }
 }
 
 /// Reads a trajectory file of any supported format (auto-detected).
 pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajFormat), TrajError> {
-    let text = read_text(path)?;
-    let format = detect_format(path, &text)?;
+    parse_trajectory(path, &read_text(path)?)
+}
+
+/// Parses trajectory `text` of any supported format (auto-detected, as
+/// [`read_trajectory`] does); `path` names its origin in errors.
+pub fn parse_trajectory(path: &Path, text: &str) -> Result<(Trajectory, TrajFormat), TrajError> {
+    let format = detect_format(path, text)?;
     let traj = match format {
-        TrajFormat::Native => parse_native_csv(path, &text)?,
-        TrajFormat::Cpc => parse_cpc(path, &text)?,
-        TrajFormat::Pmm => parse_headerless(path, &text, false)?,
-        TrajFormat::Poly => parse_headerless(path, &text, true)?,
+        TrajFormat::Native => parse_native_csv(path, text)?,
+        TrajFormat::Cpc => parse_cpc(path, text)?,
+        TrajFormat::Pmm => parse_headerless(path, text, false)?,
+        TrajFormat::Poly => parse_headerless(path, text, true)?,
     };
     Ok((traj, format))
 }
@@ -97,16 +103,19 @@ pub fn parse_cpc(path: &Path, text: &str) -> Result<Trajectory, TrajError> {
         })?;
     }
     let mut samples = Vec::new();
-    let mut previous = None;
+    let (mut previous, mut first) = (None, None);
     for (no, line) in lines {
         let x = parse_row(path, no, line, names.len(), false)?;
         let v3 = |i: usize| Vector3::new(x[c[i]], x[c[i + 1]], x[c[i + 2]]);
         let v4 = |i: usize| Vector4::new(x[c[i]], x[c[i + 1]], x[c[i + 2]], x[c[i + 3]]);
         let t = x[c[0]];
-        check_time(path, no, c[0] + 1, t, previous)?;
+        check_time(path, no, c[0] + 1, t, previous, first)?;
         previous = Some(t);
+        first = first.or(Some(t));
         let mut s = Sample::kinematic(t, v3(1), v3(8), v3(14));
-        s.q = Some(v4(4));
+        let q = v4(4);
+        check_quaternion(path, no, c[4] + 1, &q)?;
+        s.q = Some(q);
         s.w = Some(v3(11));
         s.f = Some(v4(17));
         samples.push(s);
@@ -117,14 +126,17 @@ pub fn parse_cpc(path: &Path, text: &str) -> Result<Trajectory, TrajError> {
 /// Parses the paper's PMM (`poly = false`) or Poly (`poly = true`) format.
 pub fn parse_headerless(path: &Path, text: &str, poly: bool) -> Result<Trajectory, TrajError> {
     let mut samples = Vec::new();
-    let mut previous = None;
+    let (mut previous, mut first) = (None, None);
     let mut last_line = 1;
     for (k, (no, line)) in numbered_lines(text).enumerate() {
         last_line = no;
         let s = if poly {
             let x = parse_row(path, no, line, 14, true)?;
             let v3 = |i: usize| Vector3::new(x[i], x[i + 1], x[i + 2]);
-            let mut s = Sample::kinematic(k as f64 * POLY_FILE_DT, v3(0), v3(3), v3(6));
+            let t = k as f64 * POLY_FILE_DT;
+            // No time column: t = k dt only needs the duration check.
+            check_time(path, no, 0, t, None, Some(0.0))?;
+            let mut s = Sample::kinematic(t, v3(0), v3(3), v3(6));
             s.jerk = Some(v3(9));
             s.heading = x[12];
             s.heading_rate = x[13];
@@ -132,8 +144,9 @@ pub fn parse_headerless(path: &Path, text: &str, poly: bool) -> Result<Trajector
         } else {
             let x = parse_row(path, no, line, 10, false)?;
             let v3 = |i: usize| Vector3::new(x[i], x[i + 1], x[i + 2]);
-            check_time(path, no, 1, x[0], previous)?;
+            check_time(path, no, 1, x[0], previous, first)?;
             previous = Some(x[0]);
+            first = first.or(Some(x[0]));
             Sample::kinematic(x[0], v3(1), v3(4), v3(7))
         };
         samples.push(s);

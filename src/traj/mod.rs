@@ -22,7 +22,7 @@ mod trajectory;
 
 pub use csv_native::{parse_native_csv, read_native_csv, to_native_csv, write_native_csv};
 pub use csv_paper::{
-    detect_format, parse_cpc, parse_headerless, read_trajectory, TrajFormat, POLY_FILE_DT,
+    detect_format, parse_cpc, parse_headerless, parse_trajectory, read_trajectory, TrajFormat, POLY_FILE_DT,
 };
 pub use error::{FileLocation, TrajError};
 pub use flatness::{flat_state, full_state_reference, FlatnessParams, FullState};
@@ -38,4 +38,4 @@ pub use shapes::{
     hypotrochoid, Shape, FIG8_LOOPS, FIG8_LOOPS_PMM, HYPOTROCHOID_SIDE_DEG, HYPOTROCHOID_TIPS,
 };
 pub use stats::{gravity, thrust_acceleration, TrajStats, G};
-pub use trajectory::{Fields, Trajectory};
+pub use trajectory::{Fields, Trajectory, MAX_DURATION_S, MAX_RESAMPLE_STEPS};

@@ -1,8 +1,16 @@
 //! The common time-sampled reference trajectory: validation, sampling at any
 //! time, resampling to a grid and windows for the NMPC horizon.
 
+use super::csv_fields::QUATERNION_NORM_TOLERANCE;
 use super::sample::{interpolate, Sample};
 use super::TrajError;
+
+/// The longest trajectory (s): an hour, far beyond a battery's flight time;
+/// it bounds what resampling and a flight log allocate.
+pub const MAX_DURATION_S: f64 = 3600.0;
+
+/// The most grid steps [`Trajectory::resample`] takes (an hour at 1 ms).
+pub const MAX_RESAMPLE_STEPS: usize = 3_600_000;
 
 /// Which optional fields every sample of a trajectory carries.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -45,8 +53,9 @@ pub struct Trajectory {
 
 impl Trajectory {
     /// Builds a trajectory, checking that there are at least two samples, that
-    /// times strictly increase, that all values are finite and that every
-    /// sample has the same optional fields. `has_heading` says whether the
+    /// times strictly increase over at most [`MAX_DURATION_S`], that all
+    /// values are finite, that quaternions have unit norm (within 1e-3) and
+    /// that every sample has the same optional fields. `has_heading` says whether the
     /// heading fields carry information (they are written to files then).
     pub fn new(samples: Vec<Sample>, has_heading: bool) -> Result<Self, TrajError> {
         if samples.len() < 2 {
@@ -72,12 +81,28 @@ impl Trajectory {
                     format!("non-finite value at t = {}", s.t),
                 ));
             }
+            if let Some(q) = s.q.filter(|q| (q.norm() - 1.0).abs() > QUATERNION_NORM_TOLERANCE) {
+                return Err(TrajError::invalid(
+                    format!("samples[{i}].q"),
+                    format!(
+                        "norm {}, expected a unit quaternion (norm 1 within {QUATERNION_NORM_TOLERANCE})",
+                        q.norm()
+                    ),
+                ));
+            }
             if i > 0 && s.t <= samples[i - 1].t {
                 return Err(TrajError::invalid(
                     format!("samples[{i}].t"),
                     format!("time {} does not increase after {}", s.t, samples[i - 1].t),
                 ));
             }
+        }
+        let duration = samples[samples.len() - 1].t - samples[0].t;
+        if !(duration <= MAX_DURATION_S) {
+            return Err(TrajError::invalid(
+                "samples",
+                format!("duration {duration} s, expected at most {MAX_DURATION_S} s"),
+            ));
         }
         Ok(Trajectory { samples, fields })
     }
@@ -144,7 +169,8 @@ impl Trajectory {
     }
 
     /// This trajectory resampled to the uniform grid `start, start + dt, ...`
-    /// up to the end time (the end time is appended when the grid misses it).
+    /// up to the end time (the end time is appended when the grid misses it),
+    /// at most [`MAX_RESAMPLE_STEPS`] steps.
     pub fn resample(&self, dt: f64) -> Result<Trajectory, TrajError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(TrajError::invalid(
@@ -153,7 +179,17 @@ impl Trajectory {
             ));
         }
         let (t0, t1) = (self.start_time(), self.end_time());
-        let steps = ((t1 - t0) / dt).floor() as usize;
+        let steps = ((t1 - t0) / dt).floor();
+        if !(steps <= MAX_RESAMPLE_STEPS as f64) {
+            return Err(TrajError::invalid(
+                "dt",
+                format!(
+                    "{dt} s gives {steps} steps over {} s, expected at most {MAX_RESAMPLE_STEPS} steps",
+                    t1 - t0
+                ),
+            ));
+        }
+        let steps = steps as usize;
         let mut times: Vec<f64> = (0..=steps).map(|k| t0 + k as f64 * dt).collect();
         if t1 - times[times.len() - 1] > 1e-9 * dt {
             times.push(t1);
