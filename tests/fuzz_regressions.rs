@@ -143,3 +143,13 @@ fn a_tuning_file_with_a_zero_inertia_is_rejected_by_the_controller() {
         "invalid NMPC setting `param.inertia_z`: found 0 kg m^2, expected a value > 0"
     );
 }
+
+#[test]
+fn an_ir_column_pointer_past_the_nonzeros_is_rejected() {
+    // Was: a panic in the validator (build.rs shares it): `colind` [0, 5, 0, ...]
+    // starts at 0 and ends at the 0 nonzeros, and the first column sliced row[0..5].
+    assert_eq!(
+        rejection(entries::ir, "ir", "colind_past_the_nonzeros.ir.json"),
+        "fuzz-input: field `functions[2].outputs[1].colind[1]`: expected a pointer <= the number of nonzeros (0), found 5"
+    );
+}

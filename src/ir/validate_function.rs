@@ -83,6 +83,13 @@ fn check_sparsity(field: &str, output: &FunctionOutput) -> Result<(), IrError> {
         if pair[0] > pair[1] {
             return Err(IrError::invalid(format!("{field}.colind[{}]", j + 1), format!("a pointer >= {}", pair[0]), pair[1].to_string()));
         }
+        if pair[1] > output.row.len() {
+            return Err(IrError::invalid(
+                format!("{field}.colind[{}]", j + 1),
+                format!("a pointer <= the number of nonzeros ({})", output.row.len()),
+                pair[1].to_string(),
+            ));
+        }
         let rows = &output.row[pair[0]..pair[1]];
         for (k, &row) in rows.iter().enumerate() {
             let at = format!("{field}.row[{}]", pair[0] + k);
