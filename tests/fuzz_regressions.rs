@@ -153,3 +153,13 @@ fn an_ir_column_pointer_past_the_nonzeros_is_rejected() {
         "fuzz-input: field `functions[2].outputs[1].colind[1]`: expected a pointer <= the number of nonzeros (0), found 5"
     );
 }
+
+#[test]
+fn a_rate_loop_of_1e_6_hz_is_rejected() {
+    // Was: accepted (a whole divisor of the physics rate); one rate-loop
+    // period was then 1e6 s, 1e12 physics steps.
+    assert_eq!(
+        rejection(entries::vehicle_toml, "vehicle_toml", "rate_loop_1e-6_hz.toml"),
+        "fuzz-input: px4.rate_loop_hz = 0.000001: expected a value in [50, 1000000]"
+    );
+}

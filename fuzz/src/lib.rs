@@ -40,15 +40,14 @@ pub fn ir(data: &[u8]) -> Result<(), String> {
 pub fn traj_csv(data: &[u8]) -> Result<(), String> {
     let text = text(data)?;
     let path = Path::new(LABEL);
-    for parsed in [
+    let each_format = [
         parse_native_csv(path, text),
         parse_cpc(path, text),
         parse_headerless(path, text, false),
         parse_headerless(path, text, true),
-    ] {
-        if let Ok(traj) = parsed {
-            use_trajectory(&traj);
-        }
+    ];
+    for traj in each_format.into_iter().flatten() {
+        use_trajectory(&traj);
     }
     let (traj, _) = parse_trajectory(path, text).map_err(|e| e.to_string())?;
     use_trajectory(&traj);

@@ -110,7 +110,7 @@ pub struct PropulsionConfig {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Px4Config {
-    /// Rate controller and mixer rate (Hz).
+    /// Rate controller and mixer rate (Hz, from 50 to the physics rate).
     pub rate_loop_hz: f64,
     /// MC_AIRMODE (0, 1 or 2).
     pub mc_airmode: Airmode,

@@ -16,6 +16,10 @@ const PX4_QUAD_X: [(f64, f64, Spin, &str); 4] = [
 const MIN_PHYSICS_RATE_HZ: f64 = 1000.0;
 const MAX_PHYSICS_RATE_HZ: f64 = 1e6;
 
+/// The slowest PX4 rate loop (Hz): PX4 runs it at 250 Hz or more; below
+/// the 100 Hz NMPC rate it could not follow the commands.
+const MIN_RATE_LOOP_HZ: f64 = 50.0;
+
 /// The longest measurement latency (s): the sensing keeps one snapshot per
 /// physics step of it.
 const MAX_LATENCY_S: f64 = 1.0;
@@ -147,7 +151,12 @@ impl VehicleConfig {
         positive("propulsion.motor_tau_down_s", prop.motor_tau_down_s)?;
 
         let px4 = &self.px4;
-        positive("px4.rate_loop_hz", px4.rate_loop_hz)?;
+        within(
+            "px4.rate_loop_hz",
+            px4.rate_loop_hz,
+            MIN_RATE_LOOP_HZ,
+            sim.physics_rate_hz,
+        )?;
         whole_ratio(
             "simulation.physics_rate_hz",
             sim.physics_rate_hz,

@@ -103,7 +103,7 @@ pub(crate) fn check_time(
             format!("time {t} after {p}"),
             "strictly increasing time (no repeated or decreasing time)",
         )),
-        (_, Some(t0)) if !(t - t0 <= MAX_DURATION_S) => Err(TrajError::format(
+        (_, Some(t0)) if t - t0 > MAX_DURATION_S => Err(TrajError::format(
             path,
             line_no,
             column,

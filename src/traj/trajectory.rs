@@ -98,7 +98,7 @@ impl Trajectory {
             }
         }
         let duration = samples[samples.len() - 1].t - samples[0].t;
-        if !(duration <= MAX_DURATION_S) {
+        if duration > MAX_DURATION_S {
             return Err(TrajError::invalid(
                 "samples",
                 format!("duration {duration} s, expected at most {MAX_DURATION_S} s"),
@@ -180,7 +180,7 @@ impl Trajectory {
         }
         let (t0, t1) = (self.start_time(), self.end_time());
         let steps = ((t1 - t0) / dt).floor();
-        if !(steps <= MAX_RESAMPLE_STEPS as f64) {
+        if steps > MAX_RESAMPLE_STEPS as f64 {
             return Err(TrajError::invalid(
                 "dt",
                 format!(
