@@ -14,14 +14,15 @@ use std::path::Path;
 type Entry = fn(&[u8]) -> Result<(), String>;
 
 /// Each target, its entry point and how its errors name what is wrong (one
-/// of these in every message): the input's label, or for tuning values the
-/// controller rejects, the parameter (the controller does not know the file).
+/// of these in every message): the input's label (also in the entry
+/// points' own "not UTF-8"), `stdin` for `model eval`, or for tuning values
+/// the controller rejects, the parameter (the controller does not know the file).
 const TARGETS: &[(&str, Entry, &[&str])] = &[
     ("ir", entries::ir, &[entries::LABEL]),
     ("traj_csv", entries::traj_csv, &[entries::LABEL]),
     ("vehicle_toml", entries::vehicle_toml, &[entries::LABEL]),
     ("tuning_toml", entries::tuning_toml, &[entries::LABEL, "invalid NMPC setting `param."]),
-    ("model_eval", entries::model_eval, &["stdin"]),
+    ("model_eval", entries::model_eval, &["stdin", entries::LABEL]),
 ];
 
 /// The files of `dir` (none if it does not exist), sorted.
