@@ -62,8 +62,19 @@ impl RiccatiSolver {
     /// Solves `qp` (same shape as at construction) from `u = 0` rolled out
     /// through the dynamics: cold (slacks and multipliers at least 1), or warm
     /// from the previous solution's multipliers (see [`SolverSettings::warm_start`]).
+    ///
+    /// A warm-started solve that ends unusable (iteration limit, numerical
+    /// error, infeasibility) is retried once cold within the same time limit;
+    /// the iterations of both attempts are counted.
     pub fn solve(&mut self, qp: &OcpQp) -> QpOutcome {
-        let outcome = self.solve_from_start(qp);
+        let start = Instant::now();
+        let warm = self.warm;
+        let mut outcome = self.solve_from_start(qp, warm, start);
+        if warm && !outcome.status.is_usable() && outcome.status != QpStatus::MaxTime {
+            let first = outcome.iterations;
+            outcome = self.solve_from_start(qp, false, start);
+            outcome.iterations += first;
+        }
         self.warm = self.settings.warm_start && outcome.status.is_usable();
         outcome
     }
@@ -73,12 +84,12 @@ impl RiccatiSolver {
         self.warm = false;
     }
 
-    fn solve_from_start(&mut self, qp: &OcpQp) -> QpOutcome {
-        let start = Instant::now();
+    /// One interior point run, warm or cold, its time limit counted from `start`.
+    fn solve_from_start(&mut self, qp: &OcpQp, warm: bool, start: Instant) -> QpOutcome {
         let s = &self.settings;
         let k = &mut self.kkt;
         k.load(qp);
-        if self.warm {
+        if warm {
             k.warm_start(qp, s.warm_start_floor);
         } else {
             k.cold_start(qp);
