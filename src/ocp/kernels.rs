@@ -192,12 +192,7 @@ fn mul_profiled<const F: bool>(
                 lo,
                 hi,
             };
-            match (mr, nr) {
-                (4, 4) => t.store(&t.run::<4, 4, F>(), w, n),
-                (4, _) => t.store(&t.run::<4, 1, F>(), w, n),
-                (_, 4) => t.store(&t.run::<1, 4, F>(), w, n),
-                _ => t.store(&t.run::<1, 1, F>(), w, n),
-            }
+            t.compute_into::<F>(mr, nr, w, n);
             i += mr;
         }
         j += nr;
@@ -231,12 +226,7 @@ fn gram_upper<const F: bool>(
                 lo,
                 hi,
             };
-            match (mr, nr) {
-                (4, 4) => t.store(&t.run::<4, 4, F>(), g, nc),
-                (4, _) => t.store(&t.run::<4, 1, F>(), g, nc),
-                (_, 4) => t.store(&t.run::<1, 4, F>(), g, nc),
-                _ => t.store(&t.run::<1, 1, F>(), g, nc),
-            }
+            t.compute_into::<F>(mr, nr, g, nc);
             j += nr;
         }
         i += mr;
@@ -261,12 +251,7 @@ fn gemm<const F: bool>(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: 
                 lo: 0,
                 hi: k,
             };
-            match (mr, nr) {
-                (4, 4) => t.store(&t.run::<4, 4, F>(), out, m),
-                (4, _) => t.store(&t.run::<4, 1, F>(), out, m),
-                (_, 4) => t.store(&t.run::<1, 4, F>(), out, m),
-                _ => t.store(&t.run::<1, 1, F>(), out, m),
-            }
+            t.compute_into::<F>(mr, nr, out, m);
             i += mr;
         }
         j += nr;
@@ -376,6 +361,18 @@ impl Tile<'_> {
             o += self.lda;
         }
         acc
+    }
+
+    /// Computes the `mr x nr` tile (each 4 or 1) and writes it at `(i, j)`
+    /// of `out` (leading dimension `ldo`).
+    #[inline(always)]
+    fn compute_into<const F: bool>(&self, mr: usize, nr: usize, out: &mut [f64], ldo: usize) {
+        match (mr, nr) {
+            (4, 4) => self.store(&self.run::<4, 4, F>(), out, ldo),
+            (4, _) => self.store(&self.run::<4, 1, F>(), out, ldo),
+            (_, 4) => self.store(&self.run::<1, 4, F>(), out, ldo),
+            _ => self.store(&self.run::<1, 1, F>(), out, ldo),
+        }
     }
 
     /// Writes a tile at `(i, j)` of `out` (leading dimension `ldo`).
