@@ -6,7 +6,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::font::register_system_font;
-use super::style::{from_zero, padded, series_color, PlotError, TALL};
+use super::style::{draw_legend, from_zero, padded, series_color, PlotError, TALL};
 use crate::experiment::FlightLog;
 
 /// The time series of [`plot_flight_error`], one entry per tick.
@@ -106,13 +106,7 @@ pub fn plot_flight_error(out: &Path, title: &str, series: &ErrorSeries) -> Resul
                 });
         }
         if labelled {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 18))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()?;
+            draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
     }
     root.present()?;

@@ -5,7 +5,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::font::register_system_font;
-use super::style::{padded, series_color, PlotError, REFERENCE, WIDE};
+use super::style::{draw_legend, padded, series_color, PlotError, REFERENCE, WIDE};
 
 /// One flown path and its legend label.
 pub struct FlownPath<'a> {
@@ -83,13 +83,7 @@ pub fn plot_paths(
                 });
         }
         if labelled && index == 1 {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 18))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()?;
+            draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
     }
     root.present()?;

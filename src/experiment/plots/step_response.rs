@@ -6,7 +6,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::font::register_system_font;
-use super::style::{padded, series_color, PlotError, SINGLE};
+use super::style::{draw_legend, padded, series_color, PlotError, SINGLE};
 
 /// The samples of one step response on one axis (rad/s), all as long as `t`.
 #[derive(Debug, Clone, Default)]
@@ -91,13 +91,7 @@ pub fn plot_step_response(
             });
     }
     if labelled {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 18))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     }
     root.present()?;
     Ok(labelled)

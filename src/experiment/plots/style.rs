@@ -59,3 +59,26 @@ pub fn from_zero(values: impl Iterator<Item = f64>, fraction: f64) -> std::ops::
         0.0..hi * (1.0 + fraction)
     }
 }
+
+/// Draws the series legend of `chart` at `position`, on a translucent white
+/// box with a black border (every line figure's legend).
+pub fn draw_legend<'a, DB, CT>(
+    chart: &mut plotters::chart::ChartContext<'a, DB, CT>,
+    position: plotters::prelude::SeriesLabelPosition,
+) -> Result<(), PlotError>
+where
+    DB: plotters::prelude::DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    CT: plotters::coord::CoordTranslate,
+{
+    use plotters::prelude::{BLACK, WHITE};
+    use plotters::style::Color;
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 18))
+        .position(position)
+        .draw()?;
+    Ok(())
+}

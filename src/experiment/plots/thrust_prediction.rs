@@ -6,7 +6,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::font::register_system_font;
-use super::style::{from_zero, padded, series_color, PlotError, SINGLE};
+use super::style::{draw_legend, from_zero, padded, series_color, PlotError, SINGLE};
 
 /// One controller's thrust prediction RMSE (N) at each horizon node time (s).
 pub struct PredictionCurve<'a> {
@@ -98,13 +98,7 @@ pub fn plot_thrust_prediction(
         )?;
     }
     if labelled {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 18))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     }
     root.present()?;
     Ok(labelled)
