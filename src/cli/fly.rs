@@ -71,11 +71,7 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     let log = fly_model(&args.model, &spec, &tuning.settings()?)?;
     let summary = FlightSummary::of(&log);
     std::fs::create_dir_all(&args.out)?;
-    let suffix = match scenario {
-        Scenario::Nominal => String::new(),
-        other => format!("_{other}"),
-    };
-    let stem = format!("{}_{}{suffix}_seed{}", label, args.model, args.seed);
+    let stem = format!("{}_{}{}_seed{}", label, args.model, scenario.file_suffix(), args.seed);
     let log_path = args.out.join(format!("{stem}.csv"));
     log.write_csv(&log_path)?;
     let reference: Vec<[f64; 3]> = trajectory.samples().iter().map(|x| [x.p.x, x.p.y, x.p.z]).collect();

@@ -25,7 +25,7 @@ use metrics::StepMetrics;
 use super::CliError;
 use crate::experiment::plots::StepSeries;
 use crate::experiment::Tuning;
-use crate::ident::LolPrediction;
+use crate::ident::{lol_param_index, LolPrediction};
 use crate::models::{lol::Lol, Model};
 use crate::sim::{Simulator, ThrottleModel, VehicleConfig, VehicleState};
 
@@ -96,10 +96,7 @@ struct Row {
 fn flown_lol_params() -> Result<Vec<f64>, CliError> {
     let mut params = Lol::PARAM_DEFAULTS.to_vec();
     for (name, value) in Tuning::paper(Lol::NAME).params {
-        let index = Lol::PARAM_NAMES.iter().position(|n| *n == name).ok_or_else(|| {
-            format!("lol tuning: unknown parameter `{name}` (expected one of {})", Lol::PARAM_NAMES.join(", "))
-        })?;
-        params[index] = value;
+        params[lol_param_index(&name)?] = value;
     }
     Ok(params)
 }

@@ -99,11 +99,8 @@ pub fn run_study(spec: &StudySpec, progress: &(dyn Fn(usize, usize) + Sync)) -> 
             let model = &spec.controllers[k].model;
             let log = fly_model(model, &flight, &settings[k]).map_err(|e| format!("{case} {model} seed {seed}: {e}"))?;
             if let Some(dir) = &spec.log_dir {
-                let scenario = match spec.scenario {
-                    Scenario::Nominal => String::new(),
-                    other => format!("_{other}"),
-                };
-                let path = dir.join(format!("{}_{}{scenario}_seed{}.csv", case.name(), model, seed));
+                let suffix = spec.scenario.file_suffix();
+                let path = dir.join(format!("{}_{}{suffix}_seed{}.csv", case.name(), model, seed));
                 log.write_csv(&path).map_err(|e| format!("{}: {e}", path.display()))?;
             }
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);

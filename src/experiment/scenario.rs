@@ -86,6 +86,15 @@ impl Scenario {
         }
     }
 
+    /// What flight-log file names carry for this scenario: nothing for
+    /// nominal, `_<name>` otherwise.
+    pub fn file_suffix(self) -> String {
+        match self {
+            Scenario::Nominal => String::new(),
+            other => format!("_{other}"),
+        }
+    }
+
     /// The scenario called `name`, or an error listing the names.
     pub fn from_name(name: &str) -> Result<Self, String> {
         Self::ALL.into_iter().find(|s| s.name() == name).ok_or_else(|| {

@@ -129,10 +129,11 @@ impl Sensing {
             m[17..20].fill(f64::NAN);
         }
         let times = &self.faults.nan_sample_times_s;
-        if times.get(self.next_nan_sample).is_some_and(|t| now_s >= *t) {
-            while times.get(self.next_nan_sample).is_some_and(|t| now_s >= *t) {
-                self.next_nan_sample += 1;
-            }
+        let first_due = self.next_nan_sample;
+        while times.get(self.next_nan_sample).is_some_and(|t| now_s >= *t) {
+            self.next_nan_sample += 1;
+        }
+        if self.next_nan_sample > first_due {
             m[0..3].fill(f64::NAN);
             m[7..10].fill(f64::NAN);
         }
