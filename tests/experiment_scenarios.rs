@@ -9,7 +9,7 @@
 #![cfg(feature = "cli")]
 
 use lolnmpc::experiment::{
-    case_trajectory, check_command, fly_model, Case, CrashLimits, Estimator, FlightLog, FlightSpec, Perturbation,
+    case_trajectory, check_command, fly_model, Case, CrashLimits, Estimator, FlightLog, FlightProtocol, FlightSpec, Perturbation,
     Scenario, TrajectorySource, Tuning, INTEGRATOR_GROUPS, ROTOR_GROUPS,
 };
 use lolnmpc::models::lol::Lol;
@@ -38,6 +38,7 @@ fn fly(model: &str, scenario: Scenario, trajectory: &Trajectory) -> FlightLog {
         label: format!("{scenario}"),
         seed,
         perturbation: Perturbation::default(),
+        protocol: FlightProtocol::default(),
         crash: CrashLimits::default(),
     };
     fly_model(model, &spec, &Tuning::paper(model).settings().unwrap()).unwrap()
@@ -58,9 +59,11 @@ fn every_scenario_flies_without_invariant_violations() {
             }
             let open_loop = log.open_loop_estimate_ticks;
             match (scenario, model) {
-                // Telemetry lost from 1 s on: every later tick estimates r.
+                // Telemetry lost from 1 s after the trajectory's start on: every later tick estimates r.
                 (Scenario::RpmLost, "lol") => assert!(open_loop >= 900, "{what}: {open_loop}"),
-                (Scenario::IntegratorUnpublished, "lol") => assert_eq!(open_loop, log.ticks.len() as u64, "{what}"),
+                (Scenario::IntegratorUnpublished, "lol") => {
+                    assert_eq!(open_loop, log.settle_ticks + log.ticks.len() as u64, "{what}")
+                }
                 _ => assert_eq!(open_loop, 0, "{what}"),
             }
             let fallbacks = log.stats.previous_plan + log.stats.safe_command;
@@ -191,4 +194,38 @@ fn seeded_parts_of_a_scenario_depend_on_the_seed_only() {
     assert!(a.nan_sample_times_s.iter().all(|t| (1.0..10.0).contains(t)));
     let (latency, _) = Scenario::Latency.plant(&vehicle, 0);
     assert_eq!(latency.sensing.latency_s, 0.03);
+}
+
+#[test]
+fn the_settle_hover_is_flown_before_the_trajectory_and_not_logged() {
+    let trajectory = opening("poly_fig8_2.5g", 1.0);
+    let log = fly("standard", Scenario::Nominal, &trajectory);
+    assert_eq!(log.settle_ticks, 200, "2 s at 100 Hz");
+    assert_eq!(log.ticks.len(), 100, "1 s of trajectory");
+    assert_eq!(log.ticks[0].t, 0.0, "the log starts with the trajectory");
+    // The hover settled the start perturbation (5 cm std position): the first
+    // logged tick is within a centimetre of the reference's first position.
+    let first = &log.ticks[0];
+    assert!((first.position - first.reference_position).norm() < 0.01, "{:?} vs {:?}", first.position, first.reference_position);
+}
+
+#[test]
+fn a_settle_time_out_of_range_is_an_error_naming_it() {
+    let vehicle = VehicleConfig::paper();
+    let trajectory = opening("poly_fig8_2.5g", 1.0);
+    let faults = lolnmpc::sim::Faults::default();
+    for bad in [-1.0, 61.0, f64::NAN] {
+        let spec = FlightSpec {
+            vehicle: &vehicle,
+            faults: &faults,
+            trajectory: &trajectory,
+            label: "bad".into(),
+            seed: 0,
+            perturbation: Perturbation::default(),
+            protocol: FlightProtocol { settle_s: bad, ..FlightProtocol::default() },
+            crash: CrashLimits::default(),
+        };
+        let err = fly_model("lol", &spec, &Tuning::paper("lol").settings().unwrap()).unwrap_err();
+        assert_eq!(err, format!("settle_s: found {bad}, expected a time in [0, 60] s"));
+    }
 }

@@ -188,3 +188,19 @@ fn bad_faults_are_rejected_naming_the_field() {
         assert_eq!(error.to_string(), message);
     }
 }
+
+#[test]
+fn delayed_faults_move_the_sensor_fault_times_only() {
+    let faults = Faults {
+        mass_scale: 1.2,
+        dropouts: Some(DropoutSpec { period_s: 2.0, length_s: 0.1, first_s: 0.7 }),
+        rpm_lost_from_s: Some(1.0),
+        nan_sample_times_s: vec![1.5, 3.0],
+        ..Faults::default()
+    };
+    let later = faults.delayed(2.0);
+    assert_eq!(later.dropouts, Some(DropoutSpec { period_s: 2.0, length_s: 0.1, first_s: 2.7 }));
+    assert_eq!(later.rpm_lost_from_s, Some(3.0));
+    assert_eq!(later.nan_sample_times_s, vec![3.5, 5.0]);
+    assert_eq!(Faults { dropouts: faults.dropouts, rpm_lost_from_s: Some(1.0), nan_sample_times_s: vec![1.5, 3.0], ..later }, faults);
+}

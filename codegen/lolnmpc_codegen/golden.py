@@ -118,6 +118,7 @@ class PointFactory:
         ]
         for k in range(13):
             p = self.p * self.rng.uniform(0.8, 1.2, self.model.np)
+            p[self.p == 0] = self.rng.uniform(-0.5, 0.5, np.count_nonzero(self.p == 0))
             points.append(
                 self.point(
                     f"random {k}",

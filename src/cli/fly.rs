@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use super::protocol_args::ProtocolArgs;
 use super::CliError;
 use crate::experiment::plots::{plot_flight_error, plot_paths, ErrorSeries, FlownPath};
 use crate::experiment::{
@@ -38,6 +39,9 @@ pub struct FlyArgs {
     /// Folder for the flight log (CSV) and its figures (`<log>_path.png`, `<log>_error.png`).
     #[arg(long, default_value = "results/fly")]
     pub out: PathBuf,
+    /// The hover before the trajectory and the torque observer.
+    #[command(flatten)]
+    pub protocol: ProtocolArgs,
 }
 
 /// Runs `lolnmpc fly`.
@@ -59,6 +63,7 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     let tuning = Tuning::paper(&args.model).with_overrides(&args.overrides)?;
     let scenario = Scenario::from_name(&args.scenario).map_err(|e| format!("--scenario: {e}"))?;
     let (plant, faults) = scenario.plant(&vehicle, args.seed);
+    let protocol = args.protocol.protocol()?;
     let spec = FlightSpec {
         vehicle: &plant,
         faults: &faults,
@@ -66,6 +71,7 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
         label: label.clone(),
         seed: args.seed,
         perturbation: Perturbation::default(),
+        protocol,
         crash: CrashLimits::default(),
     };
     let log = fly_model(&args.model, &spec, &tuning.settings()?)?;
@@ -85,6 +91,7 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     println!("{}", tuning.describe());
     println!("trajectory {label}: {:.2} s", log.reference_duration);
     println!("scenario        {scenario}: {}", scenario.description());
+    println!("protocol        {protocol}");
     println!("rmse position   {:.4} m", summary.rmse_position_m);
     println!("max speed       {:.2} m/s", summary.max_speed_m_s);
     println!("crashed         {}", summary.crash.as_deref().unwrap_or("no"));

@@ -5,6 +5,7 @@ pub mod fly;
 pub mod identify;
 pub mod model;
 pub mod paper;
+pub mod protocol_args;
 pub mod robustness;
 pub mod step_response;
 pub mod traj;

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::step_response::{step_series, Axis};
+use super::protocol_args::ProtocolArgs;
 use super::CliError;
 use crate::experiment::plots::{
     mean_curve, plot_compute_time, plot_paths, plot_rmse_bars, plot_step_response, plot_thrust_prediction, FlownPath,
@@ -41,6 +42,9 @@ pub struct PaperArgs {
     /// Output folder: flight logs, summary.json, report.md, plots/.
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
+    /// The hover before the trajectory and the torque observer.
+    #[command(flatten)]
+    pub protocol: ProtocolArgs,
 }
 
 /// Runs `lolnmpc paper`.
@@ -71,6 +75,7 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
         source,
         vehicle,
         log_dir: Some(args.out.join("flights")),
+        protocol: args.protocol.protocol()?,
     };
     let bar = ProgressBar::new((cases.len() * models.len()) as u64 * args.seeds);
     bar.set_style(
@@ -82,10 +87,11 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
 
     let mut report = String::new();
     report.push_str(&format!(
-        "# lolnmpc paper study\n\nTrajectories: {}. Seeds per case: {}. Plant: the paper's vehicle under the PX4 1.13-style low-level controller (src/sim). Scenario: {scenario} ({}).\n\n",
+        "# lolnmpc paper study\n\nTrajectories: {}. Seeds per case: {}. Plant: the paper's vehicle under the PX4 1.13-style low-level controller (src/sim). Scenario: {scenario} ({}). Protocol: {}.\n\n",
         spec.source.label(),
         args.seeds,
-        scenario.description()
+        scenario.description(),
+        spec.protocol
     ));
     report.push_str("## RMSE of position (m), mean ± std over seeds\n\n");
     report.push_str(&markdown_table(&results, &cases, "standard", &models[1..]));

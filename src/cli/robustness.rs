@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use super::protocol_args::ProtocolArgs;
 use super::CliError;
 use crate::experiment::{
     check_invariants, robustness_json, robustness_table, run_study, Case, RobustnessRow, Scenario, StudySpec, TrajectorySource, Tuning,
@@ -41,6 +42,9 @@ pub struct RobustnessArgs {
     /// Output folder: report.md, summary.json, flights/.
     #[arg(long, default_value = "results/robustness")]
     pub out: PathBuf,
+    /// The hover before the trajectory and the torque observer.
+    #[command(flatten)]
+    pub protocol: ProtocolArgs,
 }
 
 /// Runs `lolnmpc robustness`.
@@ -66,6 +70,7 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
         args.scenarios.iter().map(|name| Scenario::from_name(name)).collect::<Result<_, _>>()?
     };
     let controllers: Vec<Tuning> = args.models.iter().map(|m| Tuning::paper(m)).collect();
+    let protocol = args.protocol.protocol()?;
     let per_scenario = cases.len() * controllers.len() * args.seeds as usize;
     let bar = ProgressBar::new((per_scenario * scenarios.len()) as u64);
     bar.set_style(
@@ -84,6 +89,7 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
             vehicle: vehicle.clone(),
             scenario: *scenario,
             log_dir: Some(args.out.join("flights")),
+            protocol,
         };
         let results = run_study(&spec, &|done, _| bar.set_position((i * per_scenario + done) as u64))?;
         rows.extend(args.models.iter().map(|m| RobustnessRow::of(*scenario, m, &results)));
@@ -95,7 +101,7 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
 
     let mut report = format!(
         "# lolnmpc robustness study\n\nCases: {}. Seeds per case: {} (the same for every controller and scenario). \
-         RMSE is the mean over the flights; a crashed flight counts up to its crash.\n\n",
+         Protocol: {protocol}. RMSE is the mean over the flights; a crashed flight counts up to its crash.\n\n",
         cases.iter().map(Case::name).collect::<Vec<_>>().join(", "),
         args.seeds
     );

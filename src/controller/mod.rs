@@ -10,6 +10,7 @@
 //!   command = M::command(x_0, u_0, x_1, p)
 //! ```
 
+mod disturbance;
 mod error;
 mod nmpc;
 mod plan;
@@ -18,6 +19,7 @@ mod settings;
 mod status;
 mod tick;
 
+pub use disturbance::{TorqueObserver, DEFAULT_TORQUE_TIME_CONSTANT_S};
 pub use error::NmpcError;
 pub use nmpc::Nmpc;
 pub use settings::{NmpcSettings, NmpcSettingsBuilder, Substeps};

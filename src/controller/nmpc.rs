@@ -31,6 +31,8 @@ pub struct Nmpc<M: Model, B: QpBackend = ClarabelBackend> {
     pub(crate) du: Vec<f64>,
     pub(crate) safe_command: [f64; NCMD],
     pub(crate) stats: TickStats,
+    /// Indices of the `dist_torque_{x,y,z}` parameters, if the model has them.
+    pub(crate) torque_params: Option<[usize; 3]>,
     pub(crate) model: PhantomData<M>,
 }
 
@@ -66,6 +68,7 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
             du: vec![0.0; n * nu],
             safe_command,
             stats: TickStats::default(),
+            torque_params: torque_param_indices::<M>(),
             model: PhantomData,
             cfg,
         })
@@ -117,4 +120,40 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
     pub fn reset(&mut self) {
         self.plan.valid = false;
     }
+
+    /// Sets the model's external body torque (`dist_torque_{x,y,z}`, N m,
+    /// body FLU; e.g. a [`TorqueObserver`](super::TorqueObserver) estimate)
+    /// at every node, from the next tick on. An error, changing nothing, for
+    /// a model without these parameters or a non-finite value.
+    pub fn set_external_torque(&mut self, torque: [f64; 3]) -> Result<(), NmpcError> {
+        let Some(indices) = self.torque_params else {
+            return Err(NmpcError::setting(
+                "external_torque",
+                format!("model `{}`", M::NAME),
+                "a model with parameters dist_torque_x, dist_torque_y, dist_torque_z",
+            ));
+        };
+        if let Some((axis, value)) = ["x", "y", "z"].iter().zip(torque).find(|(_, v)| !v.is_finite()) {
+            return Err(NmpcError::setting(format!("external_torque.{axis}"), value.to_string(), "a finite torque (N m)"));
+        }
+        let np = self.cfg.np;
+        for (&i, value) in indices.iter().zip(torque) {
+            self.cfg.params[i] = value;
+            for node in self.cfg.stage_params.chunks_exact_mut(np) {
+                node[i] = value;
+            }
+        }
+        Ok(())
+    }
+
+    /// The external body torque the model currently assumes (N m), if it has one.
+    pub fn external_torque(&self) -> Option<[f64; 3]> {
+        self.torque_params.map(|indices| indices.map(|i| self.cfg.params[i]))
+    }
+}
+
+/// Indices of `dist_torque_{x,y,z}` among `M`'s parameters.
+fn torque_param_indices<M: Model>() -> Option<[usize; 3]> {
+    let index = |name: &str| M::PARAM_NAMES.iter().position(|n| *n == name);
+    Some([index("dist_torque_x")?, index("dist_torque_y")?, index("dist_torque_z")?])
 }

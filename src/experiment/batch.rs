@@ -10,7 +10,7 @@ use crate::traj::Trajectory;
 
 use super::case::Case;
 use super::crash::CrashLimits;
-use super::flight::{FlightSpec, Perturbation};
+use super::flight::{FlightSpec, Perturbation, FlightProtocol};
 use super::metrics::FlightSummary;
 use super::run::fly_model;
 use super::scenario::Scenario;
@@ -34,6 +34,8 @@ pub struct StudySpec {
     pub scenario: Scenario,
     /// Folder for every flight log (CSV), if any.
     pub log_dir: Option<PathBuf>,
+    /// How every flight is flown (the same for every controller).
+    pub protocol: FlightProtocol,
 }
 
 /// One flight of a study.
@@ -94,6 +96,7 @@ pub fn run_study(spec: &StudySpec, progress: &(dyn Fn(usize, usize) + Sync)) -> 
                 label: case.name(),
                 seed,
                 perturbation: Perturbation::default(),
+                protocol: spec.protocol,
                 crash: CrashLimits::default(),
             };
             let model = &spec.controllers[k].model;

@@ -7,7 +7,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use crate::controller::{Nmpc, NmpcSettings};
+use crate::controller::{Nmpc, NmpcSettings, TorqueObserver, DEFAULT_TORQUE_TIME_CONSTANT_S};
 use crate::models::{Model, NREF, NROTORS};
 use crate::sim::{Faults, Simulator, ThrottleModel, VehicleConfig, VehicleState};
 use crate::traj::{full_state_reference, FlatnessParams, Trajectory};
@@ -53,11 +53,53 @@ pub struct FlightSpec<'a> {
     pub perturbation: Perturbation,
     /// When the flight counts as crashed.
     pub crash: CrashLimits,
+    /// How it is flown (the same for every controller of a study).
+    pub protocol: FlightProtocol,
+}
+
+/// How a flight is flown, whatever the controller: the hover before the
+/// trajectory and the estimator's external-torque observer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlightProtocol {
+    /// Seconds of closed-loop hover at the reference's first sample before
+    /// the trajectory starts (in [0, 60]; default [`DEFAULT_SETTLE_S`]). Settle
+    /// ticks are flown under the same crash limits and counted in the
+    /// controller's statistics, but not logged or scored.
+    pub settle_s: f64,
+    /// Low-pass time constant (s) of the [`TorqueObserver`] whose estimate
+    /// every tick hands the controller ([`Nmpc::set_external_torque`]);
+    /// `None` flies without it (default [`DEFAULT_TORQUE_TIME_CONSTANT_S`]).
+    pub torque_observer_s: Option<f64>,
+}
+
+/// The default hover before the trajectory (s): as on a real vehicle, which
+/// takes off and hovers at the start point before it flies, PX4's rate
+/// integrators (and every estimate) settle on the vehicle's trim first.
+pub const DEFAULT_SETTLE_S: f64 = 2.0;
+
+impl Default for FlightProtocol {
+    fn default() -> Self {
+        Self { settle_s: DEFAULT_SETTLE_S, torque_observer_s: Some(DEFAULT_TORQUE_TIME_CONSTANT_S) }
+    }
+}
+
+impl std::fmt::Display for FlightProtocol {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} s hover at the start before the trajectory; ", self.settle_s)?;
+        match self.torque_observer_s {
+            Some(tc) => write!(f, "external-torque observer (time constant {tc} s) feeding every controller's dist_torque parameters"),
+            None => write!(f, "no external-torque observer"),
+        }
+    }
 }
 
 /// Flies `spec` with an NMPC for `M` built from `settings`; `Err` for a setup
 /// that cannot fly (bad settings or vehicle), never for what happens in flight.
 pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<FlightLog, String> {
+    let settle_s = spec.protocol.settle_s;
+    if !(settle_s.is_finite() && (0.0..=60.0).contains(&settle_s)) {
+        return Err(format!("settle_s: found {settle_s}, expected a time in [0, 60] s"));
+    }
     let mut nmpc = Nmpc::<M>::new(settings).map_err(|e| format!("{}: controller settings: {e}", M::NAME))?;
     let params = nmpc.config().params.clone();
     let node_times = settings.grid().node_times().to_vec();
@@ -67,16 +109,22 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
         .map_err(|e| format!("flatness parameters: {e}"))?;
     let throttle_model = ThrottleModel::new(spec.vehicle);
     let mut sim =
-        Simulator::with_faults(spec.vehicle, spec.faults, spec.seed, initial_state(spec)?).map_err(|e| e.to_string())?;
+        Simulator::with_faults(spec.vehicle, &spec.faults.delayed(settle_s), spec.seed, initial_state(spec)?).map_err(|e| e.to_string())?;
     let mut estimator = Estimator::<M>::default();
+    let mut observer = match spec.protocol.torque_observer_s {
+        Some(tc) => Some(TorqueObserver::new::<M>(&params, tc).map_err(|e| format!("{}: {e}", M::NAME))?),
+        None => None,
+    };
 
     let t0 = spec.trajectory.start_time();
     let ticks = (spec.trajectory.duration() / CONTROL_DT).round() as usize;
+    let settle_ticks = (settle_s / CONTROL_DT).round() as usize;
     let mut log = FlightLog {
         controller: M::NAME.to_string(),
         trajectory: spec.label.clone(),
         seed: spec.seed,
         ticks: Vec::with_capacity(ticks),
+        settle_ticks: settle_ticks as u64,
         node_times: node_times.clone(),
         predicted_thrusts: Vec::with_capacity(ticks * nodes * NROTORS),
         crash: None,
@@ -90,9 +138,13 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
     let mut x = vec![0.0; M::NX];
     let mut reference = vec![0.0; nodes * NREF];
     let mut thrusts = [0.0; NROTORS];
-    for i in 0..ticks {
-        let t = i as f64 * CONTROL_DT;
+    for i in 0..settle_ticks + ticks {
+        let t = (i as f64 - settle_ticks as f64) * CONTROL_DT;
         estimator.estimate(sim.measurement(), &params, &mut x).map_err(|e| e.to_string())?;
+        if let Some(observer) = &mut observer {
+            let torque = observer.update(sim.measurement(), sim.measurement_time()).map_err(|e| e.to_string())?;
+            nmpc.set_external_torque(torque).map_err(|e| e.to_string())?;
+        }
         for (k, tk) in node_times.iter().enumerate() {
             reference[k * NREF..(k + 1) * NREF].copy_from_slice(&full_state_reference(spec.trajectory, t0 + t + tk, &flatness));
         }
@@ -112,30 +164,32 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
 
         let (xs, us) = (nmpc.planned_states(), nmpc.planned_inputs());
         estimator.applied(&x, &us[..M::NU], nmpc.config().stage_params(0), CONTROL_DT).map_err(|e| e.to_string())?;
-        for k in 0..nodes {
-            let u = &us[k.min(nodes - 2) * M::NU..][..M::NU];
-            M::rotor_thrusts(&xs[k * M::NX..(k + 1) * M::NX], u, nmpc.config().stage_params(k), &mut thrusts)
-                .map_err(|e| e.to_string())?;
-            log.predicted_thrusts.extend_from_slice(&thrusts);
-        }
         let state = *sim.true_state();
         let here = spec.trajectory.sample(t0 + t);
-        log.ticks.push(TickRecord {
-            t,
-            position: state.position,
-            attitude: Vector4::new(state.attitude.w, state.attitude.i, state.attitude.j, state.attitude.k),
-            velocity: state.velocity,
-            body_rate: state.body_rate,
-            reference_position: here.p,
-            reference_velocity: here.v,
-            command: out.command,
-            throttle,
-            rotor_thrusts: sim.rotor_thrusts(),
-            motor_outputs: sim.motor_outputs(),
-            status: out.status,
-            iterations: out.iterations,
-            timing: out.timing,
-        });
+        if i >= settle_ticks {
+            for k in 0..nodes {
+                let u = &us[k.min(nodes - 2) * M::NU..][..M::NU];
+                M::rotor_thrusts(&xs[k * M::NX..(k + 1) * M::NX], u, nmpc.config().stage_params(k), &mut thrusts)
+                    .map_err(|e| e.to_string())?;
+                log.predicted_thrusts.extend_from_slice(&thrusts);
+            }
+            log.ticks.push(TickRecord {
+                t,
+                position: state.position,
+                attitude: Vector4::new(state.attitude.w, state.attitude.i, state.attitude.j, state.attitude.k),
+                velocity: state.velocity,
+                body_rate: state.body_rate,
+                reference_position: here.p,
+                reference_velocity: here.v,
+                command: out.command,
+                throttle,
+                rotor_thrusts: sim.rotor_thrusts(),
+                motor_outputs: sim.motor_outputs(),
+                status: out.status,
+                iterations: out.iterations,
+                timing: out.timing,
+            });
+        }
         if let Some(crash) = spec.crash.check(&state, &here.p) {
             log.crash = Some(crash);
             break;

@@ -53,15 +53,18 @@ pub struct FlightLog {
     pub trajectory: String,
     /// The seed of plant noise and initial perturbation.
     pub seed: u64,
-    /// The ticks flown.
+    /// The ticks flown along the trajectory (the settle hover before it is not logged).
     pub ticks: Vec<TickRecord>,
+    /// Ticks of hover flown before the trajectory started.
+    pub settle_ticks: u64,
     /// Horizon node times (s from the tick), `N + 1`.
     pub node_times: Vec<f64>,
     /// Predicted rotor thrusts per tick and node: `ticks x (N + 1) x 4` (N).
     pub predicted_thrusts: Vec<f64>,
     /// Why the flight ended early, if it did.
     pub crash: Option<Crash>,
-    /// The controller's tick counters.
+    /// The controller's tick counters (settle ticks included, as in every
+    /// count below).
     pub stats: TickStats,
     /// Ticks whose throttle fell outside [0, 1] and was clipped to it before
     /// reaching the low-level controller.

@@ -21,7 +21,7 @@ mod tuning;
 
 pub use case::{Case, Method, SHAPES, THRUST_LIMITS};
 pub use crash::{Crash, CrashLimits};
-pub use flight::{fly, FlightSpec, Perturbation, CONTROL_DT};
+pub use flight::{fly, FlightProtocol, FlightSpec, Perturbation, CONTROL_DT, DEFAULT_SETTLE_S};
 pub use log::{status_label, FlightLog, TickRecord, LOG_COLUMNS};
 pub use metrics::{percentile, thrust_prediction_rmse, FlightSummary, TimeStats, SATURATION_MARGIN};
 pub use run::fly_model;

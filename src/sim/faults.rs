@@ -63,6 +63,18 @@ impl Default for Faults {
 }
 
 impl Faults {
+    /// These faults with every sensor-fault time (dropouts, RPM loss, NaN
+    /// samples) moved `dt` seconds later: a flight that hovers before its
+    /// trajectory counts the scenario's times from the trajectory's start.
+    pub fn delayed(&self, dt: f64) -> Faults {
+        Faults {
+            dropouts: self.dropouts.map(|d| DropoutSpec { first_s: d.first_s + dt, ..d }),
+            rpm_lost_from_s: self.rpm_lost_from_s.map(|t| t + dt),
+            nan_sample_times_s: self.nan_sample_times_s.iter().map(|t| t + dt).collect(),
+            ..self.clone()
+        }
+    }
+
     /// Checks every field, naming the first that is out of range.
     pub fn validate(&self) -> Result<(), SimError> {
         let bad = |field: &'static str, found: String, expected: &'static str| {

@@ -20,8 +20,12 @@ VEHICLE = {
     "arm_y": 0.117,
     "kappa": 0.012,
     "gravity": GRAVITY,
+    "dist_torque_x": 0.0,
+    "dist_torque_y": 0.0,
+    "dist_torque_z": 0.0,
 }
-"""The flown vehicle (PARAMETERS.md section 1), substituted for the standard model's parameters."""
+"""The flown vehicle (PARAMETERS.md section 1), substituted for the standard
+model's parameters; the time-optimal plan assumes no external torque."""
 
 RATE_LIMITS = (5.0, 5.0, 1.0)
 """Body-rate bounds (rad/s) on x, y, z: the bounds the paper's own CPC files

@@ -30,6 +30,9 @@ RIGID_BODY_PARAMETERS = (
     Parameter("arm_y", "m", 0.15, "rotor offset along body y (NMPC config; vehicle 0.117)"),
     Parameter("kappa", "m", 0.012, "rotor yaw torque per unit thrust"),
     Parameter("gravity", "m/s^2", GRAVITY, "gravitational acceleration (world -z)"),
+    Parameter("dist_torque_x", "N m", 0.0, "external body torque about body x (a disturbance estimate, updated per tick)"),
+    Parameter("dist_torque_y", "N m", 0.0, "external body torque about body y (a disturbance estimate, updated per tick)"),
+    Parameter("dist_torque_z", "N m", 0.0, "external body torque about body z (a disturbance estimate, updated per tick)"),
 )
 
 F_MAX = 17.0
@@ -69,7 +72,9 @@ def rigid_body_derivative(states, params, rotor_thrusts):
     """[p_dot, q_dot, v_dot, w_dot] of the paper's eq. (quad_dyn) for rotor thrusts f.
 
     Collective thrust and torques come from the allocation matrix of the
-    declared geometry; linear drag acts on the body-frame velocity.
+    declared geometry, plus the external torque parameters (the estimate of
+    what the rotors do not explain: an offset centre of gravity, a weak
+    motor); linear drag acts on the body-frame velocity.
     """
     q = states["q"]
     v = states["v"]
@@ -82,7 +87,8 @@ def rigid_body_derivative(states, params, rotor_thrusts):
     body_force = ca.vertcat(0, 0, collective) + drag
     gravity = ca.vertcat(0, 0, -params["gravity"])
     inertia = params.vector("inertia_x", "inertia_y", "inertia_z")
-    w_dot = (torque - ca.cross(w, inertia * w)) / inertia
+    external = params.vector("dist_torque_x", "dist_torque_y", "dist_torque_z")
+    w_dot = (torque + external - ca.cross(w, inertia * w)) / inertia
     return ca.vertcat(
         v,
         quaternion.derivative(q, w),

@@ -1,0 +1,33 @@
+//! The flight-protocol flags `fly`, `paper` and `robustness` share.
+
+use super::CliError;
+use crate::experiment::{FlightProtocol, DEFAULT_SETTLE_S};
+
+/// How every flight is flown, the same for every controller.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ProtocolArgs {
+    /// Seconds of closed-loop hover at the start point before the trajectory (0 to 60).
+    #[arg(long, default_value_t = DEFAULT_SETTLE_S)]
+    pub settle: f64,
+    /// Time constant (s) of the external-torque observer that feeds every
+    /// controller's `dist_torque_*` parameters, or `off`.
+    #[arg(long, default_value = "0.1")]
+    pub torque_observer: String,
+}
+
+impl ProtocolArgs {
+    /// The protocol these flags describe, or an error naming the flag.
+    pub fn protocol(&self) -> Result<FlightProtocol, CliError> {
+        if !(self.settle.is_finite() && (0.0..=60.0).contains(&self.settle)) {
+            return Err(format!("--settle: found {}, expected seconds in [0, 60]", self.settle).into());
+        }
+        let torque_observer_s = match self.torque_observer.as_str() {
+            "off" => None,
+            text => match text.parse::<f64>() {
+                Ok(tc) if tc.is_finite() && tc > 0.0 => Some(tc),
+                _ => return Err(format!("--torque-observer: found `{text}`, expected a time constant > 0 s or `off`").into()),
+            },
+        };
+        Ok(FlightProtocol { settle_s: self.settle, torque_observer_s })
+    }
+}
