@@ -66,6 +66,14 @@ fn every_scenario_flies_without_invariant_violations() {
                 }
                 _ => assert_eq!(open_loop, 0, "{what}"),
             }
+            let predicted = log.predicted_estimate_ticks;
+            match scenario {
+                // Every sample is 30 ms old: all but the very first tick (no input applied yet) carry it to now.
+                Scenario::Latency => assert_eq!(predicted, log.settle_ticks + log.ticks.len() as u64 - 1, "{what}"),
+                // 100 ms gaps every 2 s: the ticks of the gaps (more than 20 in 10.5 s).
+                Scenario::Dropouts => assert!((20..=log.ticks.len() as u64 / 10).contains(&predicted), "{what}: {predicted}"),
+                _ => assert_eq!(predicted, 0, "{what}"),
+            }
             let fallbacks = log.stats.previous_plan + log.stats.safe_command;
             if scenario == Scenario::NanEstimate {
                 assert_eq!(log.stats.non_finite_input, 3, "{what}: one fallback per NaN sample");
@@ -91,7 +99,7 @@ fn lost_rpm_is_estimated_by_the_model_from_the_applied_input() {
     assert!(x[16..20].iter().all(|v| (v - r).abs() < 1e-12), "{:?}", &x[16..20]);
 
     let u = [0.5, 1.0, -0.5, 0.2];
-    estimator.applied(&x, &u, params, 0.01).unwrap();
+    estimator.applied(0.0, &x, &u, params, 0.01).unwrap();
     let mut expected = vec![0.0; Lol::NX];
     Lol::step(&x, &u, params, 0.01, &mut expected).unwrap();
     measurement[13..17].fill(f64::NAN);
@@ -114,7 +122,7 @@ fn unpublished_integrator_starts_at_zero_then_follows_the_model() {
     estimator.estimate(&measurement, params, &mut x).unwrap();
     assert_eq!(&x[13..16], &[0.0; 3]);
     let u = [0.5, 1.0, 0.0, 0.0];
-    estimator.applied(&x, &u, params, 0.01).unwrap();
+    estimator.applied(0.0, &x, &u, params, 0.01).unwrap();
     estimator.estimate(&measurement, params, &mut x).unwrap();
     // z_dot = w_c - w = (1, 0, 0) from w = 0: z_x grows by ~ 0.01.
     assert!((x[13] - 0.01).abs() < 1e-3, "{}", x[13]);
@@ -228,4 +236,40 @@ fn a_settle_time_out_of_range_is_an_error_naming_it() {
         let err = fly_model("lol", &spec, &Tuning::paper("lol").settings().unwrap()).unwrap_err();
         assert_eq!(err, format!("settle_s: found {bad}, expected a time in [0, 60] s"));
     }
+}
+
+#[test]
+fn predict_carries_a_past_sample_to_now_with_the_inputs_applied_since() {
+    let params = Lol::PARAM_DEFAULTS;
+    let mut measurement = [0.0; NMEAS];
+    measurement[3] = 1.0;
+    measurement[9] = 0.5; // climbing at 0.5 m/s
+    measurement[13..17].fill(3.0);
+    let mut estimator = Estimator::<Lol>::default();
+    let mut x0 = vec![0.0; Lol::NX];
+    estimator.estimate(&measurement, params, &mut x0).unwrap();
+    let (u1, u2) = ([0.4, 1.0, 0.0, 0.0], [0.45, -1.0, 0.5, 0.0]);
+    estimator.applied(0.00, &x0, &u1, params, 0.01).unwrap();
+    estimator.applied(0.01, &x0, &u2, params, 0.01).unwrap();
+
+    // A sample of t = 0.005 read at t = 0.02: 5 ms of u1, then 10 ms of u2.
+    let mut x = x0.clone();
+    estimator.predict(&mut x, 0.005, 0.02, params).unwrap();
+    let (mut a, mut b) = (vec![0.0; Lol::NX], vec![0.0; Lol::NX]);
+    Lol::step(&x0, &u1, params, 0.005, &mut a).unwrap();
+    Lol::step(&a, &u2, params, 0.01, &mut b).unwrap();
+    let q = &b[3..7];
+    let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    b[3..7].iter_mut().for_each(|v| *v /= norm);
+    for (i, (got, want)) in x.iter().zip(&b).enumerate() {
+        assert!((got - want).abs() < 1e-12, "state {i}: {got} vs {want}");
+    }
+    assert!((x[2] - 0.015 * 0.5).abs() < 1e-3, "climbed {} m in 15 ms", x[2]);
+    assert_eq!(estimator.predicted_ticks(), 1);
+
+    // A sample of now needs nothing.
+    let mut now = x0.clone();
+    estimator.predict(&mut now, 0.02, 0.02, params).unwrap();
+    assert_eq!(now, x0);
+    assert_eq!(estimator.predicted_ticks(), 1);
 }

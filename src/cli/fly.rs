@@ -108,9 +108,10 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
         summary.fallback_ticks, summary.ticks, summary.throttle_clipped_ticks, summary.saturated_ticks
     );
     println!(
-        "solver failures {}; open-loop estimate ticks {}; invariant violations {}{}",
+        "solver failures {}; open-loop estimate ticks {}; predicted estimate ticks {}; invariant violations {}{}",
         summary.solver_failures,
         summary.open_loop_estimate_ticks,
+        summary.predicted_estimate_ticks,
         summary.invariant_violations,
         summary.first_violation.as_deref().map_or(String::new(), |v| format!(" (first: {v})"))
     );

@@ -13,6 +13,10 @@ pub struct ProtocolArgs {
     /// controller's `dist_torque_*` parameters, or `off`.
     #[arg(long, default_value = "0.1")]
     pub torque_observer: String,
+    /// Carry each state sample from its sample time to now through the
+    /// controller's model (latency and dropout compensation): `on` or `off`.
+    #[arg(long, default_value = "on")]
+    pub state_prediction: String,
 }
 
 impl ProtocolArgs {
@@ -28,6 +32,11 @@ impl ProtocolArgs {
                 _ => return Err(format!("--torque-observer: found `{text}`, expected a time constant > 0 s or `off`").into()),
             },
         };
-        Ok(FlightProtocol { settle_s: self.settle, torque_observer_s })
+        let state_prediction = match self.state_prediction.as_str() {
+            "on" => true,
+            "off" => false,
+            other => return Err(format!("--state-prediction: found `{other}`, expected `on` or `off`").into()),
+        };
+        Ok(FlightProtocol { settle_s: self.settle, torque_observer_s, state_prediction })
     }
 }

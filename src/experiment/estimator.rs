@@ -6,10 +6,18 @@
 //! model with the input the controller applied.
 //! Missing rigid-body states (NaN position, say) are passed on as they are:
 //! the controller's own fallbacks handle them.
+//!
+//! [`Estimator::predict`] then carries an estimate sampled in the past (a
+//! state latency, the last sample republished through a dropout) forward to
+//! now through the model with the inputs applied since (a standard delay
+//! compensation); low-level groups filled in open loop are already at now
+//! and are propagated with the rest.
 
 use std::ops::Range;
 
 use crate::models::{DimensionError, Model};
+
+use super::input_history::InputHistory;
 
 /// The measurement's ESC RPM channels (rotor thrusts, N; see [`crate::models::NMEAS`]).
 const RPM_CHANNELS: Range<usize> = 13..17;
@@ -30,6 +38,10 @@ pub struct Estimator<M: Model> {
     predicted: Option<Vec<f64>>,
     /// Ticks on which at least one group was estimated open loop.
     open_loop_ticks: u64,
+    /// The inputs applied, for [`Estimator::predict`].
+    history: InputHistory,
+    /// Ticks whose estimate was carried forward in time.
+    predicted_ticks: u64,
     model: std::marker::PhantomData<M>,
 }
 
@@ -48,7 +60,14 @@ impl<M: Model> Default for Estimator<M> {
                 }
             })
             .collect();
-        Self { groups, predicted: None, open_loop_ticks: 0, model: std::marker::PhantomData }
+        Self {
+            groups,
+            predicted: None,
+            open_loop_ticks: 0,
+            history: InputHistory::default(),
+            predicted_ticks: 0,
+            model: std::marker::PhantomData,
+        }
     }
 }
 
@@ -82,10 +101,22 @@ impl<M: Model> Estimator<M> {
         Ok(())
     }
 
-    /// Records that input `u` (NU) was applied from state `x` for `dt`
-    /// seconds: the prediction the next [`Estimator::estimate`] may use.
-    /// Models without low-level groups skip the work.
-    pub fn applied(&mut self, x: &[f64], u: &[f64], params: &[f64], dt: f64) -> Result<(), DimensionError> {
+    /// Carries `x`, the estimate of the state at `sample_time_s`, to `now_s`
+    /// with the inputs applied in between (see [`InputHistory::predict`]);
+    /// nothing to do when the sample is of now.
+    pub fn predict(&mut self, x: &mut [f64], sample_time_s: f64, now_s: f64, params: &[f64]) -> Result<(), DimensionError> {
+        if self.history.predict::<M>(x, sample_time_s, now_s, params)? > 0.0 {
+            self.predicted_ticks += 1;
+        }
+        Ok(())
+    }
+
+    /// Records that input `u` (NU) was applied at `at_s` from state `x` for
+    /// `dt` seconds: the history [`Estimator::predict`] uses and, for models
+    /// with low-level groups, the prediction the next [`Estimator::estimate`]
+    /// may fill them in from.
+    pub fn applied(&mut self, at_s: f64, x: &[f64], u: &[f64], params: &[f64], dt: f64) -> Result<(), DimensionError> {
+        self.history.push(at_s, dt, u);
         if self.groups.is_empty() {
             return Ok(());
         }
@@ -96,5 +127,10 @@ impl<M: Model> Estimator<M> {
     /// Ticks on which at least one low-level group was estimated open loop.
     pub fn open_loop_ticks(&self) -> u64 {
         self.open_loop_ticks
+    }
+
+    /// Ticks whose estimate [`Estimator::predict`] carried forward in time.
+    pub fn predicted_ticks(&self) -> u64 {
+        self.predicted_ticks
     }
 }

@@ -70,6 +70,10 @@ pub struct FlightProtocol {
     /// every tick hands the controller ([`Nmpc::set_external_torque`]);
     /// `None` flies without it (default [`DEFAULT_TORQUE_TIME_CONSTANT_S`]).
     pub torque_observer_s: Option<f64>,
+    /// Whether the estimator carries each state sample from its sample time
+    /// to now through the controller's model ([`Estimator::predict`]: latency
+    /// and dropout compensation; default on).
+    pub state_prediction: bool,
 }
 
 /// The default hover before the trajectory (s): as on a real vehicle, which
@@ -79,7 +83,7 @@ pub const DEFAULT_SETTLE_S: f64 = 2.0;
 
 impl Default for FlightProtocol {
     fn default() -> Self {
-        Self { settle_s: DEFAULT_SETTLE_S, torque_observer_s: Some(DEFAULT_TORQUE_TIME_CONSTANT_S) }
+        Self { settle_s: DEFAULT_SETTLE_S, torque_observer_s: Some(DEFAULT_TORQUE_TIME_CONSTANT_S), state_prediction: true }
     }
 }
 
@@ -89,6 +93,11 @@ impl std::fmt::Display for FlightProtocol {
         match self.torque_observer_s {
             Some(tc) => write!(f, "external-torque observer (time constant {tc} s) feeding every controller's dist_torque parameters"),
             None => write!(f, "no external-torque observer"),
+        }?;
+        if self.state_prediction {
+            write!(f, "; each state sample carried to now through the controller's model (latency and dropout compensation)")
+        } else {
+            write!(f, "; state samples used as they arrive")
         }
     }
 }
@@ -131,6 +140,7 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
         stats: Default::default(),
         throttle_clipped: 0,
         open_loop_estimate_ticks: 0,
+        predicted_estimate_ticks: 0,
         invariant_violations: 0,
         first_violation: None,
         reference_duration: spec.trajectory.duration(),
@@ -141,6 +151,9 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
     for i in 0..settle_ticks + ticks {
         let t = (i as f64 - settle_ticks as f64) * CONTROL_DT;
         estimator.estimate(sim.measurement(), &params, &mut x).map_err(|e| e.to_string())?;
+        if spec.protocol.state_prediction {
+            estimator.predict(&mut x, sim.measurement_time(), sim.time(), &nmpc.config().params).map_err(|e| e.to_string())?;
+        }
         if let Some(observer) = &mut observer {
             let torque = observer.update(sim.measurement(), sim.measurement_time()).map_err(|e| e.to_string())?;
             nmpc.set_external_torque(torque).map_err(|e| e.to_string())?;
@@ -163,7 +176,7 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
         sim.set_command(throttle, [wx, wy, wz]).map_err(|e| format!("tick {i}: {e}"))?;
 
         let (xs, us) = (nmpc.planned_states(), nmpc.planned_inputs());
-        estimator.applied(&x, &us[..M::NU], nmpc.config().stage_params(0), CONTROL_DT).map_err(|e| e.to_string())?;
+        estimator.applied(sim.time(), &x, &us[..M::NU], nmpc.config().stage_params(0), CONTROL_DT).map_err(|e| e.to_string())?;
         let state = *sim.true_state();
         let here = spec.trajectory.sample(t0 + t);
         if i >= settle_ticks {
@@ -198,6 +211,7 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
     }
     log.stats = *nmpc.stats();
     log.open_loop_estimate_ticks = estimator.open_loop_ticks();
+    log.predicted_estimate_ticks = estimator.predicted_ticks();
     Ok(log)
 }
 

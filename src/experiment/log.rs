@@ -72,6 +72,9 @@ pub struct FlightLog {
     /// Ticks on which a low-level state (rotor speeds, PID integral) was
     /// estimated open loop because its telemetry was missing.
     pub open_loop_estimate_ticks: u64,
+    /// Ticks whose state estimate was carried forward from its sample time
+    /// to now (a latency or a dropout; [`super::Estimator::predict`]).
+    pub predicted_estimate_ticks: u64,
     /// Ticks whose command broke an invariant (`experiment::invariants`).
     pub invariant_violations: u64,
     /// The first invariant violation, if any.

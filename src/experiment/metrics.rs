@@ -65,6 +65,8 @@ pub struct FlightSummary {
     pub first_violation: Option<String>,
     /// Ticks with a low-level state estimated open loop (missing telemetry).
     pub open_loop_estimate_ticks: u64,
+    /// Ticks whose state estimate was carried forward to now (latency, dropouts).
+    pub predicted_estimate_ticks: u64,
     /// Ticks with at least one motor output at 0 or 1 (mixer saturation).
     pub saturated_ticks: u64,
     /// Ticks flown.
@@ -97,6 +99,7 @@ impl FlightSummary {
             invariant_violations: log.invariant_violations,
             first_violation: log.first_violation.clone(),
             open_loop_estimate_ticks: log.open_loop_estimate_ticks,
+            predicted_estimate_ticks: log.predicted_estimate_ticks,
             saturated_ticks: log
                 .ticks
                 .iter()

@@ -7,6 +7,7 @@ mod case;
 mod crash;
 mod estimator;
 mod flight;
+mod input_history;
 mod invariants;
 mod log;
 mod metrics;
@@ -28,6 +29,7 @@ pub use run::fly_model;
 pub use scenario::Scenario;
 pub use robustness::{robustness_json, robustness_table, RobustnessRow};
 pub use estimator::{Estimator, INTEGRATOR_GROUPS, ROTOR_GROUPS};
+pub use input_history::{InputHistory, MAX_PREDICTION_S};
 pub use invariants::{check_command, RATE_COMMAND_LIMITS};
 pub use trajectories::{case_trajectory, pmm_speed_cap, TrajectorySource, REFERENCE_DT};
 pub use tuning::{

@@ -218,6 +218,7 @@ pub fn summary_json(results: &[FlightResult]) -> Value {
                 "invariant_violations": s.invariant_violations,
                 "first_violation": s.first_violation,
                 "open_loop_estimate_ticks": s.open_loop_estimate_ticks,
+                "predicted_estimate_ticks": s.predicted_estimate_ticks,
                 "motor_saturated_ticks": s.saturated_ticks,
                 "thrust_prediction_rmse_n": s.thrust_prediction_rmse,
             })

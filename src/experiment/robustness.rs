@@ -28,6 +28,8 @@ pub struct RobustnessRow {
     pub fallback_ticks: u64,
     /// Ticks with a low-level state estimated open loop.
     pub open_loop_estimate_ticks: u64,
+    /// Ticks whose state estimate was carried forward to now.
+    pub predicted_estimate_ticks: u64,
     /// Ticks whose command broke an invariant.
     pub invariant_violations: u64,
     /// Worst tick compute time over the flights (ms).
@@ -60,6 +62,7 @@ impl RobustnessRow {
             solver_failures: mine.iter().map(|r| r.summary.solver_failures).sum(),
             fallback_ticks: mine.iter().map(|r| r.summary.fallback_ticks).sum(),
             open_loop_estimate_ticks: mine.iter().map(|r| r.summary.open_loop_estimate_ticks).sum(),
+            predicted_estimate_ticks: mine.iter().map(|r| r.summary.predicted_estimate_ticks).sum(),
             invariant_violations: mine.iter().map(|r| r.summary.invariant_violations).sum(),
             worst_tick_ms: mine.iter().map(|r| r.summary.tick_time.max_us / 1e3).fold(0.0, f64::max),
         }
@@ -69,12 +72,12 @@ impl RobustnessRow {
 /// The Markdown table of `rows`.
 pub fn robustness_table(rows: &[RobustnessRow]) -> String {
     let mut out = String::from(
-        "| scenario | controller | flights | RMSE (m) | RMSE survivors (m) | crashes | solver failures | fallback ticks | open-loop estimate ticks | invariant violations | worst tick (ms) |\n\
-         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| scenario | controller | flights | RMSE (m) | RMSE survivors (m) | crashes | solver failures | fallback ticks | open-loop estimate ticks | predicted estimate ticks | invariant violations | worst tick (ms) |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in rows {
         out.push_str(&format!(
-            "| {} | {} | {} | {:.3} | {:.3} | {} | {} | {} | {} | {} | {:.2} |\n",
+            "| {} | {} | {} | {:.3} | {:.3} | {} | {} | {} | {} | {} | {} | {:.2} |\n",
             r.scenario,
             r.controller,
             r.flights,
@@ -84,6 +87,7 @@ pub fn robustness_table(rows: &[RobustnessRow]) -> String {
             r.solver_failures,
             r.fallback_ticks,
             r.open_loop_estimate_ticks,
+            r.predicted_estimate_ticks,
             r.invariant_violations,
             r.worst_tick_ms
         ));
@@ -107,6 +111,7 @@ pub fn robustness_json(rows: &[RobustnessRow]) -> Value {
                 "solver_failures": r.solver_failures,
                 "fallback_ticks": r.fallback_ticks,
                 "open_loop_estimate_ticks": r.open_loop_estimate_ticks,
+                "predicted_estimate_ticks": r.predicted_estimate_ticks,
                 "invariant_violations": r.invariant_violations,
                 "worst_tick_ms": r.worst_tick_ms,
             })
