@@ -1,5 +1,5 @@
 //! The named fault scenarios of the robustness study: seeded presets of
-//! [`Faults`] (and, for latency, of the vehicle's sensing) that `lolnmpc fly
+//! [`Faults`] (and, for latency and noise, of the vehicle's sensing) that `lolnmpc fly
 //! --scenario`, `lolnmpc paper --scenario` and `lolnmpc robustness` accept.
 //! The controller and the reference generator always see the nominal vehicle
 //! file; only the plant and its sensors change.
@@ -34,11 +34,13 @@ pub enum Scenario {
     IntegratorUnpublished,
     /// Three state samples with NaN position and velocity.
     NanEstimate,
+    /// Gaussian noise on every state and telemetry channel.
+    SensingNoise,
 }
 
 impl Scenario {
     /// Every scenario, nominal first.
-    pub const ALL: [Scenario; 11] = [
+    pub const ALL: [Scenario; 12] = [
         Scenario::Nominal,
         Scenario::MassPlus20,
         Scenario::MassMinus10,
@@ -50,6 +52,7 @@ impl Scenario {
         Scenario::RpmLost,
         Scenario::IntegratorUnpublished,
         Scenario::NanEstimate,
+        Scenario::SensingNoise,
     ];
 
     /// The scenario's name on the command line and in reports.
@@ -66,6 +69,7 @@ impl Scenario {
             Scenario::RpmLost => "rpm_lost",
             Scenario::IntegratorUnpublished => "integrator_unpublished",
             Scenario::NanEstimate => "nan_estimate",
+            Scenario::SensingNoise => "sensing_noise",
         }
     }
 
@@ -83,6 +87,7 @@ impl Scenario {
             Scenario::RpmLost => "ESC RPM telemetry lost (reads NaN) from 1 s on; models with rotor states estimate them open loop",
             Scenario::IntegratorUnpublished => "PX4's rate integrator is never published (reads NaN); lol starts its z at 0 and estimates it open loop",
             Scenario::NanEstimate => "three state samples, at seeded times in [1, 10) s, have NaN position and velocity",
+            Scenario::SensingNoise => "seeded Gaussian noise (std) on every sample: position 1 cm, attitude 0.005 rad, velocity 3 cm/s, body rates 0.02 rad/s, normalised rotor speed 0.01 (a motion-capture-fused PX4 estimate)",
         }
     }
 
@@ -130,6 +135,14 @@ impl Scenario {
             Scenario::RpmLost => faults.rpm_lost_from_s = Some(1.0),
             Scenario::IntegratorUnpublished => faults.integrator_published = false,
             Scenario::NanEstimate => faults.nan_sample_times_s = (0..3).map(|_| rng.gen_range(1.0..10.0)).collect(),
+            Scenario::SensingNoise => {
+                let sensing = &mut vehicle.sensing;
+                sensing.position_noise_m = 0.01;
+                sensing.attitude_noise_rad = 0.005;
+                sensing.velocity_noise_m_s = 0.03;
+                sensing.rate_noise_rad_s = 0.02;
+                sensing.rotor_speed_noise = 0.01;
+            }
         }
         (vehicle, faults)
     }
