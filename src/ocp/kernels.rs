@@ -2,7 +2,7 @@
 //! whose columns are zero outside a row range (the column profile): the
 //! sensitivities of a cascaded model (position driven by velocity driven by
 //! attitude driven by rates ...) have long zero runs, and every product here
-//! skips them. Products are register-tiled (4 x 4 outputs per pass) so the
+//! skips them. Products are register-tiled (up to 8 x 4 outputs per pass) so the
 //! inner loops vectorise without packing.
 //!
 //! [`Kernels`] picks, once, between the portable build (x86-64 baseline
@@ -181,7 +181,7 @@ fn mul_profiled<const F: bool>(
         let (lo, hi) = union(&range[j..j + nr]);
         let mut i = 0;
         while i < n {
-            let mr = if i + 4 <= n { 4 } else { 1 };
+            let mr = tile_rows(n - i);
             let t = Tile {
                 a: p,
                 lda: n,
@@ -211,7 +211,7 @@ fn gram_upper<const F: bool>(
 ) {
     let mut i = 0;
     while i < nc {
-        let mr = if i + 4 <= nc { 4 } else { 1 };
+        let mr = tile_rows(nc - i);
         let (lo, hi) = union(&range[i..i + mr]);
         let mut j = i.max(j_min);
         while j < nc {
@@ -240,7 +240,7 @@ fn gemm<const F: bool>(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: 
         let nr = if j + 4 <= n { 4 } else { 1 };
         let mut i = 0;
         while i < m {
-            let mr = if i + 4 <= m { 4 } else { 1 };
+            let mr = tile_rows(m - i);
             let t = Tile {
                 a,
                 lda: m,
@@ -309,6 +309,16 @@ fn gemv_rows<const MR: usize, const F: bool>(
     MR
 }
 
+/// Rows of the next output tile when `left` rows remain: 8 (eight
+/// accumulators, enough to keep two FMA pipes busy), else 4, else 1.
+fn tile_rows(left: usize) -> usize {
+    match left {
+        l if l >= 8 => 8,
+        l if l >= 4 => 4,
+        _ => 1,
+    }
+}
+
 /// The smallest row range holding every range in `r`.
 fn union(r: &[(usize, usize)]) -> (usize, usize) {
     let lo = r
@@ -363,11 +373,13 @@ impl Tile<'_> {
         acc
     }
 
-    /// Computes the `mr x nr` tile (each 4 or 1) and writes it at `(i, j)`
-    /// of `out` (leading dimension `ldo`).
+    /// Computes the `mr x nr` tile (`mr` 8, 4 or 1, `nr` 4 or 1) and writes
+    /// it at `(i, j)` of `out` (leading dimension `ldo`).
     #[inline(always)]
     fn compute_into<const F: bool>(&self, mr: usize, nr: usize, out: &mut [f64], ldo: usize) {
         match (mr, nr) {
+            (8, 4) => self.store(&self.run::<8, 4, F>(), out, ldo),
+            (8, _) => self.store(&self.run::<8, 1, F>(), out, ldo),
             (4, 4) => self.store(&self.run::<4, 4, F>(), out, ldo),
             (4, _) => self.store(&self.run::<4, 1, F>(), out, ldo),
             (_, 4) => self.store(&self.run::<1, 4, F>(), out, ldo),
