@@ -1,9 +1,10 @@
 //! Linearisation of every stage around the plan with the model's generated
 //! sensitivities (RK4 substeps chained: `A = A2 A1`, `B = A2 B1 + B2`) and
-//! the Gauss-Newton cost `J' W J`, `J' W y`.
+//! the Gauss-Newton cost `J' W J`, `J' W y` ([`super::gauss_newton`]).
 
 use super::config::OcpConfig;
-use super::dense::{gemv_t, set_identity};
+use super::dense::set_identity;
+use super::gauss_newton::{gauss_newton, RowScratch};
 use super::kernels::Kernels;
 use super::stage_data::OcpData;
 use crate::models::{DimensionError, Model};
@@ -24,11 +25,7 @@ pub struct LineariseWork {
     jx: Vec<f64>,
     ju: Vec<f64>,
     jxe: Vec<f64>,
-    wjx: Vec<f64>,
-    wju: Vec<f64>,
-    /// `jx'` and `ju'` (the products below read them by columns).
-    jxt: Vec<f64>,
-    jut: Vec<f64>,
+    rows: RowScratch,
 }
 
 impl LineariseWork {
@@ -46,10 +43,7 @@ impl LineariseWork {
             jx: vec![0.0; cfg.ny * nx],
             ju: vec![0.0; cfg.ny * nu],
             jxe: vec![0.0; cfg.nye * nx],
-            wjx: vec![0.0; ny * nx],
-            wju: vec![0.0; ny * nu],
-            jxt: vec![0.0; ny * nx],
-            jut: vec![0.0; ny * nu],
+            rows: RowScratch::new(nx + nu),
         }
     }
 }
@@ -97,16 +91,22 @@ pub fn linearise<M: Model>(
         let x = &data.xbar[k * nx..(k + 1) * nx];
         let (xr, ur) = (&xref[k * nx..(k + 1) * nx], &uref[k * nu..(k + 1) * nu]);
         M::residual_jac(x, u, p, xr, ur, &mut w.y[..ny], &mut w.jx, &mut w.ju)?;
-        let scale = cfg.stage_cost_scale[k];
-        weigh_rows(ny, &cfg.stage_weights, scale, &w.jx[..ny * nx], &mut w.wjx[..ny * nx]);
-        weigh_rows(ny, &cfg.stage_weights, scale, &w.ju[..ny * nu], &mut w.wju[..ny * nu]);
-        transpose(ny, nx, &w.jx, &mut w.jxt);
-        transpose(ny, nu, &w.ju, &mut w.jut);
-        w.kernels.gemm(nx, nx, ny, &w.jxt, &w.wjx, &mut data.q[k * nx * nx..(k + 1) * nx * nx]);
-        w.kernels.gemm(nx, nu, ny, &w.jxt, &w.wju, &mut data.s[k * nx * nu..(k + 1) * nx * nu]);
-        w.kernels.gemm(nu, nu, ny, &w.jut, &w.wju, &mut data.r[k * nu * nu..(k + 1) * nu * nu]);
-        gemv_t(ny, nx, 1.0, &w.wjx, &w.y, 0.0, &mut data.qx[k * nx..(k + 1) * nx]);
-        gemv_t(ny, nu, 1.0, &w.wju, &w.y, 0.0, &mut data.qu[k * nu..(k + 1) * nu]);
+        gauss_newton(
+            (ny, nx, nu),
+            &cfg.stage_weights,
+            cfg.stage_cost_scale[k],
+            &w.jx,
+            &w.ju,
+            &w.y,
+            (
+                &mut data.q[k * nx * nx..(k + 1) * nx * nx],
+                &mut data.s[k * nx * nu..(k + 1) * nx * nu],
+                &mut data.r[k * nu * nu..(k + 1) * nu * nu],
+            ),
+            &mut data.qx[k * nx..(k + 1) * nx],
+            &mut data.qu[k * nu..(k + 1) * nu],
+            &mut w.rows,
+        );
 
         let nh = cfg.nh;
         M::constraints_jac(
@@ -121,27 +121,17 @@ pub fn linearise<M: Model>(
     let x = &data.xbar[n * nx..(n + 1) * nx];
     let xr = &xref[n * nx..(n + 1) * nx];
     M::terminal_residual_jac(x, cfg.stage_params(n), xr, &mut w.y[..nye], &mut w.jxe)?;
-    weigh_rows(nye, &cfg.terminal_weights, 1.0, &w.jxe, &mut w.wjx[..nye * nx]);
-    transpose(nye, nx, &w.jxe, &mut w.jxt);
-    w.kernels.gemm(nx, nx, nye, &w.jxt, &w.wjx, &mut data.q[n * nx * nx..(n + 1) * nx * nx]);
-    gemv_t(nye, nx, 1.0, &w.wjx, &w.y, 0.0, &mut data.qx[n * nx..(n + 1) * nx]);
+    gauss_newton(
+        (nye, nx, 0),
+        &cfg.terminal_weights,
+        1.0,
+        &w.jxe,
+        &[],
+        &w.y,
+        (&mut data.q[n * nx * nx..(n + 1) * nx * nx], &mut [], &mut []),
+        &mut data.qx[n * nx..(n + 1) * nx],
+        &mut [],
+        &mut w.rows,
+    );
     Ok(())
-}
-
-/// `out = j'` for the column-major `rows x cols` `j`.
-fn transpose(rows: usize, cols: usize, j: &[f64], out: &mut [f64]) {
-    for c in 0..cols {
-        for r in 0..rows {
-            out[r * cols + c] = j[c * rows + r];
-        }
-    }
-}
-
-/// `out = scale * diag(weights) * j` for a column-major `rows x cols` matrix `j`.
-fn weigh_rows(rows: usize, weights: &[f64], scale: f64, j: &[f64], out: &mut [f64]) {
-    for (col_in, col_out) in j.chunks_exact(rows).zip(out.chunks_exact_mut(rows)) {
-        for ((o, v), wt) in col_out.iter_mut().zip(col_in).zip(weights) {
-            *o = scale * wt * v;
-        }
-    }
 }

@@ -8,6 +8,7 @@ mod config;
 pub(crate) mod dense;
 pub(crate) mod kernels;
 mod formulation;
+mod gauss_newton;
 mod grid;
 mod layout;
 mod linearise;
