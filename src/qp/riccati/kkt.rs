@@ -10,6 +10,7 @@
 use super::ipm::Scales;
 use crate::ocp::kernels::{mul_add, profile, Kernels};
 use super::recursion::{LqData, Riccati};
+use super::rows::PackedRows;
 use super::OcpQp;
 use crate::ocp::dense::{gemv_n, gemv_t};
 
@@ -83,11 +84,9 @@ pub(crate) struct Kkt {
     row: Vec<f64>,
     /// `[A B]' v` scratch.
     tc: Vec<f64>,
-    /// Per node, the entries of `w_k = [x_k; u_k]` some general row reads (`nnz[k]` of them).
-    nz: Vec<usize>,
-    nnz: Vec<usize>,
-    /// `diag(d) [Cx Cu]` restricted to the `nz` columns, and its Gram matrix.
-    cc: Vec<f64>,
+    /// The general rows, packed to the columns they read.
+    rows: PackedRows,
+    /// `C' diag(d) C` over one node's packed columns.
     gram: Vec<f64>,
     riccati: Riccati,
 }
@@ -96,7 +95,6 @@ impl Kkt {
     pub fn new(qp: &OcpQp) -> Self {
         let (n, nx, nu) = (qp.horizon(), qp.nx(), qp.nu());
         let m = qp.boxes() + qp.rows();
-        let ng_max = (0..=n).map(|k| qp.ng(k)).max().unwrap_or(0);
         let v = |len: usize| vec![0.0; len];
         Self {
             kernels: Kernels::detect(),
@@ -108,9 +106,7 @@ impl Kkt {
             ab: v(n * nx * (nx + nu)),
             abt: v(n * nx * (nx + nu)),
             tc: v(nx + nu),
-            nz: vec![0; (n + 1) * (nx + nu)],
-            nnz: vec![0; n + 1],
-            cc: v(ng_max * (nx + nu)),
+            rows: PackedRows::new(qp),
             gram: v((nx + nu) * (nx + nu)),
             range: vec![(0, 0); n * (nx + nu)],
             x: v((n + 1) * nx),
@@ -186,24 +182,7 @@ impl Kkt {
                 }
             }
         }
-        for k in 0..=self.n {
-            let ng = qp.ng(k);
-            let (cx, cu) = (qp.cx_k(k), if k < self.n { qp.cu_k(k) } else { &[][..] });
-            let nz = &mut self.nz[k * nc..(k + 1) * nc];
-            let mut count = 0;
-            for j in 0..nc {
-                let col = if j < nx {
-                    &cx[j * ng..(j + 1) * ng]
-                } else {
-                    cu.get((j - nx) * ng..(j - nx + 1) * ng).unwrap_or(&[])
-                };
-                if col.iter().any(|v| *v != 0.0) {
-                    nz[count] = j;
-                    count += 1;
-                }
-            }
-            self.nnz[k] = count;
-        }
+        self.rows.load(qp);
         let nb = self.nb;
         self.lo[..nb].copy_from_slice(&qp.box_lower);
         self.hi[..nb].copy_from_slice(&qp.box_upper);
@@ -308,7 +287,14 @@ impl Kkt {
 
     /// `out` = the values of every inequality for the step `(x, u)`: boxes read
     /// their variable, rows `Cx x + Cu u`.
-    fn constraint_values(qp: &OcpQp, nb: usize, x: &[f64], u: &[f64], out: &mut [f64]) {
+    fn constraint_values(
+        qp: &OcpQp,
+        rows: &PackedRows,
+        nb: usize,
+        x: &[f64],
+        u: &[f64],
+        out: &mut [f64],
+    ) {
         let (n, nx, nu) = (qp.horizon(), qp.nx(), qp.nu());
         for k in 0..=n {
             let o = qp.box_offset(k);
@@ -323,17 +309,16 @@ impl Kkt {
             if ng == 0 {
                 continue;
             }
-            let cw = &mut out[o..o + ng];
-            gemv_n(ng, nx, 1.0, qp.cx_k(k), &x[k * nx..(k + 1) * nx], 0.0, cw);
-            if k < n {
-                gemv_n(ng, nu, 1.0, qp.cu_k(k), &u[k * nu..(k + 1) * nu], 1.0, cw);
-            }
+            let uk = if k < n { &u[k * nu..(k + 1) * nu] } else { &[][..] };
+            rows.values(k, &x[k * nx..(k + 1) * nx], uk, &mut out[o..o + ng]);
         }
     }
 
     /// `gx += C' v`, `gu += C' v` over every inequality of node `k` (`v` over all inequalities).
+    #[allow(clippy::too_many_arguments)]
     fn add_transposed(
         qp: &OcpQp,
+        rows: &PackedRows,
         nb: usize,
         k: usize,
         v: &[f64],
@@ -341,7 +326,7 @@ impl Kkt {
         gu: &mut [f64],
         alpha: f64,
     ) {
-        let (nx, nu) = (qp.nx(), qp.nu());
+        let nu = qp.nu();
         let o = qp.box_offset(k);
         for (vi, &i) in v[o..o + qp.nb(k)].iter().zip(qp.box_index(k)) {
             if i < nu {
@@ -351,16 +336,11 @@ impl Kkt {
             }
         }
         let (o, ng) = (nb + qp.row_offset(k), qp.ng(k));
-        if ng > 0 {
-            gemv_t(ng, nx, alpha, qp.cx_k(k), &v[o..o + ng], 1.0, gx);
-            if k < qp.horizon() {
-                gemv_t(ng, nu, alpha, qp.cu_k(k), &v[o..o + ng], 1.0, gu);
-            }
-        }
+        rows.add_transposed(k, &v[o..o + ng], alpha, gx, gu);
     }
 
     fn values(&mut self, qp: &OcpQp) {
-        Self::constraint_values(qp, self.nb, &self.x, &self.u, &mut self.cw);
+        Self::constraint_values(qp, &self.rows, self.nb, &self.x, &self.u, &mut self.cw);
     }
 
     /// Every residual at the current iterate (stored for the directions).
@@ -420,7 +400,7 @@ impl Kkt {
                 ru.iter_mut().zip(&self.tc[nx..]).for_each(|(r, t)| *r += t);
                 gemv_n(nu, nu, 1.0, &qp.r[k * uu..(k + 1) * uu], uk, 1.0, ru);
                 gemv_t(nx, nu, 1.0, &qp.s[k * xu..(k + 1) * xu], xk, 1.0, ru);
-                Self::add_transposed(qp, nb, k, &self.row, rx, ru, -1.0);
+                Self::add_transposed(qp, &self.rows, nb, k, &self.row, rx, ru, -1.0);
                 stat = ru.iter().fold(stat, |m, v| m.max(v.abs()));
                 // e_k = -(A x_k + B u_k + c_k - x_{k+1}).
                 let e = &mut self.e[k * nx..(k + 1) * nx];
@@ -432,7 +412,7 @@ impl Kkt {
                 mul_add(nx, &ab[xx..], &range[nx..], -1.0, uk, e);
                 dyn_ = e.iter().fold(dyn_, |m, v| m.max(v.abs()));
             } else {
-                Self::add_transposed(qp, nb, k, &self.row, rx, &mut [], -1.0);
+                Self::add_transposed(qp, &self.rows, nb, k, &self.row, rx, &mut [], -1.0);
             }
             if k > 0 {
                 stat = self.rdx[k * nx..(k + 1) * nx]
@@ -458,7 +438,7 @@ impl Kkt {
     /// false if it is not positive definite.
     pub fn factorise(&mut self, qp: &OcpQp) -> bool {
         let (n, nx, nu, nb) = (self.n, self.nx, self.nu, self.nb);
-        let (xx, xu, uu, nc) = (nx * nx, nx * nu, nu * nu, nx + nu);
+        let (xx, xu, uu) = (nx * nx, nx * nu, nu * nu);
         self.hq.copy_from_slice(&qp.q);
         self.hs.copy_from_slice(&qp.s);
         self.hr.copy_from_slice(&qp.r);
@@ -491,23 +471,11 @@ impl Kkt {
             }
             // C' diag(d) C over the columns the rows read, scattered into [Q S; S' R].
             let d = &self.row[o..o + ng];
-            let (cx, cu) = (qp.cx_k(k), if k < n { qp.cu_k(k) } else { &[][..] });
-            let nz = &self.nz[k * nc..k * nc + self.nnz[k]];
+            let (nz, cc) = self.rows.node(k);
             let p = nz.len();
-            for (t, &j) in nz.iter().enumerate() {
-                let col = if j < nx {
-                    &cx[j * ng..(j + 1) * ng]
-                } else {
-                    &cu[(j - nx) * ng..(j - nx + 1) * ng]
-                };
-                self.cc[t * ng..(t + 1) * ng].copy_from_slice(col);
-            }
             for b in 0..p {
                 for a in 0..=b {
-                    let (ca, cb) = (
-                        &self.cc[a * ng..(a + 1) * ng],
-                        &self.cc[b * ng..(b + 1) * ng],
-                    );
+                    let (ca, cb) = (&cc[a * ng..(a + 1) * ng], &cc[b * ng..(b + 1) * ng]);
                     self.gram[b * p + a] =
                         ca.iter().zip(d).zip(cb).map(|((x, w), y)| x * w * y).sum();
                 }
@@ -579,6 +547,7 @@ impl Kkt {
             if k < n {
                 Self::add_transposed(
                     qp,
+                    &self.rows,
                     nb,
                     k,
                     &self.row,
@@ -587,7 +556,7 @@ impl Kkt {
                     1.0,
                 );
             } else {
-                Self::add_transposed(qp, nb, k, &self.row, gx, &mut [], 1.0);
+                Self::add_transposed(qp, &self.rows, nb, k, &self.row, gx, &mut [], 1.0);
             }
         }
         let lq = LqData {
@@ -607,7 +576,7 @@ impl Kkt {
             &mut self.du,
             &mut self.dpi,
         );
-        Self::constraint_values(qp, nb, &self.dx, &self.du, &mut self.row);
+        Self::constraint_values(qp, &self.rows, nb, &self.dx, &self.du, &mut self.row);
         for i in 0..self.lo.len() {
             if self.has_l[i] {
                 self.dsl[i] = self.rl[i] + self.row[i];

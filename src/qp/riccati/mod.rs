@@ -11,6 +11,7 @@ mod ipm;
 mod kkt;
 mod problem;
 mod recursion;
+mod rows;
 
 pub use ipm::{RiccatiSolver, INFEASIBLE_DUAL, REDUCED_FEAS, REDUCED_GAP};
 pub use problem::OcpQp;
