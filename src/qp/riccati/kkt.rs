@@ -402,14 +402,15 @@ impl Kkt {
                 gemv_t(nx, nu, 1.0, &qp.s[k * xu..(k + 1) * xu], xk, 1.0, ru);
                 Self::add_transposed(qp, &self.rows, nb, k, &self.row, rx, ru, -1.0);
                 stat = ru.iter().fold(stat, |m, v| m.max(v.abs()));
-                // e_k = -(A x_k + B u_k + c_k - x_{k+1}).
+                // e_k = A x_k + B u_k + c_k - x_{k+1}: the step's
+                // dx_{k+1} = A dx_k + B du_k + e_k closes the gap.
                 let e = &mut self.e[k * nx..(k + 1) * nx];
-                e.copy_from_slice(&self.x[(k + 1) * nx..(k + 2) * nx]);
                 e.iter_mut()
                     .zip(&qp.c[k * nx..(k + 1) * nx])
-                    .for_each(|(v, c)| *v -= c);
-                mul_add(nx, ab, &range[..nx], -1.0, xk, e);
-                mul_add(nx, &ab[xx..], &range[nx..], -1.0, uk, e);
+                    .zip(&self.x[(k + 1) * nx..(k + 2) * nx])
+                    .for_each(|((v, c), xn)| *v = c - xn);
+                mul_add(nx, ab, &range[..nx], 1.0, xk, e);
+                mul_add(nx, &ab[xx..], &range[nx..], 1.0, uk, e);
                 dyn_ = e.iter().fold(dyn_, |m, v| m.max(v.abs()));
             } else {
                 Self::add_transposed(qp, &self.rows, nb, k, &self.row, rx, &mut [], -1.0);
