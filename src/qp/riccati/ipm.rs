@@ -13,6 +13,10 @@
 //! [`SolverSettings::warm_start_floor`] (on closed-loop data ~4 instead of ~6
 //! iterations, tests/riccati_closed_loop.rs).
 //!
+//! Residuals: computed from the iterate at the start, then stepped (the
+//! linear residuals shrink by `1 - alpha`, `Kkt::stepped_residuals`); every
+//! verdict below is confirmed on residuals computed afresh from the iterate.
+//!
 //! Convergence: stationarity within `tol_feas` times `1 + max |linear cost|`,
 //! dynamics and rows within `tol_feas` times `1 + max |data|`, and the duality
 //! gap `sum s * lam` within `tol_gap_abs` (`tol_gap_rel` is not used: the RTI QPs
@@ -96,43 +100,43 @@ impl RiccatiSolver {
         }
         let scale = k.scales(qp);
         let mut it = 0;
+        let mut res = k.residuals(qp);
+        // Whether `res` was computed from the iterate rather than stepped.
+        let mut exact = true;
         loop {
-            let res = k.residuals(qp);
-            if !res.is_finite() {
-                return QpOutcome {
-                    status: QpStatus::NumericalError,
-                    iterations: it,
+            let status = if !res.is_finite() {
+                Some(QpStatus::NumericalError)
+            } else if converged(&res, &scale, s.tol_feas, s.tol_gap_abs) {
+                Some(QpStatus::Solved)
+            } else if k.max_dual() > INFEASIBLE_DUAL * scale.cost
+                && res.ineq > s.tol_feas * scale.primal
+            {
+                Some(QpStatus::PrimalInfeasible)
+            } else if it >= s.max_iter || start.elapsed().as_secs_f64() > s.time_limit {
+                let limit = if it >= s.max_iter {
+                    QpStatus::MaxIterations
+                } else {
+                    QpStatus::MaxTime
                 };
-            }
-            if converged(&res, &scale, s.tol_feas, s.tol_gap_abs) {
-                return QpOutcome {
-                    status: QpStatus::Solved,
-                    iterations: it,
-                };
-            }
-            if k.max_dual() > INFEASIBLE_DUAL * scale.cost && res.ineq > s.tol_feas * scale.primal {
-                return QpOutcome {
-                    status: QpStatus::PrimalInfeasible,
-                    iterations: it,
-                };
-            }
-            let limit = if it >= s.max_iter {
-                Some(QpStatus::MaxIterations)
-            } else if start.elapsed().as_secs_f64() > s.time_limit {
-                Some(QpStatus::MaxTime)
-            } else {
-                None
-            };
-            if let Some(limit) = limit {
-                let status = if converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP) {
+                Some(if converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP) {
                     QpStatus::AlmostSolved
                 } else {
                     limit
-                };
-                return QpOutcome {
-                    status,
-                    iterations: it,
-                };
+                })
+            } else {
+                None
+            };
+            if let Some(status) = status {
+                if exact {
+                    return QpOutcome {
+                        status,
+                        iterations: it,
+                    };
+                }
+                // Every verdict is taken on residuals computed from the iterate.
+                res = k.residuals(qp);
+                exact = true;
+                continue;
             }
             if !k.factorise(qp) {
                 return QpOutcome {
@@ -159,6 +163,8 @@ impl RiccatiSolver {
                     iterations: it + 1,
                 };
             }
+            res = k.stepped_residuals(&res, alpha);
+            exact = false;
             it += 1;
         }
     }

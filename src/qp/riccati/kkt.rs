@@ -435,6 +435,36 @@ impl Kkt {
         }
     }
 
+    /// The residuals after [`Kkt::take_step`] of `alpha` from an iterate whose
+    /// residuals were `before`, without recomputing them: every equation but
+    /// complementarity is linear and the Newton direction solves it, so the
+    /// stored stationarity, dynamics and slack residuals shrink by `1 - alpha`
+    /// (to rounding); the complementarity is summed afresh.
+    pub fn stepped_residuals(&mut self, before: &Residuals, alpha: f64) -> Residuals {
+        let f = 1.0 - alpha;
+        for v in [&mut self.rl, &mut self.ru, &mut self.rdx, &mut self.rdu, &mut self.e] {
+            v.iter_mut().for_each(|r| *r *= f);
+        }
+        let comp: f64 = self
+            .sl
+            .iter()
+            .zip(&self.laml)
+            .zip(self.su.iter().zip(&self.lamu))
+            .map(|((sl, ll), (su, lu))| sl * ll + su * lu)
+            .sum();
+        Residuals {
+            stat: f * before.stat,
+            dyn_: f * before.dyn_,
+            ineq: f * before.ineq,
+            mu: if self.active > 0 {
+                comp / self.active as f64
+            } else {
+                0.0
+            },
+            gap: comp,
+        }
+    }
+
     /// Reduced Hessian `H + C' diag(lam/s) C` and its Riccati factorisation;
     /// false if it is not positive definite.
     pub fn factorise(&mut self, qp: &OcpQp) -> bool {
