@@ -183,6 +183,11 @@ impl Kkt {
             }
         }
         self.rows.load(qp);
+        // The reduced Hessian starts as the problem's; `factorise` changes
+        // only the box diagonals and the rows' columns, and restores them.
+        self.hq.copy_from_slice(&qp.q);
+        self.hs.copy_from_slice(&qp.s);
+        self.hr.copy_from_slice(&qp.r);
         let nb = self.nb;
         self.lo[..nb].copy_from_slice(&qp.box_lower);
         self.hi[..nb].copy_from_slice(&qp.box_upper);
@@ -470,9 +475,6 @@ impl Kkt {
     pub fn factorise(&mut self, qp: &OcpQp) -> bool {
         let (n, nx, nu, nb) = (self.n, self.nx, self.nu, self.nb);
         let (xx, xu, uu) = (nx * nx, nx * nu, nu * nu);
-        self.hq.copy_from_slice(&qp.q);
-        self.hs.copy_from_slice(&qp.s);
-        self.hr.copy_from_slice(&qp.r);
         for i in 0..self.lo.len() {
             let wl = if self.has_l[i] {
                 self.laml[i] / self.sl[i]
@@ -487,6 +489,41 @@ impl Kkt {
             self.row[i] = wl + wu;
         }
         for k in 0..=n {
+            // Back to the problem's values where the previous iteration added
+            // (`load` copied every other entry).
+            let (nz, cc) = self.rows.node(k);
+            let (hq, hs, hr) = (
+                &mut self.hq[k * xx..(k + 1) * xx],
+                &mut self.hs[(k * xu).min(n * xu)..((k + 1) * xu).min(n * xu)],
+                &mut self.hr[(k * uu).min(n * uu)..((k + 1) * uu).min(n * uu)],
+            );
+            let (q, qs, r) = (
+                &qp.q[k * xx..(k + 1) * xx],
+                &qp.s[(k * xu).min(n * xu)..((k + 1) * xu).min(n * xu)],
+                &qp.r[(k * uu).min(n * uu)..((k + 1) * uu).min(n * uu)],
+            );
+            for &i in qp.box_index(k) {
+                if i < nu {
+                    hr[i * nu + i] = r[i * nu + i];
+                } else {
+                    let j = i - nu;
+                    hq[j * nx + j] = q[j * nx + j];
+                }
+            }
+            for (b, &jb) in nz.iter().enumerate() {
+                for &ja in &nz[..=b] {
+                    if jb < nx {
+                        hq[jb * nx + ja] = q[jb * nx + ja];
+                        hq[ja * nx + jb] = q[ja * nx + jb];
+                    } else if ja < nx {
+                        hs[(jb - nx) * nx + ja] = qs[(jb - nx) * nx + ja];
+                    } else {
+                        let (ia, ib) = (ja - nx, jb - nx);
+                        hr[ib * nu + ia] = r[ib * nu + ia];
+                        hr[ia * nu + ib] = r[ia * nu + ib];
+                    }
+                }
+            }
             let o = qp.box_offset(k);
             for (d, &i) in self.row[o..o + qp.nb(k)].iter().zip(qp.box_index(k)) {
                 if i < nu {
@@ -502,7 +539,6 @@ impl Kkt {
             }
             // C' diag(d) C over the columns the rows read, scattered into [Q S; S' R].
             let d = &self.row[o..o + ng];
-            let (nz, cc) = self.rows.node(k);
             let p = nz.len();
             for b in 0..p {
                 for a in 0..=b {
