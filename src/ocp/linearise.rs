@@ -3,7 +3,6 @@
 //! the Gauss-Newton cost `J' W J`, `J' W y` ([`super::gauss_newton`]).
 
 use super::config::OcpConfig;
-use super::dense::set_identity;
 use super::gauss_newton::{gauss_newton, RowScratch};
 use super::kernels::Kernels;
 use super::stage_data::OcpData;
@@ -66,12 +65,11 @@ pub fn linearise<M: Model>(
         w.x.copy_from_slice(data.xbar_k(k));
         let u: &[f64] = &data.ubar[k * nu..(k + 1) * nu];
         let (a, b) = (&mut data.a[k * nx * nx..(k + 1) * nx * nx], &mut data.b[k * nx * nu..(k + 1) * nx * nu]);
-        if steps == 1 {
-            M::step_sens(&w.x, u, p, h, &mut w.x_next, a, b)?;
-        } else {
-            set_identity(nx, a);
-            b.fill(0.0);
-            for _ in 0..steps {
+        // The first substep's sensitivities are the chain's start.
+        M::step_sens(&w.x, u, p, h, &mut w.x_next, a, b)?;
+        if steps > 1 {
+            w.x.copy_from_slice(&w.x_next);
+            for _ in 1..steps {
                 M::step_sens(&w.x, u, p, h, &mut w.x_next, &mut w.a1, &mut w.b1)?;
                 // B <- A1 B + B1, A <- A1 A.
                 w.kernels.gemm(nx, nu, nx, &w.a1, b, &mut w.a_tmp[..nx * nu]);
