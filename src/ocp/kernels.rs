@@ -97,6 +97,30 @@ impl Kernels {
         gemm::<false>(m, n, k, a, b, out)
     }
 
+    /// The symmetric `n x n` `p = q + g - y y'` (both triangles), reading only
+    /// the upper triangles of the symmetric `q` (leading dimension `n`) and
+    /// `g` (leading dimension `ldg`), for the `n x k` `y` given `yt = y'`
+    /// (`k x n`).
+    #[allow(clippy::too_many_arguments)]
+    pub fn sym_downdate(
+        self,
+        n: usize,
+        k: usize,
+        q: &[f64],
+        g: &[f64],
+        ldg: usize,
+        y: &[f64],
+        yt: &[f64],
+        p: &mut [f64],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if self.fma {
+            // SAFETY: as in `mul_profiled`.
+            return unsafe { x86::sym_downdate(n, k, q, g, ldg, y, yt, p) };
+        }
+        sym_downdate::<false>(n, k, q, g, ldg, y, yt, p)
+    }
+
     /// `y = alpha * a x + beta * y` for the `m x n` column-major `a`.
     #[allow(clippy::too_many_arguments)]
     pub fn gemv(
@@ -150,6 +174,21 @@ mod x86 {
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn gemm(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
         super::gemm::<true>(m, n, k, a, b, out)
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn sym_downdate(
+        n: usize,
+        k: usize,
+        q: &[f64],
+        g: &[f64],
+        ldg: usize,
+        y: &[f64],
+        yt: &[f64],
+        p: &mut [f64],
+    ) {
+        super::sym_downdate::<true>(n, k, q, g, ldg, y, yt, p)
     }
 
     #[target_feature(enable = "avx2,fma")]
@@ -255,6 +294,48 @@ fn gemm<const F: bool>(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: 
             i += mr;
         }
         j += nr;
+    }
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn sym_downdate<const F: bool>(
+    n: usize,
+    k: usize,
+    q: &[f64],
+    g: &[f64],
+    ldg: usize,
+    y: &[f64],
+    yt: &[f64],
+    p: &mut [f64],
+) {
+    let mut i = 0;
+    while i < n {
+        let mr = tile_rows(n - i);
+        let mut j = i;
+        while j < n {
+            let nr = if j + 4 <= n { 4 } else { 1 };
+            let t = Tile {
+                a: y,
+                lda: n,
+                i,
+                b: yt,
+                ldb: k,
+                j,
+                lo: 0,
+                hi: k,
+            };
+            match (mr, nr) {
+                (8, 4) => t.downdate_upper(&t.run::<8, 4, F>(), q, g, ldg, p, n),
+                (8, _) => t.downdate_upper(&t.run::<8, 1, F>(), q, g, ldg, p, n),
+                (4, 4) => t.downdate_upper(&t.run::<4, 4, F>(), q, g, ldg, p, n),
+                (4, _) => t.downdate_upper(&t.run::<4, 1, F>(), q, g, ldg, p, n),
+                (_, 4) => t.downdate_upper(&t.run::<1, 4, F>(), q, g, ldg, p, n),
+                _ => t.downdate_upper(&t.run::<1, 1, F>(), q, g, ldg, p, n),
+            }
+            j += nr;
+        }
+        i += mr;
     }
 }
 
@@ -387,6 +468,31 @@ impl Tile<'_> {
         }
     }
 
+    /// For the tile `acc` of `y y'` at `(i, j)`, writes `q + g - acc` into
+    /// `p` (leading dimension `ldp`, as `q`'s) at the tile's entries on or
+    /// above the diagonal and at their mirror images below it.
+    #[inline(always)]
+    fn downdate_upper<const MR: usize, const NR: usize>(
+        &self,
+        acc: &[[f64; MR]; NR],
+        q: &[f64],
+        g: &[f64],
+        ldg: usize,
+        p: &mut [f64],
+        ldp: usize,
+    ) {
+        for (t, col) in acc.iter().enumerate() {
+            let c = self.j + t;
+            let rows = MR.min(c + 1 - self.i.min(c + 1));
+            let (qc, gc) = (&q[c * ldp + self.i..], &g[c * ldg + self.i..]);
+            for r in 0..rows {
+                let v = qc[r] + gc[r] - col[r];
+                p[c * ldp + self.i + r] = v;
+                p[(self.i + r) * ldp + c] = v;
+            }
+        }
+    }
+
     /// Writes a tile at `(i, j)` of `out` (leading dimension `ldo`).
     #[inline(always)]
     fn store<const MR: usize, const NR: usize>(
@@ -484,6 +590,41 @@ mod tests {
                         assert!(
                             (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
                             "gram {n}x{nc} ({i},{j}): {a} vs {b}"
+                        );
+                    }
+                }
+                // p = q + g - y y' from the upper triangles of q and g only.
+                let k = nc - n + 1;
+                let y: Vec<f64> = (0..n * k).map(|i| ((i * 5) % 7) as f64 - 3.0).collect();
+                let mut yt = vec![0.0; k * n];
+                for c in 0..k {
+                    for i in 0..n {
+                        yt[i * k + c] = y[c * n + i];
+                    }
+                }
+                let mut q = naive_mul(n, n, n, &p, &p);
+                let ld = n + 3;
+                let mut gs = vec![0.0; ld * n];
+                for j in 0..n {
+                    for i in 0..n {
+                        let (lo, hi) = (i.min(j), i.max(j));
+                        gs[j * ld + i] = if i <= j { (lo * 3 + hi) as f64 * 0.25 } else { f64::NAN };
+                        if i > j {
+                            q[j * n + i] = f64::NAN;
+                        }
+                    }
+                }
+                let mut pd = vec![f64::NAN; n * n];
+                kernels.sym_downdate(n, k, &q, &gs, ld, &y, &yt, &mut pd);
+                for j in 0..n {
+                    for i in 0..n {
+                        let (lo, hi) = (i.min(j), i.max(j));
+                        let yy: f64 = (0..k).map(|c| y[c * n + i] * y[c * n + j]).sum();
+                        let want = q[hi * n + lo] + gs[hi * ld + lo] - yy;
+                        assert!(
+                            (pd[j * n + i] - want).abs() <= 1e-12 * (1.0 + want.abs()),
+                            "{kernels:?}: sym_downdate {n}x{k} ({i},{j}): {} vs {want}",
+                            pd[j * n + i]
                         );
                     }
                 }

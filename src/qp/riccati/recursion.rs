@@ -22,6 +22,8 @@ pub(crate) struct Riccati {
     l: Vec<f64>,
     m: Vec<f64>,
     y: Vec<f64>,
+    /// `Y_k'` of the stage being factorised.
+    yt: Vec<f64>,
     w: Vec<f64>,
     g: Vec<f64>,
     plin: Vec<f64>,
@@ -68,6 +70,7 @@ impl Riccati {
             l: vec![0.0; n * nu * nu],
             m: vec![0.0; n * nx * nu],
             y: vec![0.0; n * nx * nu],
+            yt: vec![0.0; nx * nu],
             w: vec![0.0; nx * nc],
             g: vec![0.0; nc * nc],
             plin: vec![0.0; (n + 1) * nx],
@@ -128,25 +131,22 @@ impl Riccati {
             if k == 0 {
                 break;
             }
-            let p = &mut head[k * xx..];
-            let hq = &d.hq[k * xx..(k + 1) * xx];
-            for j in 0..nx {
-                let pj = &mut p[j * nx..j * nx + j + 1];
-                for ((pi, hi), gi) in pj.iter_mut().zip(&hq[j * nx..]).zip(&g[j * nc..]) {
-                    *pi = hi + gi;
-                }
-                for c in 0..nu {
-                    let yjc = y[c * nx + j];
-                    if yjc != 0.0 {
-                        axpy(-yjc, &y[c * nx..c * nx + j + 1], pj);
-                    }
+            for c in 0..nu {
+                for j in 0..nx {
+                    self.yt[j * nu + c] = y[c * nx + j];
                 }
             }
-            for j in 0..nx {
-                for i in j + 1..nx {
-                    p[j * nx + i] = p[i * nx + j];
-                }
-            }
+            // P_k = Q + G_xx - Y Y' (G's xx block: its first NX rows and columns).
+            self.kernels.sym_downdate(
+                nx,
+                nu,
+                &d.hq[k * xx..(k + 1) * xx],
+                g,
+                nc,
+                y,
+                &self.yt,
+                &mut head[k * xx..(k + 1) * xx],
+            );
         }
         true
     }
