@@ -468,9 +468,12 @@ impl Tile<'_> {
         }
     }
 
-    /// For the tile `acc` of `y y'` at `(i, j)`, writes `q + g - acc` into
-    /// `p` (leading dimension `ldp`, as `q`'s) at the tile's entries on or
-    /// above the diagonal and at their mirror images below it.
+    /// For the tile `acc` of `y y'` at `(i, j)` (`j >= i`), writes `q + g - acc`
+    /// into `p` (leading dimension `ldp`, as `q`'s): every entry of the tile
+    /// (those below the diagonal are garbage, as the lower triangles of `q`
+    /// and `g` are not read), then the mirror images of the entries above
+    /// the diagonal, which overwrite that garbage since tiles go left to
+    /// right along a row band.
     #[inline(always)]
     fn downdate_upper<const MR: usize, const NR: usize>(
         &self,
@@ -481,14 +484,19 @@ impl Tile<'_> {
         p: &mut [f64],
         ldp: usize,
     ) {
+        let i = self.i;
         for (t, col) in acc.iter().enumerate() {
             let c = self.j + t;
-            let rows = MR.min(c + 1 - self.i.min(c + 1));
-            let (qc, gc) = (&q[c * ldp + self.i..], &g[c * ldg + self.i..]);
-            for r in 0..rows {
-                let v = qc[r] + gc[r] - col[r];
-                p[c * ldp + self.i + r] = v;
-                p[(self.i + r) * ldp + c] = v;
+            let (qc, gc) = (&q[c * ldp + i..c * ldp + i + MR], &g[c * ldg + i..c * ldg + i + MR]);
+            let pc = &mut p[c * ldp + i..c * ldp + i + MR];
+            for r in 0..MR {
+                pc[r] = qc[r] + gc[r] - col[r];
+            }
+        }
+        for t in 0..NR {
+            let c = self.j + t;
+            for r in 0..MR.min(c - i) {
+                p[(i + r) * ldp + c] = p[c * ldp + i + r];
             }
         }
     }
