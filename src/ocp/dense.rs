@@ -84,12 +84,37 @@ pub(crate) fn set_identity(n: usize, a: &mut [f64]) {
 
 /// Whether every entry is finite.
 pub(crate) fn all_finite(x: &[f64]) -> bool {
-    x.iter().all(|v| v.is_finite())
+    // `v - v` is 0 for a finite `v` and NaN otherwise; summed four lanes at a
+    // time without an early exit, so the loop vectorises.
+    let mut acc = [0.0f64; 4];
+    let mut chunks = x.chunks_exact(4);
+    for c in &mut chunks {
+        for (a, v) in acc.iter_mut().zip(c) {
+            *a += v - v;
+        }
+    }
+    let rest: f64 = chunks.remainder().iter().map(|v| v - v).sum();
+    acc.iter().sum::<f64>() + rest == 0.0
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    // Every non-finite value, alone, in the vectorised part and in the remainder.
+    #[test]
+    fn all_finite_finds_every_non_finite_entry() {
+        let finite: Vec<f64> = (0..11).map(|i| i as f64 * 1e300 - 3e300).collect();
+        assert!(all_finite(&finite));
+        assert!(all_finite(&[]));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for at in 0..finite.len() {
+                let mut v = finite.clone();
+                v[at] = bad;
+                assert!(!all_finite(&v), "{bad} at {at}");
+            }
+        }
+    }
 
     // 2x3 times 3x2 against a hand-computed product.
     #[test]
