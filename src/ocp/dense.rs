@@ -84,16 +84,16 @@ pub(crate) fn set_identity(n: usize, a: &mut [f64]) {
 
 /// Whether every entry is finite.
 pub(crate) fn all_finite(x: &[f64]) -> bool {
-    // `v - v` is 0 for a finite `v` and NaN otherwise; summed four lanes at a
+    // `0 v` is 0 for a finite `v` and NaN otherwise; summed four lanes at a
     // time without an early exit, so the loop vectorises.
     let mut acc = [0.0f64; 4];
     let mut chunks = x.chunks_exact(4);
     for c in &mut chunks {
         for (a, v) in acc.iter_mut().zip(c) {
-            *a += v - v;
+            *a += 0.0 * v;
         }
     }
-    let rest: f64 = chunks.remainder().iter().map(|v| v - v).sum();
+    let rest: f64 = chunks.remainder().iter().map(|v| 0.0 * v).sum();
     acc.iter().sum::<f64>() + rest == 0.0
 }
 
