@@ -670,8 +670,9 @@ impl Kkt {
             (&self.lamu, &self.dlamu),
         ] {
             for (vi, di) in v.iter().zip(d.iter()) {
-                if *di < 0.0 {
-                    alpha = alpha.min(-vi / di);
+                // Divides only where the bound tightens (`v + alpha d < 0`).
+                if *di < 0.0 && alpha * -di > *vi {
+                    alpha = -vi / di;
                 }
             }
         }
