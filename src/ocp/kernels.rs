@@ -2,7 +2,7 @@
 //! whose columns are zero outside a row range (the column profile): the
 //! sensitivities of a cascaded model (position driven by velocity driven by
 //! attitude driven by rates ...) have long zero runs, and every product here
-//! skips them. Products are register-tiled (4 x 4 outputs per pass) so the
+//! skips them. Products are register-tiled (up to 8 x 4 outputs per pass) so the
 //! inner loops vectorise without packing.
 //!
 //! [`Kernels`] picks, once, between the portable build (x86-64 baseline
@@ -97,6 +97,30 @@ impl Kernels {
         gemm::<false>(m, n, k, a, b, out)
     }
 
+    /// The symmetric `n x n` `p = q + g - y y'` (both triangles), reading only
+    /// the upper triangles of the symmetric `q` (leading dimension `n`) and
+    /// `g` (leading dimension `ldg`), for the `n x k` `y` given `yt = y'`
+    /// (`k x n`).
+    #[allow(clippy::too_many_arguments)]
+    pub fn sym_downdate(
+        self,
+        n: usize,
+        k: usize,
+        q: &[f64],
+        g: &[f64],
+        ldg: usize,
+        y: &[f64],
+        yt: &[f64],
+        p: &mut [f64],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if self.fma {
+            // SAFETY: as in `mul_profiled`.
+            return unsafe { x86::sym_downdate(n, k, q, g, ldg, y, yt, p) };
+        }
+        sym_downdate::<false>(n, k, q, g, ldg, y, yt, p)
+    }
+
     /// `y = alpha * a x + beta * y` for the `m x n` column-major `a`.
     #[allow(clippy::too_many_arguments)]
     pub fn gemv(
@@ -153,6 +177,21 @@ mod x86 {
     }
 
     #[target_feature(enable = "avx2,fma")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn sym_downdate(
+        n: usize,
+        k: usize,
+        q: &[f64],
+        g: &[f64],
+        ldg: usize,
+        y: &[f64],
+        yt: &[f64],
+        p: &mut [f64],
+    ) {
+        super::sym_downdate::<true>(n, k, q, g, ldg, y, yt, p)
+    }
+
+    #[target_feature(enable = "avx2,fma")]
     pub(super) fn gemv(
         m: usize,
         n: usize,
@@ -181,7 +220,7 @@ fn mul_profiled<const F: bool>(
         let (lo, hi) = union(&range[j..j + nr]);
         let mut i = 0;
         while i < n {
-            let mr = if i + 4 <= n { 4 } else { 1 };
+            let mr = tile_rows(n - i);
             let t = Tile {
                 a: p,
                 lda: n,
@@ -211,7 +250,7 @@ fn gram_upper<const F: bool>(
 ) {
     let mut i = 0;
     while i < nc {
-        let mr = if i + 4 <= nc { 4 } else { 1 };
+        let mr = tile_rows(nc - i);
         let (lo, hi) = union(&range[i..i + mr]);
         let mut j = i.max(j_min);
         while j < nc {
@@ -240,7 +279,7 @@ fn gemm<const F: bool>(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: 
         let nr = if j + 4 <= n { 4 } else { 1 };
         let mut i = 0;
         while i < m {
-            let mr = if i + 4 <= m { 4 } else { 1 };
+            let mr = tile_rows(m - i);
             let t = Tile {
                 a,
                 lda: m,
@@ -255,6 +294,48 @@ fn gemm<const F: bool>(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: 
             i += mr;
         }
         j += nr;
+    }
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn sym_downdate<const F: bool>(
+    n: usize,
+    k: usize,
+    q: &[f64],
+    g: &[f64],
+    ldg: usize,
+    y: &[f64],
+    yt: &[f64],
+    p: &mut [f64],
+) {
+    let mut i = 0;
+    while i < n {
+        let mr = tile_rows(n - i);
+        let mut j = i;
+        while j < n {
+            let nr = if j + 4 <= n { 4 } else { 1 };
+            let t = Tile {
+                a: y,
+                lda: n,
+                i,
+                b: yt,
+                ldb: k,
+                j,
+                lo: 0,
+                hi: k,
+            };
+            match (mr, nr) {
+                (8, 4) => t.downdate_upper(&t.run::<8, 4, F>(), q, g, ldg, p, n),
+                (8, _) => t.downdate_upper(&t.run::<8, 1, F>(), q, g, ldg, p, n),
+                (4, 4) => t.downdate_upper(&t.run::<4, 4, F>(), q, g, ldg, p, n),
+                (4, _) => t.downdate_upper(&t.run::<4, 1, F>(), q, g, ldg, p, n),
+                (_, 4) => t.downdate_upper(&t.run::<1, 4, F>(), q, g, ldg, p, n),
+                _ => t.downdate_upper(&t.run::<1, 1, F>(), q, g, ldg, p, n),
+            }
+            j += nr;
+        }
+        i += mr;
     }
 }
 
@@ -307,6 +388,16 @@ fn gemv_rows<const MR: usize, const F: bool>(
         };
     }
     MR
+}
+
+/// Rows of the next output tile when `left` rows remain: 8 (eight
+/// accumulators, enough to keep two FMA pipes busy), else 4, else 1.
+fn tile_rows(left: usize) -> usize {
+    match left {
+        l if l >= 8 => 8,
+        l if l >= 4 => 4,
+        _ => 1,
+    }
 }
 
 /// The smallest row range holding every range in `r`.
@@ -363,15 +454,50 @@ impl Tile<'_> {
         acc
     }
 
-    /// Computes the `mr x nr` tile (each 4 or 1) and writes it at `(i, j)`
-    /// of `out` (leading dimension `ldo`).
+    /// Computes the `mr x nr` tile (`mr` 8, 4 or 1, `nr` 4 or 1) and writes
+    /// it at `(i, j)` of `out` (leading dimension `ldo`).
     #[inline(always)]
     fn compute_into<const F: bool>(&self, mr: usize, nr: usize, out: &mut [f64], ldo: usize) {
         match (mr, nr) {
+            (8, 4) => self.store(&self.run::<8, 4, F>(), out, ldo),
+            (8, _) => self.store(&self.run::<8, 1, F>(), out, ldo),
             (4, 4) => self.store(&self.run::<4, 4, F>(), out, ldo),
             (4, _) => self.store(&self.run::<4, 1, F>(), out, ldo),
             (_, 4) => self.store(&self.run::<1, 4, F>(), out, ldo),
             _ => self.store(&self.run::<1, 1, F>(), out, ldo),
+        }
+    }
+
+    /// For the tile `acc` of `y y'` at `(i, j)` (`j >= i`), writes `q + g - acc`
+    /// into `p` (leading dimension `ldp`, as `q`'s): every entry of the tile
+    /// (those below the diagonal are garbage, as the lower triangles of `q`
+    /// and `g` are not read), then the mirror images of the entries above
+    /// the diagonal, which overwrite that garbage since tiles go left to
+    /// right along a row band.
+    #[inline(always)]
+    fn downdate_upper<const MR: usize, const NR: usize>(
+        &self,
+        acc: &[[f64; MR]; NR],
+        q: &[f64],
+        g: &[f64],
+        ldg: usize,
+        p: &mut [f64],
+        ldp: usize,
+    ) {
+        let i = self.i;
+        for (t, col) in acc.iter().enumerate() {
+            let c = self.j + t;
+            let (qc, gc) = (&q[c * ldp + i..c * ldp + i + MR], &g[c * ldg + i..c * ldg + i + MR]);
+            let pc = &mut p[c * ldp + i..c * ldp + i + MR];
+            for r in 0..MR {
+                pc[r] = qc[r] + gc[r] - col[r];
+            }
+        }
+        for t in 0..NR {
+            let c = self.j + t;
+            for r in 0..MR.min(c - i) {
+                p[(i + r) * ldp + c] = p[c * ldp + i + r];
+            }
         }
     }
 
@@ -472,6 +598,41 @@ mod tests {
                         assert!(
                             (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
                             "gram {n}x{nc} ({i},{j}): {a} vs {b}"
+                        );
+                    }
+                }
+                // p = q + g - y y' from the upper triangles of q and g only.
+                let k = nc - n + 1;
+                let y: Vec<f64> = (0..n * k).map(|i| ((i * 5) % 7) as f64 - 3.0).collect();
+                let mut yt = vec![0.0; k * n];
+                for c in 0..k {
+                    for i in 0..n {
+                        yt[i * k + c] = y[c * n + i];
+                    }
+                }
+                let mut q = naive_mul(n, n, n, &p, &p);
+                let ld = n + 3;
+                let mut gs = vec![0.0; ld * n];
+                for j in 0..n {
+                    for i in 0..n {
+                        let (lo, hi) = (i.min(j), i.max(j));
+                        gs[j * ld + i] = if i <= j { (lo * 3 + hi) as f64 * 0.25 } else { f64::NAN };
+                        if i > j {
+                            q[j * n + i] = f64::NAN;
+                        }
+                    }
+                }
+                let mut pd = vec![f64::NAN; n * n];
+                kernels.sym_downdate(n, k, &q, &gs, ld, &y, &yt, &mut pd);
+                for j in 0..n {
+                    for i in 0..n {
+                        let (lo, hi) = (i.min(j), i.max(j));
+                        let yy: f64 = (0..k).map(|c| y[c * n + i] * y[c * n + j]).sum();
+                        let want = q[hi * n + lo] + gs[hi * ld + lo] - yy;
+                        assert!(
+                            (pd[j * n + i] - want).abs() <= 1e-12 * (1.0 + want.abs()),
+                            "{kernels:?}: sym_downdate {n}x{k} ({i},{j}): {} vs {want}",
+                            pd[j * n + i]
                         );
                     }
                 }
