@@ -187,7 +187,7 @@ fn scenario_names_round_trip_and_unknown_names_are_listed() {
     assert_eq!(
         Scenario::from_name("windy").unwrap_err(),
         "unknown scenario `windy`: expected one of nominal, mass_plus_20, mass_minus_10, motor_85, cog_offset_2cm, \
-         gusts_5ms, latency_30ms, dropouts_100ms, rpm_lost, integrator_unpublished, nan_estimate"
+         gusts_5ms, latency_30ms, dropouts_100ms, rpm_lost, integrator_unpublished, nan_estimate, sensing_noise"
     );
 }
 
