@@ -25,3 +25,4 @@ pub use nmpc::Nmpc;
 pub use settings::{NmpcSettings, NmpcSettingsBuilder, Substeps};
 pub use status::{Failure, TickOutput, TickStats, TickStatus, TickTiming};
 pub use tick::BOUND_TOLERANCE;
+pub(crate) use plan::normalise_quaternions;
