@@ -1,7 +1,11 @@
 //! Equivalence on closed-loop data: lol and standard fly (the generated model
 //! as its own plant, Clarabel in the loop); at every tick the same
-//! linearisation is handed stage-wise to the Riccati solver, whose input
-//! deltas must match Clarabel's and whose status must agree on usability.
+//! linearisation is handed stage-wise to the Riccati solver (default
+//! settings), whose input deltas must match Clarabel's and whose status must
+//! agree on usability. Clarabel runs at tight tolerances
+//! ([`reference_solver`]) so that it is an accurate reference: at its default
+//! tolerances it stops up to 1.6e-4 (relative) from the optimum on the flat
+//! standard-model QPs here, measured against the same flights at 1e-12.
 //! The solver runs twice per tick: warm started from its previous tick
 //! (the default) and cold; both must match, and warm must take fewer
 //! iterations on average.
@@ -30,24 +34,35 @@ struct Tally {
     cold_iterations: Vec<u32>,
 }
 
+/// Clarabel's settings for the reference solves: gap and feasibility far
+/// below the defaults, iterations to match.
+fn reference_solver() -> SolverSettings {
+    SolverSettings {
+        tol_gap_abs: 1e-12,
+        tol_gap_rel: 1e-12,
+        tol_feas: 1e-11,
+        max_iter: 200,
+        ..SolverSettings::default()
+    }
+}
+
 /// Flies `seconds` from `x0` towards hover at `target`, comparing every tick.
 fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tally) {
     let settings = NmpcSettings::builder()
         .formulation(QpFormulation::PartialCondensing { block_size: 5 })
+        .solver(reference_solver())
         .build()
         .unwrap();
     let mut nmpc = Nmpc::<M>::new(&settings).unwrap();
     let cfg = nmpc.config().clone();
     let (n, nu) = (cfg.horizon(), cfg.nu);
     let mut sqp = stage_qp(&cfg).unwrap();
-    let mut solver = RiccatiSolver::new(&sqp, settings.solver());
-    assert!(
-        settings.solver().warm_start,
-        "the default settings warm start"
-    );
+    let defaults = SolverSettings::default();
+    let mut solver = RiccatiSolver::new(&sqp, &defaults);
+    assert!(defaults.warm_start, "the default settings warm start");
     let cold_settings = SolverSettings {
         warm_start: false,
-        ..settings.solver().clone()
+        ..defaults
     };
     let mut cold = RiccatiSolver::new(&sqp, &cold_settings);
     let r = hover_reference::<M>(target);

@@ -4,7 +4,11 @@
 /// [`NmpcSettingsBuilder::build`](crate::controller::NmpcSettingsBuilder::build)).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolverSettings {
-    /// Absolute duality-gap tolerance. Default `1e-8`.
+    /// Absolute duality-gap tolerance. Default `1e-10`: the structured
+    /// solver stops on it alone (`sum s * lam`), and at `1e-8` its input deltas
+    /// on the flat standard-model QPs sat up to 1.6e-4 (relative) from the
+    /// optimum (tests/riccati_closed_loop.rs); Clarabel also stops on
+    /// [`SolverSettings::tol_gap_rel`], which these small-cost QPs meet first.
     pub tol_gap_abs: f64,
     /// Relative duality-gap tolerance. Default `1e-8`.
     pub tol_gap_rel: f64,
@@ -30,7 +34,7 @@ pub struct SolverSettings {
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
-            tol_gap_abs: 1e-8,
+            tol_gap_abs: 1e-10,
             tol_gap_rel: 1e-8,
             tol_feas: 1e-8,
             max_iter: 50,

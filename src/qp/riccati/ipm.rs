@@ -10,8 +10,11 @@
 //! with [`SolverSettings::warm_start`] after a usable solve, the same primal
 //! point (the caller has moved the linearisation onto the previous solution)
 //! with the previous multipliers, slacks and multipliers floored at
-//! [`SolverSettings::warm_start_floor`] (on closed-loop data ~4 instead of ~6
-//! iterations, tests/riccati_closed_loop.rs).
+//! [`SolverSettings::warm_start_floor`] (on closed-loop data ~3.1 instead of
+//! ~5.1 iterations for lol, tests/riccati_closed_loop.rs).
+//!
+//! Step length: the fraction of the distance to the boundary grows as the
+//! iterate converges ([`step_fraction`], HPIPM's rule).
 //!
 //! Residuals: computed from the iterate at the start, then stepped (the
 //! linear residuals shrink by `1 - alpha`, `Kkt::stepped_residuals`); every
@@ -41,8 +44,10 @@ pub const REDUCED_FEAS: f64 = 1e-4;
 pub const REDUCED_GAP: f64 = 5e-5;
 /// Multiplier size (relative to the cost scale) taken as a certificate of infeasibility.
 pub const INFEASIBLE_DUAL: f64 = 1e9;
-/// Fraction of the distance to the boundary a step may go.
-const STEP_FRACTION: f64 = 0.995;
+/// Smallest fraction of the distance to the boundary a step may go.
+const MIN_STEP_FRACTION: f64 = 0.995;
+/// Distance to the boundary every step keeps (relative), however small `mu`.
+const MIN_STEP_MARGIN: f64 = 1e-8;
 
 /// The structured solver: every buffer allocated by [`RiccatiSolver::new`].
 #[derive(Debug, Clone)]
@@ -156,7 +161,7 @@ impl RiccatiSolver {
             k.keep_affine();
             // Corrector step.
             k.direction(qp, sigma * res.mu, true);
-            let alpha = (STEP_FRACTION * k.max_step()).min(1.0);
+            let alpha = (step_fraction(res.mu) * k.max_step()).min(1.0);
             if !k.take_step(alpha) {
                 return QpOutcome {
                     status: QpStatus::NumericalError,
@@ -193,6 +198,15 @@ impl RiccatiSolver {
     pub fn box_multipliers(&self) -> (&[f64], &[f64]) {
         self.kkt.box_multipliers()
     }
+}
+
+/// Fraction of the distance to the boundary the step may go at mean
+/// complementarity `mu`: HPIPM's adaptive rule `max(0.995, 1 - mu)`, so steps
+/// approach the boundary as the iterate converges (on the closed-loop QPs of
+/// tests/riccati_closed_loop.rs ~3.1 instead of ~4.1 iterations for lol), kept
+/// [`MIN_STEP_MARGIN`] away from it so slacks never reach zero.
+fn step_fraction(mu: f64) -> f64 {
+    (1.0 - mu).clamp(MIN_STEP_FRACTION, 1.0 - MIN_STEP_MARGIN)
 }
 
 /// Scales of the tolerances of one problem.
