@@ -27,7 +27,10 @@ pub struct SolverSettings {
     /// slacks and multipliers raised to at least [`SolverSettings::warm_start_floor`];
     /// the first solve, and any after an unusable one, start cold. Default `true`.
     pub warm_start: bool,
-    /// Smallest slack and multiplier of a warm start. Default `1e-3` (on the closed-loop QPs of tests/riccati_closed_loop.rs, 1e-2 takes more iterations on average and 1e-4 a larger maximum).
+    /// Smallest slack and multiplier of a warm start. Default `1e-4`: on the
+    /// closed-loop QPs of tests/riccati_closed_loop.rs, lol 2.14 iterations on
+    /// average (max 9) and standard 2.56 (max 16), against 3.09 (7) and 3.41
+    /// (11) at `1e-3`; `1e-5` saves no more (2.13, 2.51) and raises the maximum.
     pub warm_start_floor: f64,
 }
 
@@ -42,7 +45,7 @@ impl Default for SolverSettings {
             iterative_refinement: true,
             equilibrate: true,
             warm_start: true,
-            warm_start_floor: 1e-3,
+            warm_start_floor: 1e-4,
         }
     }
 }

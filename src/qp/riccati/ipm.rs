@@ -10,7 +10,7 @@
 //! with [`SolverSettings::warm_start`] after a usable solve, the same primal
 //! point (the caller has moved the linearisation onto the previous solution)
 //! with the previous multipliers, slacks and multipliers floored at
-//! [`SolverSettings::warm_start_floor`] (on closed-loop data ~3.1 instead of
+//! [`SolverSettings::warm_start_floor`] (on closed-loop data ~2.1 instead of
 //! ~5.1 iterations for lol, tests/riccati_closed_loop.rs).
 //!
 //! Step length: the fraction of the distance to the boundary grows as the
@@ -27,10 +27,14 @@
 //!
 //! Status: `Solved` at the requested tolerances; `AlmostSolved` if the
 //! iteration or time limit stops it within the reduced tolerances
-//! ([`REDUCED_FEAS`], [`REDUCED_GAP`]); `PrimalInfeasible` if a multiplier
-//! grows past [`INFEASIBLE_DUAL`] times the cost scale while the rows stay
-//! violated; `MaxIterations` / `MaxTime` otherwise; `NumericalError` if the
-//! reduced Hessian loses positive definiteness or a step is not finite.
+//! ([`REDUCED_FEAS`], [`REDUCED_GAP`]), or if the reduced Hessian loses
+//! positive definiteness (in rounding, close to convergence) at an iterate
+//! within them; `PrimalInfeasible` if a multiplier grows past
+//! [`INFEASIBLE_DUAL`] times the cost scale while the rows stay violated;
+//! `MaxIterations` / `MaxTime` otherwise (also for a warm start whose gap
+//! stalls, [`STALL_WINDOW`], which is then retried cold); `NumericalError` if
+//! the reduced Hessian loses positive definiteness elsewhere or a step is not
+//! finite.
 
 use std::time::Instant;
 
@@ -44,6 +48,14 @@ pub const REDUCED_FEAS: f64 = 1e-4;
 pub const REDUCED_GAP: f64 = 5e-5;
 /// Multiplier size (relative to the cost scale) taken as a certificate of infeasibility.
 pub const INFEASIBLE_DUAL: f64 = 1e9;
+/// Iterations over which a warm start must cut the duality gap by
+/// [`STALL_RATIO`]; one that does not is abandoned for a cold start (on
+/// closed-loop data a few warm starts leave pairs so far off the central
+/// path that the gap stalls for the whole iteration limit, where a cold
+/// start converges in ~11 iterations).
+const STALL_WINDOW: usize = 4;
+/// See [`STALL_WINDOW`].
+const STALL_RATIO: f64 = 0.25;
 /// Smallest fraction of the distance to the boundary a step may go.
 const MIN_STEP_FRACTION: f64 = 0.995;
 /// Distance to the boundary every step keeps (relative), however small `mu`.
@@ -106,6 +118,8 @@ impl RiccatiSolver {
         let scale = k.scales(qp);
         let mut it = 0;
         let mut res = k.residuals(qp);
+        // The duality gap of the last STALL_WINDOW iterations, by `it % STALL_WINDOW`.
+        let mut gaps = [f64::INFINITY; STALL_WINDOW];
         // Whether `res` was computed from the iterate rather than stepped.
         let mut exact = true;
         loop {
@@ -117,6 +131,8 @@ impl RiccatiSolver {
                 && res.ineq > s.tol_feas * scale.primal
             {
                 Some(QpStatus::PrimalInfeasible)
+            } else if warm && stalled(&mut gaps, it, res.gap) {
+                Some(QpStatus::MaxIterations)
             } else if it >= s.max_iter || start.elapsed().as_secs_f64() > s.time_limit {
                 let limit = if it >= s.max_iter {
                     QpStatus::MaxIterations
@@ -144,8 +160,17 @@ impl RiccatiSolver {
                 continue;
             }
             if !k.factorise(qp) {
+                // Close to convergence, multipliers over slacks of 1e10 and
+                // more can cost the reduced Hessian its definiteness in
+                // rounding: the iterate is then kept if it is good enough.
+                let res = k.residuals(qp);
+                let near = res.is_finite() && converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP);
                 return QpOutcome {
-                    status: QpStatus::NumericalError,
+                    status: if near {
+                        QpStatus::AlmostSolved
+                    } else {
+                        QpStatus::NumericalError
+                    },
                     iterations: it,
                 };
             }
@@ -203,10 +228,20 @@ impl RiccatiSolver {
 /// Fraction of the distance to the boundary the step may go at mean
 /// complementarity `mu`: HPIPM's adaptive rule `max(0.995, 1 - mu)`, so steps
 /// approach the boundary as the iterate converges (on the closed-loop QPs of
-/// tests/riccati_closed_loop.rs ~3.1 instead of ~4.1 iterations for lol), kept
+/// tests/riccati_closed_loop.rs ~3.1 instead of ~4.1 iterations for lol with
+/// a warm-start floor of 1e-3), kept
 /// [`MIN_STEP_MARGIN`] away from it so slacks never reach zero.
 fn step_fraction(mu: f64) -> f64 {
     (1.0 - mu).clamp(MIN_STEP_FRACTION, 1.0 - MIN_STEP_MARGIN)
+}
+
+/// Records `gap`, the duality gap at iteration `it`, and says whether it fell
+/// by less than [`STALL_RATIO`] over the last [`STALL_WINDOW`] iterations.
+fn stalled(gaps: &mut [f64; STALL_WINDOW], it: u32, gap: f64) -> bool {
+    let slot = &mut gaps[it as usize % STALL_WINDOW];
+    let stalled = gap > STALL_RATIO * *slot;
+    *slot = gap;
+    stalled
 }
 
 /// Scales of the tolerances of one problem.
