@@ -2,11 +2,17 @@
 //! prints JSON (per-tick median, p99 and max of the total and of its phases
 //! linearise / assemble / solve, per QP formulation).
 //!
-//! The loop: the model itself is the plant (its RK4 `step`, 2 x 5 ms per
-//! 10 ms tick, fed the plan's first input), tracking an analytic circle of
-//! radius 5 m at 8 m/s at 1 m height (attitude from the thrust direction with
-//! zero yaw, zero body-rate reference, hover-share rotor thrusts). The JSON
-//! says so in its `plant` and `trajectory` fields.
+//! Two loops (`--trajectory`), the JSON says which in its `plant` and
+//! `trajectory` fields:
+//! - `circle`: the model itself is the plant (its RK4 `step`, 2 x 5 ms per
+//!   10 ms tick, fed the plan's first input), tracking an analytic circle of
+//!   radius 5 m at 8 m/s at 1 m height (attitude from the thrust direction
+//!   with zero yaw, zero body-rate reference, hover-share rotor thrusts),
+//!   default controller settings;
+//! - a case name (`cpc_fig8_3.5g`, ...): the case flown in the simulator
+//!   (the paper's vehicle, nominal, seed 0, the default flight protocol) with
+//!   the experiments' tuning ([`Tuning::paper`]), every tick of the
+//!   trajectory timed (the settle hover before it is not).
 
 use std::time::Duration;
 
@@ -14,6 +20,11 @@ use serde_json::{json, Value};
 
 use super::CliError;
 use crate::controller::{Nmpc, NmpcSettings, TickStatus};
+use crate::experiment::{
+    case_trajectory, fly as fly_flight, Case, CrashLimits, FlightProtocol, FlightSpec, FlightSummary, Perturbation,
+    Scenario, TrajectorySource, Tuning,
+};
+use crate::sim::VehicleConfig;
 use crate::models::{visit_model, Model, ModelVisitor, MODEL_NAMES, NREF};
 use crate::ocp::QpFormulation;
 use crate::qp::SolverSettings;
@@ -41,6 +52,12 @@ pub struct BenchTickArgs {
     /// Timed ticks per formulation.
     #[arg(long, default_value_t = 1000)]
     ticks: usize,
+    /// `circle` (the model as its own plant on an analytic circle) or a case
+    /// name (`<cpc|pmm|poly>_<fig8|fig8_slanted|hypotrochoid>_<n>g`, flown in
+    /// the simulator with the experiments' tuning; `--ticks` and `--warmup`
+    /// do not apply: every tick of the trajectory is timed).
+    #[arg(long, default_value = "circle")]
+    trajectory: String,
     /// Untimed ticks flown first (from hover at the circle's start).
     #[arg(long, default_value_t = 100)]
     warmup: usize,
@@ -61,7 +78,11 @@ pub fn run(args: BenchTickArgs) -> Result<(), CliError> {
         return Err(format!("--horizon {}: expected at least 2 intervals", args.horizon).into());
     }
     let formulations = parse_formulations(&args.formulation)?;
-    let report = visit_model(&args.model, Bench { args: &args, formulations })
+    let case = match args.trajectory.as_str() {
+        "circle" => None,
+        name => Some(Case::parse(name).map_err(|e| format!("--trajectory {name}: expected `circle` or a case name: {e}"))?),
+    };
+    let report = visit_model(&args.model, Bench { args: &args, formulations, case })
         .ok_or_else(|| format!("--model {}: unknown model, expected one of {MODEL_NAMES:?}", args.model))??;
     println!("{}", serde_json::to_string_pretty(&report)?);
     Ok(())
@@ -105,6 +126,8 @@ fn parse_formulations(s: &str) -> Result<Vec<QpFormulation>, CliError> {
 struct Bench<'a> {
     args: &'a BenchTickArgs,
     formulations: Vec<QpFormulation>,
+    /// The case to fly in the simulator, or `None` for the circle.
+    case: Option<Case>,
 }
 
 impl ModelVisitor for Bench<'_> {
@@ -113,34 +136,87 @@ impl ModelVisitor for Bench<'_> {
     fn visit<M: Model>(self) -> Self::Output {
         let mut results = Vec::new();
         for &f in &self.formulations {
-            results.push(fly::<M>(self.args, f)?);
+            results.push(match &self.case {
+                None => fly::<M>(self.args, f)?,
+                Some(case) => fly_case::<M>(self.args, f, case)?,
+            });
         }
+        let (plant, trajectory) = match &self.case {
+            None => (
+                "model itself (no simulator): its RK4 step, 2 x 5 ms per 10 ms tick".to_string(),
+                format!("analytic circle, radius {RADIUS} m, {SPEED} m/s, height {HEIGHT} m"),
+            ),
+            Some(case) => (
+                "simulator: the paper's vehicle with the PX4-style low-level controller, nominal, seed 0, default flight protocol".to_string(),
+                format!("{} (generated), the experiments' tuning", case.name()),
+            ),
+        };
         Ok(json!({
             "model": M::NAME,
             "horizon": self.args.horizon,
             "grid_s": grid_for(self.args.horizon),
-            "plant": "model itself (no simulator): its RK4 step, 2 x 5 ms per 10 ms tick",
-            "trajectory": format!("analytic circle, radius {RADIUS} m, {SPEED} m/s, height {HEIGHT} m"),
+            "plant": plant,
+            "trajectory": trajectory,
             "load_average_1min": std::fs::read_to_string("/proc/loadavg").ok().and_then(|s| s.split(' ').next()?.parse::<f64>().ok()),
             "cores": std::thread::available_parallelism().map(|n| n.get()).ok(),
             "iterative_refinement": self.args.iterative_refinement,
             "warm_start": self.args.warm_start,
             "warm_start_floor": self.args.warm_start_floor,
-            "warmup_ticks": self.args.warmup,
-            "timed_ticks": self.args.ticks,
+            // A case times every tick of its trajectory (see each formulation's `timed_ticks`).
+            "warmup_ticks": self.case.is_none().then_some(self.args.warmup),
+            "timed_ticks": self.case.is_none().then_some(self.args.ticks),
             "formulations": results,
         }))
     }
 }
 
-/// Flies warm-up plus timed ticks with one formulation and summarises them.
-fn fly<M: Model>(args: &BenchTickArgs, formulation: QpFormulation) -> Result<Value, CliError> {
-    let solver = SolverSettings {
+/// The solver settings of the arguments.
+fn solver_settings(args: &BenchTickArgs) -> SolverSettings {
+    SolverSettings {
         iterative_refinement: args.iterative_refinement,
         warm_start: args.warm_start,
         warm_start_floor: args.warm_start_floor,
         ..SolverSettings::default()
+    }
+}
+
+/// Flies `case` in the simulator with one formulation and summarises every
+/// tick of the trajectory.
+fn fly_case<M: Model>(args: &BenchTickArgs, formulation: QpFormulation, case: &Case) -> Result<Value, CliError> {
+    let vehicle = VehicleConfig::paper();
+    let trajectory = case_trajectory(case, &TrajectorySource::generated(), &vehicle)?;
+    let (plant, faults) = Scenario::Nominal.plant(&vehicle, 0);
+    let spec = FlightSpec {
+        vehicle: &plant,
+        faults: &faults,
+        trajectory: &trajectory,
+        label: case.name(),
+        seed: 0,
+        perturbation: Perturbation::default(),
+        protocol: FlightProtocol::default(),
+        crash: CrashLimits::default(),
     };
+    let settings = Tuning::paper(M::NAME)
+        .builder()
+        .intervals(grid_for(args.horizon))
+        .formulation(formulation)
+        .solver(solver_settings(args))
+        .build()?;
+    let shape = Nmpc::<M>::new(&settings)?;
+    let log = fly_flight::<M>(&spec, &settings)?;
+    let samples: Vec<[Duration; 4]> =
+        log.ticks.iter().map(|t| [t.timing.total, t.timing.linearise, t.timing.assemble, t.timing.solve]).collect();
+    let iterations: Vec<u32> = log.ticks.iter().map(|t| t.iterations).collect();
+    let not_solved = log.ticks.iter().filter(|t| !matches!(t.status, TickStatus::Solved | TickStatus::AlmostSolved)).count();
+    let mut result = summarise(formulation, &shape, samples, iterations, not_solved, FlightSummary::of(&log).rmse_position_m);
+    result["timed_ticks"] = json!(log.ticks.len());
+    result["crashed"] = json!(log.crash.is_some());
+    Ok(result)
+}
+
+/// Flies warm-up plus timed ticks with one formulation and summarises them.
+fn fly<M: Model>(args: &BenchTickArgs, formulation: QpFormulation) -> Result<Value, CliError> {
+    let solver = solver_settings(args);
     let settings =
         NmpcSettings::builder().intervals(grid_for(args.horizon)).formulation(formulation).solver(solver).build()?;
     let mut nmpc = Nmpc::<M>::new(&settings)?;
@@ -188,10 +264,26 @@ fn fly<M: Model>(args: &BenchTickArgs, formulation: QpFormulation) -> Result<Val
         (Some(a), Some(b)) => Some((b - a) / args.ticks.max(1) as f64 * 1e6),
         _ => None,
     };
+    let rmse = (sq_err / args.ticks.max(1) as f64).sqrt();
+    let mut result = summarise(formulation, &nmpc, samples, iterations, not_solved, rmse);
+    result["thread_cpu_us_per_tick_mean"] = json!(cpu_per_tick_us);
+    Ok(result)
+}
+
+/// The JSON of one formulation's timed ticks: phase times (total,
+/// linearise, assemble, solve per sample), iterations, failures, RMSE.
+fn summarise<M: Model>(
+    formulation: QpFormulation,
+    nmpc: &Nmpc<M>,
+    samples: Vec<[Duration; 4]>,
+    mut iterations: Vec<u32>,
+    not_solved: usize,
+    position_rmse_m: f64,
+) -> Value {
     iterations.sort_unstable();
-    let n = args.ticks.max(1) as f64;
+    let n = iterations.len().max(1) as f64;
     let phase = |j: usize| summary(samples.iter().map(|s| s[j]).collect());
-    Ok(json!({
+    json!({
         "formulation": formulation.label(),
         "qp_variables": nmpc.last_qp().n(),
         "qp_rows": nmpc.last_qp().b.len(),
@@ -201,13 +293,13 @@ fn fly<M: Model>(args: &BenchTickArgs, formulation: QpFormulation) -> Result<Val
         "solve_us": phase(3),
         "iterations": {
             "median": iterations.get(iterations.len() / 2),
+            "p99": iterations.get(((iterations.len().max(1) - 1) as f64 * 0.99).round() as usize),
             "mean": iterations.iter().map(|&i| f64::from(i)).sum::<f64>() / n,
             "max": iterations.last(),
         },
         "ticks_not_solved": not_solved,
-        "thread_cpu_us_per_tick_mean": cpu_per_tick_us,
-        "position_rmse_m": (sq_err / n).sqrt(),
-    }))
+        "position_rmse_m": position_rmse_m,
+    })
 }
 
 /// User + system CPU time of the calling thread (Linux `/proc/thread-self/stat`,

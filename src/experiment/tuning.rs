@@ -151,6 +151,12 @@ impl Tuning {
     /// The controller settings of this tuning (names are checked against the
     /// model when the controller is built).
     pub fn settings(&self) -> Result<NmpcSettings, String> {
+        self.builder().build().map_err(|e| format!("{}: {e}", self.model))
+    }
+
+    /// A settings builder holding this tuning, for callers that change more
+    /// (grid, formulation, solver) before building.
+    pub fn builder(&self) -> NmpcSettingsBuilder {
         let mut builder: NmpcSettingsBuilder = NmpcSettings::builder();
         if let Some(node) = self.integral_relaxation {
             builder = builder.integral_relaxation(node);
@@ -164,7 +170,7 @@ impl Tuning {
         for (name, value) in &self.params {
             builder = builder.param(name, *value);
         }
-        builder.build().map_err(|e| format!("{}: {e}", self.model))
+        builder
     }
 
     /// One line stating the tuning, for reports.
