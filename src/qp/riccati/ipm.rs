@@ -176,7 +176,7 @@ impl RiccatiSolver {
             }
             // Predictor (affine) step.
             k.direction(qp, 0.0, false);
-            let alpha_aff = k.max_step();
+            let alpha_aff = k.max_step(1.0);
             let mu_aff = k.mu_after(alpha_aff);
             let sigma = if res.mu > 0.0 {
                 (mu_aff / res.mu).clamp(0.0, 1.0).powi(3)
@@ -186,7 +186,10 @@ impl RiccatiSolver {
             k.keep_affine();
             // Corrector step.
             k.direction(qp, sigma * res.mu, true);
-            let alpha = (step_fraction(res.mu) * k.max_step()).min(1.0);
+            // The fraction applies to the distance to the boundary: a full
+            // step stays full when the boundary lies beyond it.
+            let fraction = step_fraction(res.mu);
+            let alpha = (fraction * k.max_step(1.0 / fraction)).min(1.0);
             if !k.take_step(alpha) {
                 return QpOutcome {
                     status: QpStatus::NumericalError,

@@ -660,9 +660,9 @@ impl Kkt {
         }
     }
 
-    /// The largest step in `[0, 1]` keeping every slack and multiplier nonnegative.
-    pub fn max_step(&self) -> f64 {
-        let mut alpha = 1.0f64;
+    /// The largest step in `[0, cap]` keeping every slack and multiplier nonnegative.
+    pub fn max_step(&self, cap: f64) -> f64 {
+        let mut alpha = cap;
         for (v, d) in [
             (&self.sl, &self.dsl),
             (&self.su, &self.dsu),
