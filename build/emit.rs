@@ -1,5 +1,6 @@
 //! CasADi instructions -> straight-line Rust: the op -> expression table and
-//! the SSA renaming of work slots into fresh `let` bindings.
+//! the SSA renaming of work slots into fresh `let` bindings, for one point
+//! (`f64` values) or for four points at once ([`Flavor::Lanes`]).
 
 use std::collections::{BTreeMap, HashMap};
 
@@ -61,7 +62,43 @@ fn binary(op: BinaryOp, a: &str, b: &str) -> String {
     }
 }
 
-/// Bindings declared per `let [...]: [f64; n];` statement. Every `let` opens
+/// The Rust expression of a one-argument op on four lanes (`L: Lanes`,
+/// `src/models/lanes.rs`): IEEE arithmetic lane-wise, every other op the
+/// scalar expression on each lane.
+fn unary_lanes(op: UnaryOp, a: &str) -> String {
+    match op {
+        UnaryOp::Assign => a.to_string(),
+        UnaryOp::Neg => format!("-{a}"),
+        UnaryOp::Sq => format!("{a} * {a}"),
+        UnaryOp::Twice => format!("L::splat(2.0) * {a}"),
+        UnaryOp::Inv => format!("L::splat(1.0) / {a}"),
+        _ => format!("{a}.map(|a| {})", unary(op, "a")),
+    }
+}
+
+/// The Rust expression of a two-argument op on four lanes (see [`unary_lanes`]).
+fn binary_lanes(op: BinaryOp, a: &str, b: &str) -> String {
+    match op {
+        BinaryOp::Add => format!("{a} + {b}"),
+        BinaryOp::Sub => format!("{a} - {b}"),
+        BinaryOp::Mul => format!("{a} * {b}"),
+        BinaryOp::Div => format!("{a} / {b}"),
+        _ => format!("{a}.zip({b}, |a, b| {})", binary(op, "a", "b")),
+    }
+}
+
+/// What one SSA value of a generated body holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flavor {
+    /// One `f64`: the function evaluates one point.
+    Scalar,
+    /// Four lanes of the body's type parameter `L: Lanes`: the function
+    /// evaluates four points, input `x` is `[&[f64; n]; 4]` (`[f64; 4]` for
+    /// a scalar input), output `y` is `[&mut [f64; n]; 4]`.
+    Lanes,
+}
+
+/// Bindings declared per `let [...]: [f64; n];` (or `[L; n]`) statement. Every `let` opens
 /// a lexical scope nested in the previous one; one `let` per value gives
 /// scopes nested thousands deep, which overflows LLVM's stack when it emits
 /// debug info. Declaring the bindings in batches (each still assigned exactly
@@ -81,8 +118,9 @@ pub struct Body {
 /// Renders `function` (validated: every read slot was written before).
 /// `scalar[i]` says input `i` is passed as an `f64` rather than an array;
 /// `writes_zeros` says the structural zeros of the outputs are written too
-/// (`Signature::writes_zeros`).
-pub fn body(function: &FunctionIr, scalar: &[bool], writes_zeros: bool) -> Body {
+/// (`Signature::writes_zeros`); `flavor` says what each value holds.
+pub fn body(function: &FunctionIr, scalar: &[bool], writes_zeros: bool, flavor: Flavor) -> Body {
+    let lanes = flavor == Flavor::Lanes;
     let mut statements = Vec::new();
     let mut op_counts = BTreeMap::new();
     let mut slots: HashMap<usize, String> = HashMap::new();
@@ -90,7 +128,12 @@ pub fn body(function: &FunctionIr, scalar: &[bool], writes_zeros: bool) -> Body 
     let dense: Vec<Vec<usize>> = function.outputs.iter().map(|o| o.dense_indices()).collect();
     if writes_zeros {
         for output in &function.outputs {
-            statements.extend(zero_fills(&output.name, output.dense_len(), &output.dense_indices()));
+            let fills = zero_fills(if lanes { "lane" } else { &output.name }, output.dense_len(), &output.dense_indices());
+            if lanes && !fills.is_empty() {
+                statements.push(format!("for lane in {}.iter_mut() {{ {} }}", output.name, fills.join(" ")));
+            } else {
+                statements.extend(fills);
+            }
         }
     }
     for instruction in &function.instructions {
@@ -99,21 +142,34 @@ pub fn body(function: &FunctionIr, scalar: &[bool], writes_zeros: bool) -> Body 
         let (out, expression) = match instruction {
             Instruction::Input { out, input, nonzero } => {
                 let name = &function.inputs[*input].name;
-                let read = if scalar[*input] { name.clone() } else { format!("{name}[{nonzero}]") };
+                let read = match (scalar[*input], lanes) {
+                    (true, false) => name.clone(),
+                    (false, false) => format!("{name}[{nonzero}]"),
+                    (true, true) => format!("L::from_array({name})"),
+                    (false, true) => format!("L::gather(&{name}, {nonzero})"),
+                };
                 (*out, read)
             }
             Instruction::Output { arg, output, nonzero } => {
                 let name = &function.outputs[*output].name;
-                statements.push(format!("{name}[{}] = {};", dense[*output][*nonzero], value(arg)));
+                let index = dense[*output][*nonzero];
+                statements.push(if lanes {
+                    format!("{}.scatter(&mut {name}, {index});", value(arg))
+                } else {
+                    format!("{name}[{index}] = {};", value(arg))
+                });
                 continue;
             }
+            Instruction::Const { out, value } if lanes => (*out, format!("L::splat({})", literal::float(*value))),
             Instruction::Const { out, value } => (*out, literal::float(*value)),
             Instruction::Unary { op: UnaryOp::Assign, out, arg } => {
                 let alias = value(arg);
                 slots.insert(*out, alias);
                 continue;
             }
+            Instruction::Unary { op, out, arg } if lanes => (*out, unary_lanes(*op, &value(arg))),
             Instruction::Unary { op, out, arg } => (*out, unary(*op, &value(arg))),
+            Instruction::Binary { op, out, lhs, rhs } if lanes => (*out, binary_lanes(*op, &value(lhs), &value(rhs))),
             Instruction::Binary { op, out, lhs, rhs } => (*out, binary(*op, &value(lhs), &value(rhs))),
         };
         let binding = format!("v{next}");
@@ -121,12 +177,13 @@ pub fn body(function: &FunctionIr, scalar: &[bool], writes_zeros: bool) -> Body 
         statements.push(format!("{binding} = {expression};"));
         slots.insert(out, binding);
     }
+    let value_type = if lanes { "L" } else { "f64" };
     let mut declarations: Vec<String> = (0..next)
         .step_by(DECLARATION_BATCH)
         .map(|start| {
             let end = (start + DECLARATION_BATCH).min(next);
             let names: Vec<String> = (start..end).map(|n| format!("v{n}")).collect();
-            format!("let [{}]: [f64; {}];", names.join(", "), end - start)
+            format!("let [{}]: [{value_type}; {}];", names.join(", "), end - start)
         })
         .collect();
     declarations.extend(statements);

@@ -54,7 +54,35 @@ pub struct FunctionView {
     /// Whether it also gets an AVX variant chosen at run time on x86-64
     /// (see [`AVX_VARIANT`]); its body is then `<name>_portable`.
     pub avx: bool,
+    /// Its 4-point variant `<name>_x4` (see [`LANE_VARIANT`]), if it has one.
+    pub lanes: Option<LanesView>,
 }
+
+/// The 4-point variant `<name>_x4` of a function: the same ops on four
+/// independent points, each SSA value four lanes (`src/models/lanes.rs`).
+pub struct LanesView {
+    /// Its name (`step_sens_x4`).
+    pub name: String,
+    /// The typed parameter list (`x: [&[f64; NX]; 4], dt: [f64; 4], ...`).
+    pub params: String,
+    /// The same for its body, which writes through its outputs (`mut x_next: ...`).
+    pub body_params: String,
+    /// The argument names as a call's argument list.
+    pub call: String,
+    /// The `Model` method's parameter list (`x: [&[f64]; 4], ...`).
+    pub slice_params: String,
+    /// The `Model` method's conversions of its arguments, one statement each.
+    pub conversions: Vec<String>,
+    /// The statements of its body (generic over `L: Lanes`).
+    pub statements: Vec<String>,
+}
+
+/// The functions that get a 4-point variant `<name>_x4` (a `Model` method):
+/// the RK4 sensitivities, which the linearisation evaluates at 20-40
+/// independent points per tick. On x86-64 CPUs with AVX each value is one
+/// 256-bit register and each arithmetic op one instruction for all four
+/// points; elsewhere a portable build of the same body runs.
+const LANE_VARIANT: &[&str] = &["step_sens"];
 
 /// The functions that get an AVX variant, chosen at run time on x86-64 CPUs
 /// that have it: the RK4 integrators, the bulk of each linearisation
@@ -76,6 +104,9 @@ pub struct ArgView {
     /// How the `Model` method converts it, or empty for a scalar
     /// (`let x = fixed(x, FUNCTION, "x")?;`).
     pub conversion: String,
+    /// The same for the 4-point variant's method (`[&[f64]; 4]` ->
+    /// `[&[f64; N]; 4]`), or empty for a scalar.
+    pub lanes_conversion: String,
 }
 
 /// Builds the view of `ir`, read from `file` (errors name the file and field).
@@ -100,7 +131,10 @@ pub fn model_view(ir: &ModelIr, file: &str) -> Result<ModelView, IrError> {
             }
             args.push(arg(&output.name, &size_expr(*rows, *cols), false, true, &function_path));
         }
-        let body = emit::body(function, &scalar, signature.writes_zeros);
+        let lanes = LANE_VARIANT
+            .contains(&function.name.as_str())
+            .then(|| lanes_view(function, &args, &scalar, signature.writes_zeros));
+        let body = emit::body(function, &scalar, signature.writes_zeros, emit::Flavor::Scalar);
         let params: Vec<String> = args.iter().map(|a| format!("{}: {}", a.name, a.typed)).collect();
         let call: Vec<&str> = args.iter().map(|a| a.name.as_str()).collect();
         let counts: Vec<String> = body.op_counts.iter().map(|(op, n)| format!("{op} {n}")).collect();
@@ -123,6 +157,7 @@ pub fn model_view(ir: &ModelIr, file: &str) -> Result<ModelView, IrError> {
             args,
             statements: body.statements,
             avx: AVX_VARIANT.contains(&function.name.as_str()),
+            lanes,
         });
     }
     Ok(ModelView {
@@ -141,21 +176,45 @@ pub fn model_view(ir: &ModelIr, file: &str) -> Result<ModelView, IrError> {
     })
 }
 
+/// The 4-point variant of `function`, whose scalar arguments are `args`.
+fn lanes_view(function: &crate::ir::FunctionIr, args: &[ArgView], scalar: &[bool], writes_zeros: bool) -> LanesView {
+    let params: Vec<String> = args.iter().map(|a| format!("{}: [{}; 4]", a.name, a.typed)).collect();
+    let body_params: Vec<String> = args
+        .iter()
+        .map(|a| format!("{}{}: [{}; 4]", if a.typed.starts_with("&mut") { "mut " } else { "" }, a.name, a.typed))
+        .collect();
+    let slice_params: Vec<String> = args.iter().map(|a| format!("{}: [{}; 4]", a.name, a.slice)).collect();
+    let call: Vec<&str> = args.iter().map(|a| a.name.as_str()).collect();
+    LanesView {
+        name: format!("{}_x4", function.name),
+        params: params.join(", "),
+        body_params: body_params.join(", "),
+        call: call.join(", "),
+        slice_params: slice_params.join(", "),
+        conversions: args.iter().filter(|a| !a.lanes_conversion.is_empty()).map(|a| a.lanes_conversion.clone()).collect(),
+        statements: emit::body(function, scalar, writes_zeros, emit::Flavor::Lanes).statements,
+    }
+}
+
 fn arg(name: &str, size: &str, scalar: bool, output: bool, function: &str) -> ArgView {
-    let (typed, slice, conversion) = match (scalar, output) {
-        (true, _) => ("f64".to_string(), "f64".to_string(), String::new()),
+    let lanes_function = format!("{function}_x4");
+    let convert = |helper: &str, function: &str| format!("let {name} = super::{helper}::<{{ {size} }}>({name}, {function:?}, {name:?})?;");
+    let (typed, slice, conversion, lanes_conversion) = match (scalar, output) {
+        (true, _) => ("f64".to_string(), "f64".to_string(), String::new(), String::new()),
         (false, false) => (
             format!("&[f64; {size}]"),
             "&[f64]".to_string(),
-            format!("let {name} = super::fixed::<{{ {size} }}>({name}, {function:?}, {name:?})?;"),
+            convert("fixed", function),
+            convert("fixed_lanes", &lanes_function),
         ),
         (false, true) => (
             format!("&mut [f64; {size}]"),
             "&mut [f64]".to_string(),
-            format!("let {name} = super::fixed_mut::<{{ {size} }}>({name}, {function:?}, {name:?})?;"),
+            convert("fixed_mut", function),
+            convert("fixed_lanes_mut", &lanes_function),
         ),
     };
-    ArgView { name: name.to_string(), typed, slice, conversion }
+    ArgView { name: name.to_string(), typed, slice, conversion, lanes_conversion }
 }
 
 /// The Rust constant expression of a size.

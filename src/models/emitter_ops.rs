@@ -89,3 +89,68 @@ fn every_op_agrees_with_casadi() {
     println!("emitter_ops: {compared} values compared, {exact} bit-identical");
     assert!(failures.is_empty(), "{} mismatches:\n{}", failures.len(), failures[..failures.len().min(30)].join("\n"));
 }
+
+/// The lane form of every op (`step_sens_x4`, `src/models/lanes.rs`): the
+/// fixture's `step_sens` applies every op of the schema but INV and TWICE,
+/// which the vehicle models' `step_sens` cover (`tests/models_lanes.rs`).
+/// Each lane must equal the scalar function bit for bit at the golden
+/// points, edge operands (infinities, NaN, signed zeros) included, both
+/// builds, with a different point in every lane.
+#[test]
+fn every_op_on_four_lanes_equals_the_scalar_op_bit_for_bit() {
+    use fixture::{NP, NU, NX};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/emitter_ops.golden.json");
+    let golden: Value = serde_json::from_str(&std::fs::read_to_string(&path).expect("fixture")).expect("JSON");
+    let points = golden["points"].as_array().expect("points");
+    let point = |i: usize| {
+        let point = &points[i % points.len()];
+        let x: [f64; NX] = numbers(&point["x"]).try_into().expect("x");
+        let u: [f64; NU] = numbers(&point["u"]).try_into().expect("u");
+        let p: [f64; NP] = numbers(&point["p"]).try_into().expect("p");
+        (x, u, p, numbers(&point["dt"])[0])
+    };
+    let bits = |values: &[f64]| values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    let mut compared = 0;
+    for i in 0..points.len() {
+        let lanes: [_; 4] = std::array::from_fn(|l| point(i + l));
+        let mut x_next = [[f64::NAN; NX]; 4];
+        let mut a = [[f64::NAN; NX * NX]; 4];
+        let mut b = [[f64::NAN; NX * NU]; 4];
+        type Build = fn(
+            [&[f64; NX]; 4],
+            [&[f64; NU]; 4],
+            [&[f64; NP]; 4],
+            [f64; 4],
+            [&mut [f64; NX]; 4],
+            [&mut [f64; NX * NX]; 4],
+            [&mut [f64; NX * NU]; 4],
+        );
+        let builds: [(&str, Build); 2] =
+            [("step_sens_x4", fixture::step_sens_x4), ("step_sens_x4_portable", fixture::step_sens_x4_portable)];
+        for (build, function) in builds {
+            let [x0, x1, x2, x3] = &mut x_next;
+            let [a0, a1, a2, a3] = &mut a;
+            let [b0, b1, b2, b3] = &mut b;
+            function(
+                lanes.each_ref().map(|l| &l.0),
+                lanes.each_ref().map(|l| &l.1),
+                lanes.each_ref().map(|l| &l.2),
+                lanes.map(|l| l.3),
+                [x0, x1, x2, x3],
+                [a0, a1, a2, a3],
+                [b0, b1, b2, b3],
+            );
+            for (l, (x, u, p, dt)) in lanes.iter().enumerate() {
+                let (mut x_scalar, mut a_scalar, mut b_scalar) = ([0.0; NX], [0.0; NX * NX], [0.0; NX * NU]);
+                fixture::step_sens(x, u, p, *dt, &mut x_scalar, &mut a_scalar, &mut b_scalar);
+                let at = format!("{build} lane {l} at point {}", (i + l) % points.len());
+                assert_eq!(bits(&x_next[l]), bits(&x_scalar), "x_next, {at}");
+                assert_eq!(bits(&a[l]), bits(&a_scalar), "a, {at}");
+                assert_eq!(bits(&b[l]), bits(&b_scalar), "b, {at}");
+                compared += NX + NX * NX + NX * NU;
+            }
+        }
+    }
+    println!("emitter_ops step_sens_x4: {compared} values compared");
+    assert!(compared > 1000, "only {compared} values compared");
+}

@@ -11,6 +11,10 @@
 //! their structural nonzeros: pass buffers that are zero elsewhere (allocated
 //! zeroed and written only by that function of that model). Every other
 //! function writes every entry of its outputs.
+//!
+//! [`Model::step_sens_x4`] evaluates the RK4 sensitivities at four points at
+//! once (each point's results bit-identical to [`Model::step_sens`]); the
+//! generated models run it on 256-bit AVX registers where the CPU has them.
 
 mod by_name;
 mod cpu;
@@ -18,12 +22,13 @@ mod dimension_error;
 #[cfg(test)]
 mod emitter_ops;
 mod fixed_size;
+mod lanes;
 mod layout;
 mod registry;
 
 pub use by_name::{evaluate, Arguments, Output, FUNCTION_NAMES};
 pub use dimension_error::DimensionError;
-use fixed_size::{fixed, fixed_mut};
+use fixed_size::{fixed, fixed_lanes, fixed_lanes_mut, fixed_mut};
 pub use layout::{Bound, StateGroup};
 pub use registry::{ModelInfo, ModelVisitor};
 
@@ -108,6 +113,42 @@ pub trait Model: Send + Sync + 'static {
         a: &mut [f64],
         b: &mut [f64],
     ) -> Result<(), DimensionError>;
+    /// [`Model::step_sens`] at four independent points: lane `l` reads
+    /// `x[l]`, `u[l]`, `p[l]`, `dt[l]` and writes `x_next[l]`, `a[l]`, `b[l]`,
+    /// bit-identical to `step_sens` at that point. A slice of the wrong
+    /// length in any lane returns [`DimensionError`] before anything is written.
+    ///
+    /// The generated models evaluate the four lanes in one pass (one SIMD op
+    /// per op of `step_sens`); this default evaluates them one by one.
+    #[allow(clippy::too_many_arguments)]
+    fn step_sens_x4(
+        x: [&[f64]; 4],
+        u: [&[f64]; 4],
+        p: [&[f64]; 4],
+        dt: [f64; 4],
+        x_next: [&mut [f64]; 4],
+        a: [&mut [f64]; 4],
+        b: [&mut [f64]; 4],
+    ) -> Result<(), DimensionError> {
+        let (nx, nu, np) = (Self::NX, Self::NU, Self::NP);
+        let lengths: [(&'static str, usize, [usize; 4]); 6] = [
+            ("x", nx, x.map(<[f64]>::len)),
+            ("u", nu, u.map(<[f64]>::len)),
+            ("p", np, p.map(<[f64]>::len)),
+            ("x_next", nx, [0, 1, 2, 3].map(|l| x_next[l].len())),
+            ("a", nx * nx, [0, 1, 2, 3].map(|l| a[l].len())),
+            ("b", nx * nu, [0, 1, 2, 3].map(|l| b[l].len())),
+        ];
+        for (argument, expected, found) in lengths {
+            if let Some(&found) = found.iter().find(|&&found| found != expected) {
+                return Err(DimensionError { function: "Model::step_sens_x4", argument, expected, found });
+            }
+        }
+        for (l, ((x_next, a), b)) in x_next.into_iter().zip(a).zip(b).enumerate() {
+            Self::step_sens(x[l], u[l], p[l], dt[l], x_next, a, b)?;
+        }
+        Ok(())
+    }
     /// Stage residual `y(x, u; xref, uref)` (NY); the cost is `sum w_i y_i^2`.
     fn residual(x: &[f64], u: &[f64], p: &[f64], xref: &[f64], uref: &[f64], y: &mut [f64]) -> Result<(), DimensionError>;
     /// Stage residual and its Jacobians `jx` (NY x NX), `ju` (NY x NU).

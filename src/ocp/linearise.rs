@@ -1,24 +1,29 @@
 //! Linearisation of every stage around the plan with the model's generated
-//! sensitivities (RK4 substeps chained: `A = A2 A1`, `B = A2 B1 + B2`) and
-//! the Gauss-Newton cost `J' W J`, `J' W y` ([`super::gauss_newton`]).
+//! sensitivities (RK4 substeps chained: `A = A2 A1`, `B = A2 B1 + B2`),
+//! evaluated four points at a time ([`Model::step_sens_x4`], intervals on
+//! lanes by [`LaneSchedule`]), and the Gauss-Newton cost `J' W J`, `J' W y`
+//! ([`super::gauss_newton`]).
 
 use super::config::OcpConfig;
 use super::gauss_newton::{gauss_newton, RowScratch};
 use super::kernels::Kernels;
+use super::lane_schedule::{LaneSchedule, LANES};
 use super::stage_data::OcpData;
 use crate::models::{DimensionError, Model};
 
 /// Scratch buffers of [`linearise`], allocated once. The residual
 /// Jacobians write only their structural nonzeros (`Signature::writes_zeros`),
 /// so each has its own zeroed buffer: `jx`, `ju` for the stage residual,
-/// `jxe` for the terminal one.
+/// `jxe` for the terminal one. `lane_*` hold each lane's state and the
+/// outputs of one [`Model::step_sens_x4`] call, lane after lane.
 #[derive(Debug, Clone)]
 pub struct LineariseWork {
     kernels: Kernels,
-    x: Vec<f64>,
-    x_next: Vec<f64>,
-    a1: Vec<f64>,
-    b1: Vec<f64>,
+    schedule: LaneSchedule,
+    lane_x: Vec<f64>,
+    lane_x_next: Vec<f64>,
+    lane_a: Vec<f64>,
+    lane_b: Vec<f64>,
     a_tmp: Vec<f64>,
     y: Vec<f64>,
     jx: Vec<f64>,
@@ -28,15 +33,16 @@ pub struct LineariseWork {
 }
 
 impl LineariseWork {
-    /// Buffers sized for `cfg`.
+    /// Buffers sized for `cfg`, and its intervals' lane schedule.
     pub fn new(cfg: &OcpConfig) -> Self {
         let (nx, nu, ny) = (cfg.nx, cfg.nu, cfg.ny.max(cfg.nye));
         Self {
             kernels: Kernels::detect(),
-            x: vec![0.0; nx],
-            x_next: vec![0.0; nx],
-            a1: vec![0.0; nx * nx],
-            b1: vec![0.0; nx * nu],
+            schedule: LaneSchedule::new(&cfg.substeps),
+            lane_x: vec![0.0; LANES * nx],
+            lane_x_next: vec![0.0; LANES * nx],
+            lane_a: vec![0.0; LANES * nx * nx],
+            lane_b: vec![0.0; LANES * nx * nu],
             a_tmp: vec![0.0; nx * nx],
             y: vec![0.0; ny],
             jx: vec![0.0; cfg.ny * nx],
@@ -49,7 +55,8 @@ impl LineariseWork {
 
 /// Fills `data` (dynamics, gaps, cost, path constraints) around the plan stored
 /// in `data.xbar` / `data.ubar`, with per-node references `xref` ((N+1) x NX)
-/// and `uref` ((N+1) x NU).
+/// and `uref` ((N+1) x NU). `w` must be built for a configuration of the
+/// same horizon (else [`DimensionError`] on argument `work`).
 pub fn linearise<M: Model>(
     cfg: &OcpConfig,
     xref: &[f64],
@@ -58,34 +65,10 @@ pub fn linearise<M: Model>(
     w: &mut LineariseWork,
 ) -> Result<(), DimensionError> {
     let (n, nx, nu, ny, nye) = (cfg.horizon(), cfg.nx, cfg.nu, cfg.ny, cfg.nye);
+    integrate::<M>(cfg, data, w)?;
     for k in 0..n {
         let p = cfg.stage_params(k);
-        let steps = cfg.substeps[k];
-        let h = cfg.grid.intervals()[k] / steps as f64;
-        w.x.copy_from_slice(data.xbar_k(k));
         let u: &[f64] = &data.ubar[k * nu..(k + 1) * nu];
-        let (a, b) = (&mut data.a[k * nx * nx..(k + 1) * nx * nx], &mut data.b[k * nx * nu..(k + 1) * nx * nu]);
-        // The first substep's sensitivities are the chain's start.
-        M::step_sens(&w.x, u, p, h, &mut w.x_next, a, b)?;
-        if steps > 1 {
-            w.x.copy_from_slice(&w.x_next);
-            for _ in 1..steps {
-                M::step_sens(&w.x, u, p, h, &mut w.x_next, &mut w.a1, &mut w.b1)?;
-                // B <- A1 B + B1, A <- A1 A.
-                w.kernels.gemm(nx, nu, nx, &w.a1, b, &mut w.a_tmp[..nx * nu]);
-                for (bi, (t, b1)) in b.iter_mut().zip(w.a_tmp.iter().zip(&w.b1)) {
-                    *bi = t + b1;
-                }
-                w.kernels.gemm(nx, nx, nx, &w.a1, a, &mut w.a_tmp);
-                a.copy_from_slice(&w.a_tmp);
-                w.x.copy_from_slice(&w.x_next);
-            }
-        }
-        let next = &data.xbar[(k + 1) * nx..(k + 2) * nx];
-        for ((c, f), xn) in data.gap[k * nx..(k + 1) * nx].iter_mut().zip(&w.x_next).zip(next) {
-            *c = f - xn;
-        }
-
         let x = &data.xbar[k * nx..(k + 1) * nx];
         let (xr, ur) = (&xref[k * nx..(k + 1) * nx], &uref[k * nu..(k + 1) * nu]);
         M::residual_jac(x, u, p, xr, ur, &mut w.y[..ny], &mut w.jx, &mut w.ju)?;
@@ -132,4 +115,89 @@ pub fn linearise<M: Model>(
         &mut w.rows,
     );
     Ok(())
+}
+
+/// The dynamics of every interval: `A_k`, `B_k` and the gap `c_k`, the RK4
+/// substeps of four intervals per [`Model::step_sens_x4`] call. Each lane
+/// works through its queue of the schedule: substep `j` of interval `k`
+/// starts from `xbar_k` (`j = 0`) or from the lane's previous `x_next`, and
+/// is chained into `A_k`, `B_k` as in a one-point loop. A lane whose queue
+/// is done repeats another lane's point (finite whenever the plan is) and
+/// its outputs are ignored.
+fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWork) -> Result<(), DimensionError> {
+    let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
+    if w.schedule.horizon() != n {
+        return Err(DimensionError { function: "ocp::linearise", argument: "work", expected: w.schedule.horizon(), found: n });
+    }
+    let intervals = cfg.grid.intervals();
+    // Per lane: the position in its queue and the substep within that interval.
+    let (mut position, mut substep) = ([0usize; LANES], [0usize; LANES]);
+    loop {
+        let current: [Option<usize>; LANES] = std::array::from_fn(|l| w.schedule.queue(l).get(position[l]).copied());
+        let Some((donor, donor_k)) = (0..LANES).find_map(|l| current[l].map(|k| (l, k))) else {
+            break;
+        };
+        // The lane whose point each lane evaluates (itself, or the donor when idle).
+        let source: [usize; LANES] = std::array::from_fn(|l| if current[l].is_some() { l } else { donor });
+        let k: [usize; LANES] = std::array::from_fn(|l| current[l].unwrap_or(donor_k));
+        let (xbar, lane_x) = (&data.xbar, &w.lane_x);
+        let x = std::array::from_fn(|l| {
+            let s = source[l];
+            if substep[s] == 0 {
+                &xbar[k[l] * nx..(k[l] + 1) * nx]
+            } else {
+                &lane_x[s * nx..(s + 1) * nx]
+            }
+        });
+        let u = std::array::from_fn(|l| &data.ubar[k[l] * nu..(k[l] + 1) * nu]);
+        let p = std::array::from_fn(|l| cfg.stage_params(k[l]));
+        let dt = std::array::from_fn(|l| intervals[k[l]] / cfg.substeps[k[l]] as f64);
+        M::step_sens_x4(
+            x,
+            u,
+            p,
+            dt,
+            lanes(&mut w.lane_x_next, nx),
+            lanes(&mut w.lane_a, nx * nx),
+            lanes(&mut w.lane_b, nx * nu),
+        )?;
+        for (l, k) in current.into_iter().enumerate() {
+            let Some(k) = k else { continue };
+            let x_next = &w.lane_x_next[l * nx..(l + 1) * nx];
+            let (a1, b1) = (&w.lane_a[l * nx * nx..(l + 1) * nx * nx], &w.lane_b[l * nx * nu..(l + 1) * nx * nu]);
+            let (a, b) = (&mut data.a[k * nx * nx..(k + 1) * nx * nx], &mut data.b[k * nx * nu..(k + 1) * nx * nu]);
+            if substep[l] == 0 {
+                // The first substep's sensitivities are the chain's start.
+                a.copy_from_slice(a1);
+                b.copy_from_slice(b1);
+            } else {
+                // B <- A1 B + B1, A <- A1 A.
+                w.kernels.gemm(nx, nu, nx, a1, b, &mut w.a_tmp[..nx * nu]);
+                for (bi, (t, b1)) in b.iter_mut().zip(w.a_tmp.iter().zip(b1)) {
+                    *bi = t + b1;
+                }
+                w.kernels.gemm(nx, nx, nx, a1, a, &mut w.a_tmp);
+                a.copy_from_slice(&w.a_tmp);
+            }
+            w.lane_x[l * nx..(l + 1) * nx].copy_from_slice(x_next);
+            substep[l] += 1;
+            if substep[l] >= cfg.substeps[k].max(1) {
+                let next = &data.xbar[(k + 1) * nx..(k + 2) * nx];
+                for ((c, f), xn) in data.gap[k * nx..(k + 1) * nx].iter_mut().zip(x_next).zip(next) {
+                    *c = f - xn;
+                }
+                substep[l] = 0;
+                position[l] += 1;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `buffer` (at least `LANES * len` long) as one `len`-slice per lane.
+fn lanes(buffer: &mut [f64], len: usize) -> [&mut [f64]; LANES] {
+    let (l0, rest) = buffer.split_at_mut(len);
+    let (l1, rest) = rest.split_at_mut(len);
+    let (l2, rest) = rest.split_at_mut(len);
+    [l0, l1, l2, &mut rest[..len]]
 }

@@ -10,6 +10,7 @@ pub(crate) mod kernels;
 mod formulation;
 mod gauss_newton;
 mod grid;
+mod lane_schedule;
 mod layout;
 mod linearise;
 mod stage_data;
