@@ -1,6 +1,7 @@
 //! Time per call of every generated function of every generated model,
 //! through the `Model` trait (slice checks included), at the golden point
-//! `random 0` of `generated/<model>.golden.json`.
+//! `random 0` of `generated/<model>.golden.json`; `step_sens_x4` evaluates
+//! that point in all four lanes (compare with four `step_sens` calls).
 //!
 //! Run: `cargo bench --bench models` (criterion prints ns per call; one
 //! group per model, one benchmark per function).
@@ -54,6 +55,22 @@ impl ModelVisitor for BenchModel<'_> {
         group.bench_function("step", |bench| bench.iter(|| M::step(x, &u, &p, black_box(dt), &mut v_nx).unwrap()));
         group.bench_function("step_sens", |bench| {
             bench.iter(|| M::step_sens(x, &u, &p, black_box(dt), &mut v_nx, &mut a, &mut b).unwrap())
+        });
+        let mut lanes = [(); 4].map(|_| (vec![0.0; nx], vec![0.0; nx * nx], vec![0.0; nx * nu]));
+        group.bench_function("step_sens_x4", |bench| {
+            bench.iter(|| {
+                let [l0, l1, l2, l3] = &mut lanes;
+                M::step_sens_x4(
+                    [x; 4],
+                    [&u[..]; 4],
+                    [&p[..]; 4],
+                    [black_box(dt); 4],
+                    [&mut l0.0[..], &mut l1.0[..], &mut l2.0[..], &mut l3.0[..]],
+                    [&mut l0.1[..], &mut l1.1[..], &mut l2.1[..], &mut l3.1[..]],
+                    [&mut l0.2[..], &mut l1.2[..], &mut l2.2[..], &mut l3.2[..]],
+                )
+                .unwrap()
+            })
         });
         group.bench_function("residual", |bench| bench.iter(|| M::residual(x, &u, &p, &xref, &uref, &mut y).unwrap()));
         group.bench_function("residual_jac", |bench| {
