@@ -131,7 +131,7 @@ fn the_batched_dynamics_equal_the_one_point_recursion() {
 }
 
 #[test]
-fn work_built_for_another_horizon_is_an_error() {
+fn work_built_for_another_horizon_or_model_is_an_error() {
     use lolnmpc::models::lol::Lol;
     let cfg = config::<Lol>(None);
     let other = config::<Lol>(Some(vec![0.02; 7]));
@@ -139,4 +139,8 @@ fn work_built_for_another_horizon_is_an_error() {
     let (xref, uref) = (data.xbar.clone(), vec![0.0; (cfg.horizon() + 1) * cfg.nu]);
     let error = linearise::<Lol>(&cfg, &xref, &uref, &mut data, &mut LineariseWork::new(&other)).expect_err("a mismatch");
     assert_eq!((error.argument, error.expected, error.found), ("work", 7, 20), "{error}");
+    // The same horizon, another model's dimensions.
+    use lolnmpc::models::standard::Standard;
+    let error = linearise::<Lol>(&cfg, &xref, &uref, &mut data, &mut LineariseWork::new(&config::<Standard>(None))).expect_err("a mismatch");
+    assert_eq!((error.argument, error.expected, error.found), ("work", 4 * Standard::NX, 4 * Lol::NX), "{error}");
 }

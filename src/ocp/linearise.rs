@@ -56,7 +56,7 @@ impl LineariseWork {
 /// Fills `data` (dynamics, gaps, cost, path constraints) around the plan stored
 /// in `data.xbar` / `data.ubar`, with per-node references `xref` ((N+1) x NX)
 /// and `uref` ((N+1) x NU). `w` must be built for a configuration of the
-/// same horizon (else [`DimensionError`] on argument `work`).
+/// same horizon and dimensions (else [`DimensionError`] on argument `work`).
 pub fn linearise<M: Model>(
     cfg: &OcpConfig,
     xref: &[f64],
@@ -126,8 +126,11 @@ pub fn linearise<M: Model>(
 /// its outputs are ignored.
 fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWork) -> Result<(), DimensionError> {
     let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
-    if w.schedule.horizon() != n {
-        return Err(DimensionError { function: "ocp::linearise", argument: "work", expected: w.schedule.horizon(), found: n });
+    // `w` must be built for this horizon and these dimensions (else the lanes' slices would not fit).
+    for (expected, found) in [(w.schedule.horizon(), n), (w.lane_x.len(), LANES * nx), (w.lane_b.len(), LANES * nx * nu)] {
+        if expected != found {
+            return Err(DimensionError { function: "ocp::linearise", argument: "work", expected, found });
+        }
     }
     let intervals = cfg.grid.intervals();
     // Per lane: the position in its queue and the substep within that interval.
