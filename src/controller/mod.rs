@@ -25,4 +25,5 @@ pub use nmpc::Nmpc;
 pub use settings::{NmpcSettings, NmpcSettingsBuilder, Substeps};
 pub use status::{Failure, TickOutput, TickStats, TickStatus, TickTiming};
 pub use tick::BOUND_TOLERANCE;
+#[cfg(feature = "cli")]
 pub(crate) use plan::normalise_quaternions;

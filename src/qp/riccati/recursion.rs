@@ -82,6 +82,7 @@ impl Riccati {
     }
 
     /// Factorises; false if some `Rbar_k` is not positive definite.
+    #[inline]
     pub fn factorise(&mut self, d: &LqData) -> bool {
         let (n, nx, nu) = (self.n, self.nx, self.nu);
         let (xx, xu, uu, nc) = (nx * nx, nx * nu, nu * nu, nx + nu);
@@ -155,6 +156,7 @@ impl Riccati {
     /// (`dx_{k+1} = A dx_k + B du_k + e_k`, `dx_0 = 0`), giving `dx`, `du` and
     /// the dynamics multipliers `dpi_k = P_{k+1} dx_{k+1} + p_{k+1}`.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub fn solve(
         &mut self,
         d: &LqData,
