@@ -15,6 +15,7 @@ mod common;
 use std::time::Instant;
 
 use common::closed_loop::{group, hover_reference, hover_state, PERIOD};
+use common::reference_solver::reference_solver;
 use lolnmpc::controller::{Failure, Nmpc, NmpcSettings, TickStatus};
 use lolnmpc::models::lol::Lol;
 use lolnmpc::models::standard::Standard;
@@ -32,18 +33,6 @@ struct Tally {
     solve_us: Vec<f64>,
     iterations: Vec<u32>,
     cold_iterations: Vec<u32>,
-}
-
-/// Clarabel's settings for the reference solves: gap and feasibility far
-/// below the defaults, iterations to match.
-fn reference_solver() -> SolverSettings {
-    SolverSettings {
-        tol_gap_abs: 1e-12,
-        tol_gap_rel: 1e-12,
-        tol_feas: 1e-11,
-        max_iter: 200,
-        ..SolverSettings::default()
-    }
 }
 
 /// Flies `seconds` from `x0` towards hover at `target`, comparing every tick.

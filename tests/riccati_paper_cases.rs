@@ -12,6 +12,7 @@
 mod common;
 
 use common::closed_loop::{group, PERIOD};
+use common::reference_solver::reference_solver;
 use lolnmpc::controller::{Nmpc, TickStatus};
 use lolnmpc::experiment::{case_trajectory, Case, TrajectorySource, Tuning};
 use lolnmpc::models::lol::Lol;
@@ -44,11 +45,10 @@ fn fly_case<M: Model>(case: &str, tally: &mut Tally) {
     let vehicle = VehicleConfig::paper();
     let trajectory = case_trajectory(&Case::parse(case).unwrap(), &TrajectorySource::generated(), &vehicle).unwrap();
     let flatness = FlatnessParams::new(vehicle.body.mass_kg).unwrap();
-    let reference = SolverSettings { tol_gap_abs: 1e-12, tol_gap_rel: 1e-12, tol_feas: 1e-11, max_iter: 200, ..SolverSettings::default() };
     let settings = Tuning::paper(M::NAME)
         .builder()
         .formulation(QpFormulation::PartialCondensing { block_size: 5 })
-        .solver(reference)
+        .solver(reference_solver())
         .build()
         .unwrap();
     let mut nmpc = Nmpc::<M>::new(&settings).unwrap();

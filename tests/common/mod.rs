@@ -3,3 +3,4 @@
 pub mod closed_loop;
 pub mod counting_alloc;
 pub mod linear_model;
+pub mod reference_solver;
