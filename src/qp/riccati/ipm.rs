@@ -131,7 +131,8 @@ impl RiccatiSolver {
                 && res.ineq > s.tol_feas * scale.primal
             {
                 Some(QpStatus::PrimalInfeasible)
-            } else if warm && stalled(&mut gaps, it, res.gap) {
+            } else if warm && res.gap > STALL_RATIO * gaps[it as usize % STALL_WINDOW] {
+                // The slot still holds the gap of iteration `it - STALL_WINDOW`.
                 Some(QpStatus::MaxIterations)
             } else if it >= s.max_iter || start.elapsed().as_secs_f64() > s.time_limit {
                 let limit = if it >= s.max_iter {
@@ -159,6 +160,9 @@ impl RiccatiSolver {
                 exact = true;
                 continue;
             }
+            // Recorded once the iteration goes on, so a verdict re-taken on
+            // exact residuals compares against the same earlier gap.
+            gaps[it as usize % STALL_WINDOW] = res.gap;
             if !k.factorise(qp) {
                 // Close to convergence, multipliers over slacks of 1e10 and
                 // more can cost the reduced Hessian its definiteness in
@@ -236,15 +240,6 @@ impl RiccatiSolver {
 /// [`MIN_STEP_MARGIN`] away from it so slacks never reach zero.
 fn step_fraction(mu: f64) -> f64 {
     (1.0 - mu).clamp(MIN_STEP_FRACTION, 1.0 - MIN_STEP_MARGIN)
-}
-
-/// Records `gap`, the duality gap at iteration `it`, and says whether it fell
-/// by less than [`STALL_RATIO`] over the last [`STALL_WINDOW`] iterations.
-fn stalled(gaps: &mut [f64; STALL_WINDOW], it: u32, gap: f64) -> bool {
-    let slot = &mut gaps[it as usize % STALL_WINDOW];
-    let stalled = gap > STALL_RATIO * *slot;
-    *slot = gap;
-    stalled
 }
 
 /// Scales of the tolerances of one problem.
