@@ -86,8 +86,10 @@ pub(crate) struct Kkt {
     tc: Vec<f64>,
     /// The general rows, packed to the columns they read.
     rows: PackedRows,
-    /// `C' diag(d) C` over one node's packed columns.
-    gram: Vec<f64>,
+    /// One node's packed row columns scaled by the rows' weights, `diag(d) C`.
+    weighted: Vec<f64>,
+    /// Per node (`NX + NU` slots, `w_k = [x_k; u_k]`), whether the entry has a box bound.
+    boxed: Vec<bool>,
     riccati: Riccati,
 }
 
@@ -107,7 +109,15 @@ impl Kkt {
             abt: v(n * nx * (nx + nu)),
             tc: v(nx + nu),
             rows: PackedRows::new(qp),
-            gram: v((nx + nu) * (nx + nu)),
+            weighted: v(qp.rows() * (nx + nu)),
+            boxed: (0..=n)
+                .flat_map(|k| {
+                    (0..nx + nu).map(move |j| {
+                        let i = if j < nx { nu + j } else { j - nx };
+                        qp.box_index(k).contains(&i)
+                    })
+                })
+                .collect(),
             range: vec![(0, 0); n * (nx + nu)],
             x: v((n + 1) * nx),
             u: v(n * nu),
@@ -474,7 +484,7 @@ impl Kkt {
     /// false if it is not positive definite.
     pub fn factorise(&mut self, qp: &OcpQp) -> bool {
         let (n, nx, nu, nb) = (self.n, self.nx, self.nu, self.nb);
-        let (xx, xu, uu) = (nx * nx, nx * nu, nu * nu);
+        let (xx, xu, uu, nc) = (nx * nx, nx * nu, nu * nu, nx + nu);
         for i in 0..self.lo.len() {
             let wl = if self.has_l[i] {
                 self.laml[i] / self.sl[i]
@@ -489,9 +499,6 @@ impl Kkt {
             self.row[i] = wl + wu;
         }
         for k in 0..=n {
-            // Back to the problem's values where the previous iteration added
-            // (`load` copied every other entry).
-            let (nz, cc) = self.rows.node(k);
             let (hq, hs, hr) = (
                 &mut self.hq[k * xx..(k + 1) * xx],
                 &mut self.hs[(k * xu).min(n * xu)..((k + 1) * xu).min(n * xu)],
@@ -502,67 +509,54 @@ impl Kkt {
                 &qp.s[(k * xu).min(n * xu)..((k + 1) * xu).min(n * xu)],
                 &qp.r[(k * uu).min(n * uu)..((k + 1) * uu).min(n * uu)],
             );
-            for &i in qp.box_index(k) {
-                if i < nu {
-                    hr[i * nu + i] = r[i * nu + i];
-                } else {
-                    let j = i - nu;
-                    hq[j * nx + j] = q[j * nx + j];
-                }
-            }
-            for (b, &jb) in nz.iter().enumerate() {
-                for &ja in &nz[..=b] {
-                    if jb < nx {
-                        hq[jb * nx + ja] = q[jb * nx + ja];
-                        hq[ja * nx + jb] = q[ja * nx + jb];
-                    } else if ja < nx {
-                        hs[(jb - nx) * nx + ja] = qs[(jb - nx) * nx + ja];
-                    } else {
-                        let (ia, ib) = (ja - nx, jb - nx);
-                        hr[ib * nu + ia] = r[ib * nu + ia];
-                        hr[ia * nu + ib] = r[ia * nu + ib];
-                    }
-                }
-            }
+            // Every entry an earlier iteration changed is written afresh from
+            // the problem's (`load` copied every other): box diagonals first.
             let o = qp.box_offset(k);
             for (d, &i) in self.row[o..o + qp.nb(k)].iter().zip(qp.box_index(k)) {
                 if i < nu {
-                    self.hr[k * uu + i * nu + i] += d;
+                    hr[i * nu + i] = r[i * nu + i] + d;
                 } else {
                     let j = i - nu;
-                    self.hq[k * xx + j * nx + j] += d;
+                    hq[j * nx + j] = q[j * nx + j] + d;
                 }
             }
-            let (o, ng) = (nb + qp.row_offset(k), qp.ng(k));
-            if ng == 0 {
+            let (nz, cc) = self.rows.node(k);
+            let ng = qp.ng(k);
+            if nz.is_empty() {
                 continue;
             }
-            // C' diag(d) C over the columns the rows read, scattered into [Q S; S' R].
-            let d = &self.row[o..o + ng];
-            let p = nz.len();
-            for b in 0..p {
-                for a in 0..=b {
-                    let (ca, cb) = (&cc[a * ng..(a + 1) * ng], &cc[b * ng..(b + 1) * ng]);
-                    self.gram[b * p + a] =
-                        ca.iter().zip(d).zip(cb).map(|((x, w), y)| x * w * y).sum();
-                }
+            // C' diag(d) C over the columns the rows read, from the weighted
+            // columns diag(d) c_a, into [Q S; S' R] (onto a box's diagonal
+            // where the column is boxed, else onto the problem's entry).
+            let d = &self.row[nb + qp.row_offset(k)..nb + qp.row_offset(k) + ng];
+            let dc = &mut self.weighted[..cc.len()];
+            for (w, c) in dc.chunks_exact_mut(ng).zip(cc.chunks_exact(ng)) {
+                w.iter_mut().zip(c).zip(d).for_each(|((w, c), d)| *w = c * d);
             }
-            for (b, &jb) in nz.iter().enumerate() {
-                for (a, &ja) in nz.iter().enumerate().take(b + 1) {
-                    let v = self.gram[b * p + a];
+            let boxed = &self.boxed[k * nc..(k + 1) * nc];
+            for (b, (&jb, cb)) in nz.iter().zip(cc.chunks_exact(ng)).enumerate() {
+                for (&ja, da) in nz[..=b].iter().zip(dc.chunks_exact(ng)) {
+                    let v: f64 = da.iter().zip(cb).map(|(x, y)| x * y).sum();
                     // ja <= jb: x-x into Q (both triangles), x-u into S, u-u into R (both triangles).
                     if jb < nx {
-                        self.hq[k * xx + jb * nx + ja] += v;
-                        if ja != jb {
-                            self.hq[k * xx + ja * nx + jb] += v;
+                        if ja == jb {
+                            let base = if boxed[jb] { hq[jb * nx + jb] } else { q[jb * nx + jb] };
+                            hq[jb * nx + jb] = base + v;
+                        } else {
+                            hq[jb * nx + ja] = q[jb * nx + ja] + v;
+                            hq[ja * nx + jb] = q[ja * nx + jb] + v;
                         }
                     } else if ja < nx {
-                        self.hs[k * xu + (jb - nx) * nx + ja] += v;
+                        let e = (jb - nx) * nx + ja;
+                        hs[e] = qs[e] + v;
                     } else {
                         let (ia, ib) = (ja - nx, jb - nx);
-                        self.hr[k * uu + ib * nu + ia] += v;
-                        if ia != ib {
-                            self.hr[k * uu + ia * nu + ib] += v;
+                        if ia == ib {
+                            let base = if boxed[jb] { hr[ib * nu + ib] } else { r[ib * nu + ib] };
+                            hr[ib * nu + ib] = base + v;
+                        } else {
+                            hr[ib * nu + ia] = r[ib * nu + ia] + v;
+                            hr[ia * nu + ib] = r[ia * nu + ib] + v;
                         }
                     }
                 }
