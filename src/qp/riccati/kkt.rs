@@ -570,7 +570,7 @@ impl Kkt {
             hs: &self.hs,
             hr: &self.hr,
         };
-        self.riccati.factorise(&lq)
+        self.riccati.factorise(&lq, &self.e)
     }
 
     /// The Newton direction for the complementarity target `target_mu`, with the
@@ -632,7 +632,6 @@ impl Kkt {
             &lq,
             &self.gx,
             &self.gu,
-            &self.e,
             &mut self.dx,
             &mut self.du,
             &mut self.dpi,

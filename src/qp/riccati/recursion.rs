@@ -1,6 +1,7 @@
 //! The Riccati recursion that solves the equality-constrained LQ subproblem of
-//! one interior-point step: factorise once per iteration, then solve for any
-//! number of right-hand sides (predictor and corrector).
+//! one interior-point step: factorise once per iteration (with the dynamics
+//! offsets, which predictor and corrector share), then solve for any number
+//! of gradients (predictor and corrector).
 //!
 //! With `[A B]` the stage's dynamics, `P_N = Q_N` and the stage Hessian
 //! `[Q S; S' R]`, backwards: `G = [A B]' P_{k+1} [A B]` (upper triangle, the
@@ -27,6 +28,10 @@ pub(crate) struct Riccati {
     w: Vec<f64>,
     g: Vec<f64>,
     plin: Vec<f64>,
+    /// The dynamics offsets `e_k` of the factorisation.
+    e: Vec<f64>,
+    /// `P_{k+1} e_k`.
+    pe: Vec<f64>,
     rbar: Vec<f64>,
     t: Vec<f64>,
     tc: Vec<f64>,
@@ -74,6 +79,8 @@ impl Riccati {
             w: vec![0.0; nx * nc],
             g: vec![0.0; nc * nc],
             plin: vec![0.0; (n + 1) * nx],
+            e: vec![0.0; n * nx],
+            pe: vec![0.0; n * nx],
             rbar: vec![0.0; n * nu],
             t: vec![0.0; nx],
             tc: vec![0.0; nc],
@@ -81,15 +88,27 @@ impl Riccati {
         }
     }
 
-    /// Factorises; false if some `Rbar_k` is not positive definite.
+    /// Factorises for the dynamics offsets `e` (`dx_{k+1} = A dx_k + B du_k +
+    /// e_k`, `N` blocks of `NX`), which every [`Riccati::solve`] of this
+    /// factorisation uses; false if some `Rbar_k` is not positive definite.
     #[inline]
-    pub fn factorise(&mut self, d: &LqData) -> bool {
+    pub fn factorise(&mut self, d: &LqData, e: &[f64]) -> bool {
         let (n, nx, nu) = (self.n, self.nx, self.nu);
         let (xx, xu, uu, nc) = (nx * nx, nx * nu, nu * nu, nx + nu);
+        self.e.copy_from_slice(e);
         self.p[n * xx..].copy_from_slice(&d.hq[n * xx..(n + 1) * xx]);
         for k in (0..n).rev() {
             let (head, tail) = self.p.split_at_mut((k + 1) * xx);
             let p_next = &tail[..xx];
+            self.kernels.gemv(
+                nx,
+                nx,
+                1.0,
+                p_next,
+                &e[k * nx..(k + 1) * nx],
+                0.0,
+                &mut self.pe[k * nx..(k + 1) * nx],
+            );
             let (ab, abt, range) = d.stage(k, nx, nu);
             // At k = 0 only the input columns matter (x_0 is fixed).
             let j_min = if k == 0 { nx } else { 0 };
@@ -152,9 +171,9 @@ impl Riccati {
         true
     }
 
-    /// Solves the LQ step for gradients `(gx, gu)` and dynamics offsets `e`
-    /// (`dx_{k+1} = A dx_k + B du_k + e_k`, `dx_0 = 0`), giving `dx`, `du` and
-    /// the dynamics multipliers `dpi_k = P_{k+1} dx_{k+1} + p_{k+1}`.
+    /// Solves the LQ step for gradients `(gx, gu)` and the factorisation's
+    /// dynamics offsets (`dx_0 = 0`), giving `dx`, `du` and the dynamics
+    /// multipliers `dpi_k = P_{k+1} dx_{k+1} + p_{k+1}`.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     pub fn solve(
@@ -162,7 +181,6 @@ impl Riccati {
         d: &LqData,
         gx: &[f64],
         gu: &[f64],
-        e: &[f64],
         dx: &mut [f64],
         du: &mut [f64],
         dpi: &mut [f64],
@@ -173,16 +191,12 @@ impl Riccati {
         for k in (0..n).rev() {
             let (_, abt, _) = d.stage(k, nx, nu);
             let (head, tail) = self.plin.split_at_mut((k + 1) * nx);
-            self.t.copy_from_slice(&tail[..nx]);
-            self.kernels.gemv(
-                nx,
-                nx,
-                1.0,
-                &self.p[(k + 1) * xx..(k + 2) * xx],
-                &e[k * nx..(k + 1) * nx],
-                1.0,
-                &mut self.t,
-            );
+            // t = P_{k+1} e_k + p_{k+1}.
+            self.t
+                .iter_mut()
+                .zip(&self.pe[k * nx..(k + 1) * nx])
+                .zip(&tail[..nx])
+                .for_each(|((t, pe), p)| *t = pe + p);
             // tc = [A B]' t.
             self.kernels
                 .gemv(nc, nx, 1.0, abt, &self.t, 0.0, &mut self.tc);
@@ -217,7 +231,7 @@ impl Riccati {
             solve_upper_lt(nu, l, duk);
             duk.iter_mut().for_each(|v| *v = -*v);
             let xn = &mut next[..nx];
-            xn.copy_from_slice(&e[k * nx..(k + 1) * nx]);
+            xn.copy_from_slice(&self.e[k * nx..(k + 1) * nx]);
             mul_add(nx, ab, &range[..nx], 1.0, dxk, xn);
             mul_add(nx, &ab[xx..], &range[nx..], 1.0, duk, xn);
             let pik = &mut dpi[k * nx..(k + 1) * nx];
