@@ -82,6 +82,31 @@ pub(crate) fn set_identity(n: usize, a: &mut [f64]) {
     }
 }
 
+/// `t = a'` for the `m x n` column-major `a` (`t` is `n x m`, column-major),
+/// in 4 x 4 blocks (four contiguous reads, four contiguous writes), the
+/// edges entry by entry.
+pub(crate) fn transpose(m: usize, n: usize, a: &[f64], t: &mut [f64]) {
+    let (mb, nb) = (m / 4 * 4, n / 4 * 4);
+    for j in (0..nb).step_by(4) {
+        for i in (0..mb).step_by(4) {
+            let mut c = [[0.0f64; 4]; 4];
+            for (q, cq) in c.iter_mut().enumerate() {
+                cq.copy_from_slice(&a[(j + q) * m + i..(j + q) * m + i + 4]);
+            }
+            for r in 0..4 {
+                t[(i + r) * n + j..(i + r) * n + j + 4]
+                    .copy_from_slice(&[c[0][r], c[1][r], c[2][r], c[3][r]]);
+            }
+        }
+    }
+    for j in 0..n {
+        let from = if j < nb { mb } else { 0 };
+        for i in from..m {
+            t[i * n + j] = a[j * m + i];
+        }
+    }
+}
+
 /// Whether every entry is finite.
 pub(crate) fn all_finite(x: &[f64]) -> bool {
     // `0 v` is 0 for a finite `v` and NaN otherwise; summed four lanes at a
@@ -112,6 +137,21 @@ mod tests {
                 let mut v = finite.clone();
                 v[at] = bad;
                 assert!(!all_finite(&v), "{bad} at {at}");
+            }
+        }
+    }
+
+    // Against the entry-by-entry definition, at sizes with and without edges.
+    #[test]
+    fn transpose_matches_the_definition() {
+        for (m, n) in [(4, 4), (20, 24), (13, 17), (3, 2), (1, 9), (9, 1), (8, 5)] {
+            let a: Vec<f64> = (0..m * n).map(|i| i as f64 * 0.5 - 7.0).collect();
+            let mut t = vec![f64::NAN; m * n];
+            transpose(m, n, &a, &mut t);
+            for j in 0..n {
+                for i in 0..m {
+                    assert_eq!(t[i * n + j], a[j * m + i], "{m}x{n} ({i},{j})");
+                }
             }
         }
     }

@@ -12,7 +12,7 @@ use crate::ocp::kernels::{mul_add, profile, Kernels};
 use super::recursion::{LqData, Riccati};
 use super::rows::PackedRows;
 use super::OcpQp;
-use crate::ocp::dense::{gemv_n, gemv_t};
+use crate::ocp::dense::{gemv_n, gemv_t, transpose};
 
 /// Infinity norms of the KKT residuals and the mean complementarity.
 #[derive(Debug, Clone, Copy)]
@@ -184,12 +184,12 @@ impl Kkt {
             let ab = &mut self.ab[k * nx * nc..(k + 1) * nx * nc];
             ab[..xx].copy_from_slice(&qp.a[k * xx..(k + 1) * xx]);
             ab[xx..].copy_from_slice(&qp.b[k * xu..(k + 1) * xu]);
-            let abt = &mut self.abt[k * nx * nc..(k + 1) * nx * nc];
-            for j in 0..nc {
-                self.range[k * nc + j] = profile(&ab[j * nx..(j + 1) * nx]);
-                for i in 0..nx {
-                    abt[i * nc + j] = ab[j * nx + i];
-                }
+            transpose(nx, nc, ab, &mut self.abt[k * nx * nc..(k + 1) * nx * nc]);
+            for (r, col) in self.range[k * nc..(k + 1) * nc]
+                .iter_mut()
+                .zip(ab.chunks_exact(nx))
+            {
+                *r = profile(col);
             }
         }
         self.rows.load(qp);
