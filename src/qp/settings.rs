@@ -30,7 +30,9 @@ pub struct SolverSettings {
     /// Smallest slack and multiplier of a warm start. Default `1e-4`: on the
     /// closed-loop QPs of tests/riccati_closed_loop.rs, lol 2.14 iterations on
     /// average (max 9) and standard 2.56 (max 16), against 3.09 (7) and 3.41
-    /// (11) at `1e-3`; `1e-5` saves no more (2.13, 2.51) and raises the maximum.
+    /// (11) at `1e-3`; `1e-5` saves no more (2.13, 2.51) and raises the maximum
+    /// (measured before the stall restart of the structured solver; with it,
+    /// 2.15 (max 12) and 2.57 (max 13) at `1e-4`).
     pub warm_start_floor: f64,
 }
 

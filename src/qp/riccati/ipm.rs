@@ -168,7 +168,8 @@ impl RiccatiSolver {
                 // more can cost the reduced Hessian its definiteness in
                 // rounding: the iterate is then kept if it is good enough.
                 let res = k.residuals(qp);
-                let near = res.is_finite() && converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP);
+                // (Non-finite residuals fail every comparison.)
+                let near = converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP);
                 return QpOutcome {
                     status: if near {
                         QpStatus::AlmostSolved
