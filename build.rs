@@ -59,10 +59,12 @@ fn run() -> Result<(), String> {
     }
     println!("cargo:rerun-if-changed=generated");
     let mut entries = Vec::new();
+    let mut stage_shapes = Vec::new();
     for path in json_files(&root.join("generated"))? {
         println!("cargo:rerun-if-changed=generated/{}", file_name(&path));
         if file_name(&path).ends_with(".ir.json") {
             let (view, name) = render_model(&path, "generated", &out)?;
+            stage_shapes.push(view.stage_shape);
             entries.push(render::ModelEntry {
                 name_literal: literal::string(&name),
                 type_name: view.type_name,
@@ -81,7 +83,9 @@ fn run() -> Result<(), String> {
             render_model(&path, "tests/fixtures", &fixtures_out)?;
         }
     }
-    let registry = render::ModelsTemplate { schema_version: ir::SCHEMA_VERSION, models: entries }
+    stage_shapes.sort_unstable();
+    stage_shapes.dedup();
+    let registry = render::ModelsTemplate { schema_version: ir::SCHEMA_VERSION, models: entries, stage_shapes }
         .render()
         .map_err(|e| format!("rendering models.rs: {e}"))?;
     let target = out.join("models.rs");

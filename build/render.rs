@@ -34,6 +34,8 @@ pub struct ModelsTemplate {
     pub schema_version: u64,
     /// The models, sorted by name.
     pub models: Vec<ModelEntry>,
+    /// The distinct `(NX, NU)` of the models, ascending.
+    pub stage_shapes: Vec<(usize, usize)>,
 }
 
 /// Writes `contents` to `path` unless the file already holds exactly that

@@ -15,6 +15,8 @@ pub struct ModelView {
     pub type_name: String,
     /// The model's description, safe in a comment.
     pub description: String,
+    /// `(NX, NU)`, the stage shape of its OCP.
+    pub stage_shape: (usize, usize),
     /// Every `pub const` of the module.
     pub consts: Vec<ConstView>,
     /// Compile-time checks of sizes the runtime fixes (`NREF`, ...).
@@ -168,6 +170,7 @@ pub fn model_view(ir: &ModelIr, file: &str) -> Result<ModelView, IrError> {
             literal::comment(&ir.source_hash)
         ),
         name: ir.model.clone(),
+        stage_shape: (ir.dims.nx, ir.dims.nu),
         type_name: literal::upper_camel(&ir.model),
         description: literal::comment(&ir.description),
         consts,

@@ -38,52 +38,15 @@ impl Kernels {
         Self { fma }
     }
 
+    /// Whether the AVX2 + FMA loops apply.
+    pub fn fma(self) -> bool {
+        self.fma
+    }
+
     /// The portable loops only.
     #[cfg(test)]
     pub fn portable() -> Self {
         Self { fma: false }
-    }
-
-    /// `w[:, j] = p * c[:, j]` for the `n x n` `p` and the `n x nc` `c` whose
-    /// column `j` is zero outside `range[j]`.
-    pub fn mul_profiled(
-        self,
-        n: usize,
-        nc: usize,
-        p: &[f64],
-        c: &[f64],
-        range: &[(usize, usize)],
-        w: &mut [f64],
-    ) {
-        #[cfg(target_arch = "x86_64")]
-        if self.fma {
-            // SAFETY: `fma` is set only where the CPU reports AVX2 and FMA.
-            return unsafe { x86::mul_profiled(n, nc, p, c, range, w) };
-        }
-        mul_profiled::<false>(n, nc, p, c, range, w)
-    }
-
-    /// The upper triangle, from column `j_min` on, of `g = c' w` (`nc x nc`) for
-    /// the `n x nc` `c` (column `i` zero outside `range[i]`), given `ct = c'`
-    /// (`nc x n`), and the `n x nc` `w`; a few entries below the diagonal are
-    /// written too.
-    #[allow(clippy::too_many_arguments)]
-    pub fn gram_upper(
-        self,
-        n: usize,
-        nc: usize,
-        ct: &[f64],
-        range: &[(usize, usize)],
-        w: &[f64],
-        j_min: usize,
-        g: &mut [f64],
-    ) {
-        #[cfg(target_arch = "x86_64")]
-        if self.fma {
-            // SAFETY: as in `mul_profiled`.
-            return unsafe { x86::gram_upper(n, nc, ct, range, w, j_min, g) };
-        }
-        gram_upper::<false>(n, nc, ct, range, w, j_min, g)
     }
 
     /// `out = a b` for the `m x k` `a` and the `k x n` `b` (column-major).
@@ -91,34 +54,10 @@ impl Kernels {
     pub fn gemm(self, m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
         if self.fma {
-            // SAFETY: as in `mul_profiled`.
+            // SAFETY: `fma` is set only where the CPU reports AVX2 and FMA.
             return unsafe { x86::gemm(m, n, k, a, b, out) };
         }
         gemm::<false>(m, n, k, a, b, out)
-    }
-
-    /// The symmetric `n x n` `p = q + g - y y'` (both triangles), reading only
-    /// the upper triangles of the symmetric `q` (leading dimension `n`) and
-    /// `g` (leading dimension `ldg`), for the `n x k` `y` given `yt = y'`
-    /// (`k x n`).
-    #[allow(clippy::too_many_arguments)]
-    pub fn sym_downdate(
-        self,
-        n: usize,
-        k: usize,
-        q: &[f64],
-        g: &[f64],
-        ldg: usize,
-        y: &[f64],
-        yt: &[f64],
-        p: &mut [f64],
-    ) {
-        #[cfg(target_arch = "x86_64")]
-        if self.fma {
-            // SAFETY: as in `mul_profiled`.
-            return unsafe { x86::sym_downdate(n, k, q, g, ldg, y, yt, p) };
-        }
-        sym_downdate::<false>(n, k, q, g, ldg, y, yt, p)
     }
 
     /// `y = alpha * a x + beta * y` for the `m x n` column-major `a`.
@@ -135,7 +74,7 @@ impl Kernels {
     ) {
         #[cfg(target_arch = "x86_64")]
         if self.fma {
-            // SAFETY: as in `mul_profiled`.
+            // SAFETY: as in `gemm`.
             return unsafe { x86::gemv(m, n, alpha, a, x, beta, y) };
         }
         gemv::<false>(m, n, alpha, a, x, beta, y)
@@ -147,48 +86,8 @@ mod x86 {
     //! The kernels compiled for AVX2 + FMA (callers check the CPU first).
 
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn mul_profiled(
-        n: usize,
-        nc: usize,
-        p: &[f64],
-        c: &[f64],
-        range: &[(usize, usize)],
-        w: &mut [f64],
-    ) {
-        super::mul_profiled::<true>(n, nc, p, c, range, w)
-    }
-
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) fn gram_upper(
-        n: usize,
-        nc: usize,
-        ct: &[f64],
-        range: &[(usize, usize)],
-        w: &[f64],
-        j_min: usize,
-        g: &mut [f64],
-    ) {
-        super::gram_upper::<true>(n, nc, ct, range, w, j_min, g)
-    }
-
-    #[target_feature(enable = "avx2,fma")]
     pub(super) fn gemm(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
         super::gemm::<true>(m, n, k, a, b, out)
-    }
-
-    #[target_feature(enable = "avx2,fma")]
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn sym_downdate(
-        n: usize,
-        k: usize,
-        q: &[f64],
-        g: &[f64],
-        ldg: usize,
-        y: &[f64],
-        yt: &[f64],
-        p: &mut [f64],
-    ) {
-        super::sym_downdate::<true>(n, k, q, g, ldg, y, yt, p)
     }
 
     #[target_feature(enable = "avx2,fma")]
@@ -205,8 +104,12 @@ mod x86 {
     }
 }
 
+/// `w[:, j] = p * c[:, j]` for the `n x n` `p` and the `n x nc` `c` whose
+/// column `j` is zero outside `range[j]`, with fused multiply-adds if `F`.
+/// Inlined into its caller, which picks the instruction set (and may make
+/// the dimensions constants): see `qp::riccati::recursion`.
 #[inline(always)]
-fn mul_profiled<const F: bool>(
+pub(crate) fn mul_profiled<const F: bool>(
     n: usize,
     nc: usize,
     p: &[f64],
@@ -238,8 +141,13 @@ fn mul_profiled<const F: bool>(
     }
 }
 
+/// The upper triangle, from column `j_min` on, of `g = c' w` (`nc x nc`) for
+/// the `n x nc` `c` (column `i` zero outside `range[i]`), given `ct = c'`
+/// (`nc x n`), and the `n x nc` `w`; a few entries below the diagonal are
+/// written too. Inlined as [`mul_profiled`].
 #[inline(always)]
-fn gram_upper<const F: bool>(
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn gram_upper<const F: bool>(
     n: usize,
     nc: usize,
     ct: &[f64],
@@ -272,8 +180,9 @@ fn gram_upper<const F: bool>(
     }
 }
 
+/// [`Kernels::gemm`]'s loops, with fused multiply-adds if `F`.
 #[inline(always)]
-fn gemm<const F: bool>(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
+pub(crate) fn gemm<const F: bool>(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
     let mut j = 0;
     while j < n {
         let nr = if j + 4 <= n { 4 } else { 1 };
@@ -297,9 +206,13 @@ fn gemm<const F: bool>(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: 
     }
 }
 
+/// The symmetric `n x n` `p = q + g - y y'` (both triangles), reading only
+/// the upper triangles of the symmetric `q` (leading dimension `n`) and
+/// `g` (leading dimension `ldg`), for the `n x k` `y` given `yt = y'`
+/// (`k x n`). Inlined as [`mul_profiled`].
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn sym_downdate<const F: bool>(
+pub(crate) fn sym_downdate<const F: bool>(
     n: usize,
     k: usize,
     q: &[f64],
@@ -339,8 +252,9 @@ fn sym_downdate<const F: bool>(
     }
 }
 
+/// [`Kernels::gemv`]'s loops, with fused multiply-adds if `F`.
 #[inline(always)]
-fn gemv<const F: bool>(
+pub(crate) fn gemv<const F: bool>(
     m: usize,
     n: usize,
     alpha: f64,
@@ -427,20 +341,33 @@ struct Tile<'a> {
 
 impl Tile<'_> {
     /// The `MR x NR` tile (`[column][row]`), with fused multiply-adds if `F`.
+    ///
+    /// Panics if the tile reads outside `a` or `b` (checked once, so the
+    /// inner loop carries no bounds checks).
     // `l` walks `a` by columns and every `b` column by rows at once.
     #[allow(clippy::needless_range_loop)]
     #[inline(always)]
     fn run<const MR: usize, const NR: usize, const F: bool>(&self) -> [[f64; MR]; NR] {
         let mut acc = [[0.0f64; MR]; NR];
-        let cols: [&[f64]; NR] =
-            std::array::from_fn(|t| &self.b[(self.j + t) * self.ldb..(self.j + t + 1) * self.ldb]);
-        let mut o = self.lo * self.lda + self.i;
-        for l in self.lo..self.hi {
-            let Some(al) = self.a.get(o..o + MR) else {
-                break;
-            };
+        let len = self.hi.saturating_sub(self.lo);
+        if len == 0 {
+            return acc;
+        }
+        assert!(
+            (self.hi - 1) * self.lda + self.i + MR <= self.a.len()
+                && (self.j + NR - 1) * self.ldb + self.hi <= self.b.len(),
+            "tile outside its operands"
+        );
+        let a = self.a[self.lo * self.lda + self.i..].as_ptr();
+        let b: [*const f64; NR] =
+            std::array::from_fn(|t| self.b[(self.j + t) * self.ldb + self.lo..].as_ptr());
+        for l in 0..len {
+            // SAFETY: `l < len = hi - lo`, so `a` is read below
+            // `(hi - 1) * lda + i + MR` and column `j + t` of `b` below
+            // `(j + t) * ldb + hi`, both in bounds by the assertion.
+            let al: [f64; MR] = std::array::from_fn(|r| unsafe { *a.add(l * self.lda + r) });
             for t in 0..NR {
-                let bv = cols[t][l];
+                let bv = unsafe { *b[t].add(l) };
                 for r in 0..MR {
                     acc[t][r] = if F {
                         al[r].mul_add(bv, acc[t][r])
@@ -449,7 +376,6 @@ impl Tile<'_> {
                     };
                 }
             }
-            o += self.lda;
         }
         acc
     }
@@ -517,6 +443,7 @@ impl Tile<'_> {
 }
 
 /// `y += alpha * c * v` for the `n x nk` `c` (column `j` zero outside `range[j]`).
+#[inline(always)]
 pub(crate) fn mul_add(
     n: usize,
     c: &[f64],
@@ -573,12 +500,19 @@ mod tests {
     // remainders, for the portable loops and for this CPU's kernel set.
     #[test]
     fn profiled_products_match_the_triple_loop() {
-        for kernels in [Kernels::portable(), Kernels::detect()] {
+        // (The fused loops compiled without AVX2 call the libm `fma`: the
+        // same arithmetic, slower.)
+        check_products::<false>(Kernels::portable());
+        check_products::<true>(Kernels::detect());
+    }
+
+    fn check_products<const F: bool>(kernels: Kernels) {
+        {
             for (n, nc) in [(5, 7), (8, 12), (13, 17), (3, 2), (20, 24)] {
                 let (p, _) = profiled(n, n);
                 let (c, range) = profiled(n, nc);
                 let mut w = vec![f64::NAN; n * nc];
-                kernels.mul_profiled(n, nc, &p, &c, &range, &mut w);
+                mul_profiled::<F>(n, nc, &p, &c, &range, &mut w);
                 assert!(
                     close(&w, &naive_mul(n, n, nc, &p, &c)),
                     "{kernels:?}: mul {n}x{nc}"
@@ -590,7 +524,7 @@ mod tests {
                     }
                 }
                 let mut g = vec![f64::NAN; nc * nc];
-                kernels.gram_upper(n, nc, &ct, &range, &w, 0, &mut g);
+                gram_upper::<F>(n, nc, &ct, &range, &w, 0, &mut g);
                 let full = naive_mul(nc, n, nc, &ct, &w);
                 for j in 0..nc {
                     for i in 0..=j {
@@ -623,7 +557,7 @@ mod tests {
                     }
                 }
                 let mut pd = vec![f64::NAN; n * n];
-                kernels.sym_downdate(n, k, &q, &gs, ld, &y, &yt, &mut pd);
+                sym_downdate::<F>(n, k, &q, &gs, ld, &y, &yt, &mut pd);
                 for j in 0..n {
                     for i in 0..n {
                         let (lo, hi) = (i.min(j), i.max(j));

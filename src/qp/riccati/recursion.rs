@@ -6,11 +6,31 @@
 //! With `[A B]` the stage's dynamics, `P_N = Q_N` and the stage Hessian
 //! `[Q S; S' R]`, backwards: `G = [A B]' P_{k+1} [A B]` (upper triangle, the
 //! zero runs of `A`'s and `B`'s columns skipped), `Rbar = R + G_uu = L L'`,
-//! `M = S + G_xu`, `Y = M L^-T`, `P_k = Q + G_xx - Y Y'`. The step is
-//! `du = -Rbar^-1 (M' dx + rbar)`.
+//! `M = S + G_xu`, `Y = M L^-T`, `P_k = Q + G_xx - Y Y'`, and the feedback
+//! gain `K = -Rbar^-1 M'` (stored with its transpose `K' = -Y L^-1`). The
+//! step is `du = K dx + k` with the feed-forward `k = -Rbar^-1 rbar`, which
+//! the backward pass forms, so the forward pass is one small product per
+//! stage on the chain `dx_k -> du_k -> dx_{k+1}` (no triangular solve).
+//!
+//! On CPUs with AVX2 + FMA both passes are compiled once per stage shape
+//! `(NX, NU)` of the generated models (`with_model_shapes!`), the dimensions
+//! constants, so every small loop is unrolled for them; other shapes (and
+//! other CPUs) run the same code with the dimensions read at run time.
 
-use crate::ocp::kernels::{mul_add, Kernels};
-use crate::ocp::dense::{axpy, gemv_t};
+use crate::models::with_model_shapes;
+use crate::ocp::kernels::{self, mul_add, Kernels};
+
+/// `$f::<NX, NU>(args)` for the listed shape equal to `shape`, else
+/// `$f::<0, 0>(args)` (the dimensions not constants).
+macro_rules! by_shape {
+    ($f:ident, $shape:expr, $args:tt ; $(($nx:literal, $nu:literal)),*) => {
+        match $shape {
+            $(($nx, $nu) => $f::<$nx, $nu> $args,)*
+            _ => $f::<0, 0> $args,
+        }
+    };
+}
+use crate::ocp::dense::axpy;
 
 /// Factor storage of one horizon, allocated once.
 #[derive(Debug, Clone)]
@@ -21,8 +41,13 @@ pub(crate) struct Riccati {
     nu: usize,
     p: Vec<f64>,
     l: Vec<f64>,
-    m: Vec<f64>,
+    /// Reciprocals of the diagonal of every `L_k`.
+    dinv: Vec<f64>,
     y: Vec<f64>,
+    /// `K_k'`, `N` blocks of `NX x NU`.
+    kt: Vec<f64>,
+    /// `K_k`, `N` blocks of `NU x NX`.
+    k: Vec<f64>,
     /// `Y_k'` of the stage being factorised.
     yt: Vec<f64>,
     w: Vec<f64>,
@@ -32,7 +57,8 @@ pub(crate) struct Riccati {
     e: Vec<f64>,
     /// `P_{k+1} e_k`.
     pe: Vec<f64>,
-    rbar: Vec<f64>,
+    /// The feed-forward `k_k = -Rbar_k^-1 rbar_k` of the last solve.
+    kff: Vec<f64>,
     t: Vec<f64>,
     tc: Vec<f64>,
     v: Vec<f64>,
@@ -73,15 +99,17 @@ impl Riccati {
             nu,
             p: vec![0.0; (n + 1) * nx * nx],
             l: vec![0.0; n * nu * nu],
-            m: vec![0.0; n * nx * nu],
+            dinv: vec![0.0; n * nu],
             y: vec![0.0; n * nx * nu],
+            kt: vec![0.0; n * nx * nu],
+            k: vec![0.0; n * nx * nu],
             yt: vec![0.0; nx * nu],
             w: vec![0.0; nx * nc],
             g: vec![0.0; nc * nc],
             plin: vec![0.0; (n + 1) * nx],
             e: vec![0.0; n * nx],
             pe: vec![0.0; n * nx],
-            rbar: vec![0.0; n * nu],
+            kff: vec![0.0; n * nu],
             t: vec![0.0; nx],
             tc: vec![0.0; nc],
             v: vec![0.0; nu],
@@ -93,14 +121,28 @@ impl Riccati {
     /// factorisation uses; false if some `Rbar_k` is not positive definite.
     #[inline]
     pub fn factorise(&mut self, d: &LqData, e: &[f64]) -> bool {
-        let (n, nx, nu) = (self.n, self.nx, self.nu);
+        #[cfg(target_arch = "x86_64")]
+        if self.kernels.fma() {
+            // SAFETY: `fma()` only where the CPU has AVX2 and FMA.
+            return unsafe {
+                with_model_shapes!(by_shape, factorise_avx, (self.nx, self.nu), (self, d, e))
+            };
+        }
+        self.factorise_body::<false>(d, e, self.nx, self.nu)
+    }
+
+    /// [`Riccati::factorise`] for `nx`, `nu` (constants where the caller can
+    /// make them so), with fused multiply-adds if `F`.
+    #[inline(always)]
+    fn factorise_body<const F: bool>(&mut self, d: &LqData, e: &[f64], nx: usize, nu: usize) -> bool {
+        let n = self.n;
         let (xx, xu, uu, nc) = (nx * nx, nx * nu, nu * nu, nx + nu);
         self.e.copy_from_slice(e);
         self.p[n * xx..].copy_from_slice(&d.hq[n * xx..(n + 1) * xx]);
         for k in (0..n).rev() {
             let (head, tail) = self.p.split_at_mut((k + 1) * xx);
             let p_next = &tail[..xx];
-            self.kernels.gemv(
+            kernels::gemv::<F>(
                 nx,
                 nx,
                 1.0,
@@ -112,7 +154,7 @@ impl Riccati {
             let (ab, abt, range) = d.stage(k, nx, nu);
             // At k = 0 only the input columns matter (x_0 is fixed).
             let j_min = if k == 0 { nx } else { 0 };
-            self.kernels.mul_profiled(
+            kernels::mul_profiled::<F>(
                 nx,
                 nc - j_min,
                 p_next,
@@ -120,8 +162,7 @@ impl Riccati {
                 &range[j_min..],
                 &mut self.w[j_min * nx..],
             );
-            self.kernels
-                .gram_upper(nx, nc, abt, range, &self.w, j_min, &mut self.g);
+            kernels::gram_upper::<F>(nx, nc, abt, range, &self.w, j_min, &mut self.g);
             let g = &self.g;
             let l = &mut self.l[k * uu..(k + 1) * uu];
             let hr = &d.hr[k * uu..(k + 1) * uu];
@@ -133,31 +174,46 @@ impl Riccati {
             if !cholesky(nu, l) {
                 return false;
             }
-            let m = &mut self.m[k * xu..(k + 1) * xu];
+            let dinv = &mut self.dinv[k * nu..(k + 1) * nu];
+            for (c, di) in dinv.iter_mut().enumerate() {
+                *di = 1.0 / l[c * nu + c];
+            }
+            if k == 0 {
+                // dx_0 = 0: the first stage needs only its feed-forward.
+                break;
+            }
+            // Y = M L^-T with M = S + G_xu.
+            let y = &mut self.y[k * xu..(k + 1) * xu];
             let hs = &d.hs[k * xu..(k + 1) * xu];
             for c in 0..nu {
                 let gc = &g[(nx + c) * nc..(nx + c) * nc + nx];
-                for ((mi, hi), gi) in m[c * nx..(c + 1) * nx]
+                for ((yi, hi), gi) in y[c * nx..(c + 1) * nx]
                     .iter_mut()
                     .zip(&hs[c * nx..])
                     .zip(gc)
                 {
-                    *mi = hi + gi;
+                    *yi = hi + gi;
                 }
             }
-            let y = &mut self.y[k * xu..(k + 1) * xu];
-            y.copy_from_slice(m);
-            solve_right_lt(nx, nu, l, y);
-            if k == 0 {
-                break;
+            solve_right_lt(nx, nu, l, dinv, y);
+            // K' = -Y L^-1, and K.
+            let kt = &mut self.kt[k * xu..(k + 1) * xu];
+            kt.copy_from_slice(y);
+            solve_right_l(nx, nu, l, dinv, kt);
+            let gain = &mut self.k[k * xu..(k + 1) * xu];
+            for c in 0..nu {
+                for j in 0..nx {
+                    gain[j * nu + c] = -kt[c * nx + j];
+                }
             }
+            kt.iter_mut().for_each(|v| *v = -*v);
             for c in 0..nu {
                 for j in 0..nx {
                     self.yt[j * nu + c] = y[c * nx + j];
                 }
             }
             // P_k = Q + G_xx - Y Y' (G's xx block: its first NX rows and columns).
-            self.kernels.sym_downdate(
+            kernels::sym_downdate::<F>(
                 nx,
                 nu,
                 &d.hq[k * xx..(k + 1) * xx],
@@ -185,7 +241,31 @@ impl Riccati {
         du: &mut [f64],
         dpi: &mut [f64],
     ) {
-        let (n, nx, nu) = (self.n, self.nx, self.nu);
+        let out = Step { dx, du, dpi };
+        #[cfg(target_arch = "x86_64")]
+        if self.kernels.fma() {
+            // SAFETY: `fma()` only where the CPU has AVX2 and FMA.
+            return unsafe {
+                with_model_shapes!(by_shape, solve_avx, (self.nx, self.nu), (self, d, gx, gu, out))
+            };
+        }
+        self.solve_body::<false>(d, gx, gu, out, self.nx, self.nu)
+    }
+
+    /// [`Riccati::solve`] for `nx`, `nu` (constants where the caller can make
+    /// them so), with fused multiply-adds if `F`.
+    #[inline(always)]
+    fn solve_body<const F: bool>(
+        &mut self,
+        d: &LqData,
+        gx: &[f64],
+        gu: &[f64],
+        out: Step,
+        nx: usize,
+        nu: usize,
+    ) {
+        let Step { dx, du, dpi } = out;
+        let n = self.n;
         let (xx, xu, uu, nc) = (nx * nx, nx * nu, nu * nu, nx + nu);
         self.plin[n * nx..].copy_from_slice(&gx[n * nx..(n + 1) * nx]);
         for k in (0..n).rev() {
@@ -198,25 +278,27 @@ impl Riccati {
                 .zip(&tail[..nx])
                 .for_each(|((t, pe), p)| *t = pe + p);
             // tc = [A B]' t.
-            self.kernels
-                .gemv(nc, nx, 1.0, abt, &self.t, 0.0, &mut self.tc);
-            let rb = &mut self.rbar[k * nu..(k + 1) * nu];
-            rb.iter_mut()
-                .zip(&gu[k * nu..(k + 1) * nu])
-                .zip(&self.tc[nx..])
-                .for_each(|((r, g), t)| *r = g + t);
+            kernels::gemv::<F>(nc, nx, 1.0, abt, &self.t, 0.0, &mut self.tc);
+            // rbar = gu + B' t; k_k = -Rbar^-1 rbar.
+            let kff = &mut self.kff[k * nu..(k + 1) * nu];
+            for ((f, g), t) in kff.iter_mut().zip(&gu[k * nu..(k + 1) * nu]).zip(&self.tc[nx..]) {
+                *f = g + t;
+            }
+            self.v.copy_from_slice(kff);
+            let (l, dinv) = (&self.l[k * uu..(k + 1) * uu], &self.dinv[k * nu..(k + 1) * nu]);
+            solve_lower(nu, l, dinv, kff);
+            solve_upper_lt(nu, l, dinv, kff);
+            kff.iter_mut().for_each(|v| *v = -*v);
             if k == 0 {
                 break;
             }
-            self.v.copy_from_slice(rb);
-            solve_lower(nu, &self.l[k * uu..(k + 1) * uu], &mut self.v);
+            // p_k = gx + A' t + K' rbar.
             let p = &mut head[k * nx..];
             p.iter_mut()
                 .zip(&gx[k * nx..(k + 1) * nx])
                 .zip(&self.tc[..nx])
                 .for_each(|((p, g), t)| *p = g + t);
-            self.kernels
-                .gemv(nx, nu, -1.0, &self.y[k * xu..(k + 1) * xu], &self.v, 1.0, p);
+            kernels::gemv::<F>(nx, nu, 1.0, &self.kt[k * xu..(k + 1) * xu], &self.v, 1.0, p);
         }
         dx[..nx].fill(0.0);
         for k in 0..n {
@@ -224,19 +306,17 @@ impl Riccati {
             let (prev, next) = dx.split_at_mut((k + 1) * nx);
             let dxk = &prev[k * nx..];
             let duk = &mut du[k * nu..(k + 1) * nu];
-            duk.copy_from_slice(&self.rbar[k * nu..(k + 1) * nu]);
-            gemv_t(nx, nu, 1.0, &self.m[k * xu..(k + 1) * xu], dxk, 1.0, duk);
-            let l = &self.l[k * uu..(k + 1) * uu];
-            solve_lower(nu, l, duk);
-            solve_upper_lt(nu, l, duk);
-            duk.iter_mut().for_each(|v| *v = -*v);
+            duk.copy_from_slice(&self.kff[k * nu..(k + 1) * nu]);
+            if k > 0 {
+                kernels::gemv::<F>(nu, nx, 1.0, &self.k[k * xu..(k + 1) * xu], dxk, 1.0, duk);
+            }
             let xn = &mut next[..nx];
             xn.copy_from_slice(&self.e[k * nx..(k + 1) * nx]);
             mul_add(nx, ab, &range[..nx], 1.0, dxk, xn);
             mul_add(nx, &ab[xx..], &range[nx..], 1.0, duk, xn);
             let pik = &mut dpi[k * nx..(k + 1) * nx];
             pik.copy_from_slice(&self.plin[(k + 1) * nx..(k + 2) * nx]);
-            self.kernels.gemv(
+            kernels::gemv::<F>(
                 nx,
                 nx,
                 1.0,
@@ -249,8 +329,34 @@ impl Riccati {
     }
 }
 
+/// [`Riccati::factorise`] compiled for AVX2 + FMA, for `NX x NU` stages
+/// (`0, 0`: the solver's own dimensions, not constants).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn factorise_avx<const NX: usize, const NU: usize>(r: &mut Riccati, d: &LqData, e: &[f64]) -> bool {
+    let (nx, nu) = if NX == 0 { (r.nx, r.nu) } else { (NX, NU) };
+    r.factorise_body::<true>(d, e, nx, nu)
+}
+
+/// [`Riccati::solve`] compiled for AVX2 + FMA, for `NX x NU` stages (`0,
+/// 0`: the solver's own dimensions).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn solve_avx<const NX: usize, const NU: usize>(r: &mut Riccati, d: &LqData, gx: &[f64], gu: &[f64], out: Step) {
+    let (nx, nu) = if NX == 0 { (r.nx, r.nu) } else { (NX, NU) };
+    r.solve_body::<true>(d, gx, gu, out, nx, nu)
+}
+
+/// The outputs of [`Riccati::solve`].
+struct Step<'a> {
+    dx: &'a mut [f64],
+    du: &'a mut [f64],
+    dpi: &'a mut [f64],
+}
+
 /// In-place lower Cholesky factor of the `n x n` column-major `a` (upper part
 /// left as is); false if `a` is not numerically positive definite.
+#[inline(always)]
 pub(crate) fn cholesky(n: usize, a: &mut [f64]) -> bool {
     for j in 0..n {
         let mut d = a[j * n + j];
@@ -273,10 +379,11 @@ pub(crate) fn cholesky(n: usize, a: &mut [f64]) -> bool {
     true
 }
 
-/// `x <- L^-1 x` for the lower factor in `l`.
-fn solve_lower(n: usize, l: &[f64], x: &mut [f64]) {
+/// `x <- L^-1 x` for the lower factor in `l` (`dinv` its reciprocal diagonal).
+#[inline(always)]
+fn solve_lower(n: usize, l: &[f64], dinv: &[f64], x: &mut [f64]) {
     for j in 0..n {
-        x[j] /= l[j * n + j];
+        x[j] *= dinv[j];
         let xj = x[j];
         for i in j + 1..n {
             x[i] -= l[j * n + i] * xj;
@@ -284,19 +391,21 @@ fn solve_lower(n: usize, l: &[f64], x: &mut [f64]) {
     }
 }
 
-/// `x <- L^-T x` for the lower factor in `l`.
-fn solve_upper_lt(n: usize, l: &[f64], x: &mut [f64]) {
+/// `x <- L^-T x` for the lower factor in `l` (`dinv` its reciprocal diagonal).
+#[inline(always)]
+fn solve_upper_lt(n: usize, l: &[f64], dinv: &[f64], x: &mut [f64]) {
     for j in (0..n).rev() {
         let mut s = x[j];
         for i in j + 1..n {
             s -= l[j * n + i] * x[i];
         }
-        x[j] = s / l[j * n + j];
+        x[j] = s * dinv[j];
     }
 }
 
-/// `Y <- Y L^-T` for `Y: rows x n`.
-fn solve_right_lt(rows: usize, n: usize, l: &[f64], y: &mut [f64]) {
+/// `Y <- Y L^-T` for `Y: rows x n` (`dinv` the reciprocal diagonal of `L`).
+#[inline(always)]
+fn solve_right_lt(rows: usize, n: usize, l: &[f64], dinv: &[f64], y: &mut [f64]) {
     for j in 0..n {
         for i in 0..j {
             let lji = l[i * n + j];
@@ -305,7 +414,22 @@ fn solve_right_lt(rows: usize, n: usize, l: &[f64], y: &mut [f64]) {
                 axpy(-lji, &a[i * rows..(i + 1) * rows], &mut b[..rows]);
             }
         }
-        let d = 1.0 / l[j * n + j];
-        y[j * rows..(j + 1) * rows].iter_mut().for_each(|v| *v *= d);
+        y[j * rows..(j + 1) * rows].iter_mut().for_each(|v| *v *= dinv[j]);
+    }
+}
+
+/// `Y <- Y L^-1` for `Y: rows x n` (`dinv` the reciprocal diagonal of `L`):
+/// column `j` of the result is `(y_j - sum_{i > j} x_i L_ij) / L_jj`.
+#[inline(always)]
+fn solve_right_l(rows: usize, n: usize, l: &[f64], dinv: &[f64], y: &mut [f64]) {
+    for j in (0..n).rev() {
+        for i in j + 1..n {
+            let lij = l[j * n + i];
+            if lij != 0.0 {
+                let (a, b) = y.split_at_mut(i * rows);
+                axpy(-lij, &b[..rows], &mut a[j * rows..(j + 1) * rows]);
+            }
+        }
+        y[j * rows..(j + 1) * rows].iter_mut().for_each(|v| *v *= dinv[j]);
     }
 }
