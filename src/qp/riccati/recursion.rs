@@ -18,7 +18,7 @@
 //! other CPUs) run the same code with the dimensions read at run time.
 
 use crate::models::with_model_shapes;
-use crate::ocp::kernels::{self, mul_add, Kernels};
+use crate::ocp::kernels::{self, Kernels};
 
 /// `$f::<NX, NU>(args)` for the listed shape equal to `shape`, else
 /// `$f::<0, 0>(args)` (the dimensions not constants).
@@ -302,18 +302,21 @@ impl Riccati {
         }
         dx[..nx].fill(0.0);
         for k in 0..n {
-            let (ab, _, range) = d.stage(k, nx, nu);
+            let (ab, _, _) = d.stage(k, nx, nu);
             let (prev, next) = dx.split_at_mut((k + 1) * nx);
-            let dxk = &prev[k * nx..];
+            let dxk = &prev[k * nx..(k + 1) * nx];
             let duk = &mut du[k * nu..(k + 1) * nu];
             duk.copy_from_slice(&self.kff[k * nu..(k + 1) * nu]);
             if k > 0 {
                 kernels::gemv::<F>(nu, nx, 1.0, &self.k[k * xu..(k + 1) * xu], dxk, 1.0, duk);
             }
+            // dx_{k+1} = [A B] [dx; du] + e (dense: the short profiled
+            // columns cost more in loop overhead than their zeros).
+            self.tc[..nx].copy_from_slice(dxk);
+            self.tc[nx..].copy_from_slice(duk);
             let xn = &mut next[..nx];
             xn.copy_from_slice(&self.e[k * nx..(k + 1) * nx]);
-            mul_add(nx, ab, &range[..nx], 1.0, dxk, xn);
-            mul_add(nx, &ab[xx..], &range[nx..], 1.0, duk, xn);
+            kernels::gemv::<F>(nx, nc, 1.0, ab, &self.tc, 1.0, xn);
             let pik = &mut dpi[k * nx..(k + 1) * nx];
             pik.copy_from_slice(&self.plin[(k + 1) * nx..(k + 2) * nx]);
             kernels::gemv::<F>(
