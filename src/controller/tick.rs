@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use crate::models::{Bound, DimensionError, Model, NCMD, NREF};
-use crate::ocp::{dense::all_finite, fill_stage_qp, linearise, OcpConfig};
+use crate::ocp::{dense::all_finite, linearise, with_stage_qp, OcpConfig};
 use crate::qp::QpBackend;
 
 use super::nmpc::Nmpc;
@@ -73,14 +73,15 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
         let t_asm;
         let outcome;
         if let Some((sqp, solver)) = &mut self.structured {
-            fill_stage_qp(&self.cfg, &self.data, sqp);
             if !self.guess.valid {
                 // Linearised around the measurement, not the previous solution: nothing to warm start from.
                 solver.reset();
             }
-            t_asm = Instant::now();
+            (t_asm, outcome) = with_stage_qp(&self.cfg, &mut self.data, sqp, |sqp| {
+                let t_asm = Instant::now();
+                (t_asm, solver.solve(sqp))
+            });
             timing.assemble = t_asm - t_lin;
-            outcome = solver.solve(sqp);
             timing.solve = t_asm.elapsed();
             if !outcome.status.is_usable() {
                 return Ok(self.fall_back(Failure::Solver(outcome.status), x_measured, start, timing, outcome.iterations));

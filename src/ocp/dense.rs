@@ -109,10 +109,11 @@ pub(crate) fn transpose(m: usize, n: usize, a: &[f64], t: &mut [f64]) {
 
 /// Whether every entry is finite.
 pub(crate) fn all_finite(x: &[f64]) -> bool {
-    // `0 v` is 0 for a finite `v` and NaN otherwise; summed four lanes at a
-    // time without an early exit, so the loop vectorises.
-    let mut acc = [0.0f64; 4];
-    let mut chunks = x.chunks_exact(4);
+    // `0 v` is 0 for a finite `v` and NaN otherwise; summed without an early
+    // exit, so the loop vectorises, in sixteen lanes: with four, the adds
+    // wait on each other (latency-bound, ~0.75 cycles an entry).
+    let mut acc = [0.0f64; 16];
+    let mut chunks = x.chunks_exact(16);
     for c in &mut chunks {
         for (a, v) in acc.iter_mut().zip(c) {
             *a += 0.0 * v;
@@ -129,7 +130,7 @@ mod tests {
     // Every non-finite value, alone, in the vectorised part and in the remainder.
     #[test]
     fn all_finite_finds_every_non_finite_entry() {
-        let finite: Vec<f64> = (0..11).map(|i| i as f64 * 1e300 - 3e300).collect();
+        let finite: Vec<f64> = (0..37).map(|i| i as f64 * 1e299 - 3e300).collect();
         assert!(all_finite(&finite));
         assert!(all_finite(&[]));
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {

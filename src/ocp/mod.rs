@@ -23,4 +23,4 @@ pub use grid::TimeGrid;
 pub use layout::{Block, QpLayout};
 pub use linearise::{linearise, LineariseWork};
 pub use stage_data::OcpData;
-pub use stage_qp::{fill_stage_qp, stage_qp};
+pub use stage_qp::{fill_stage_qp, stage_qp, with_stage_qp};

@@ -1,6 +1,7 @@
 //! The linearised OCP handed stage by stage to the structured QP solver
-//! ([`crate::qp::riccati`]): no condensing, no sparse matrices, only copies
-//! of the per-stage blocks and the bounds shifted by the plan.
+//! ([`crate::qp::riccati`]): no condensing, no sparse matrices, only the
+//! per-stage blocks (copied, or lent without a copy) and the bounds shifted
+//! by the plan.
 //!
 //! Box bounds of node `k`: the active input bounds (`k < N`), then the state
 //! bounds of node `k` (`k >= 1`). General rows: the active path constraints (`k < N`).
@@ -36,7 +37,6 @@ pub fn stage_qp(cfg: &OcpConfig) -> Result<OcpQp, String> {
 /// Writes every value of `qp` (shaped by [`stage_qp`]) from `data`: the deltas'
 /// QP, bounds offset by the plan (`lower - ubar`, `lower - xbar`, `lower - h`).
 pub fn fill_stage_qp(cfg: &OcpConfig, data: &OcpData, qp: &mut OcpQp) {
-    let (n, nx, nu, nh) = (cfg.horizon(), cfg.nx, cfg.nu, cfg.nh);
     qp.a.copy_from_slice(&data.a);
     qp.b.copy_from_slice(&data.b);
     qp.c.copy_from_slice(&data.gap);
@@ -46,6 +46,57 @@ pub fn fill_stage_qp(cfg: &OcpConfig, data: &OcpData, qp: &mut OcpQp) {
     qp.qx.copy_from_slice(&data.qx);
     qp.qu.copy_from_slice(&data.qu);
     qp.x0.copy_from_slice(&data.dx0);
+    fill_bounds(cfg, data, qp);
+    fill_rows(cfg, data, qp);
+}
+
+/// Runs `solve` on the QP of `data`, as [`fill_stage_qp`] writes it, without
+/// copying the stage blocks: `data`'s dynamics, cost and initial-state
+/// buffers (and its constraint Jacobians, when every path constraint is
+/// active, so that they are laid out as `qp`'s rows) are exchanged with
+/// `qp`'s (the same lengths, both shaped by `cfg`) for the call and
+/// exchanged back after it, so `data` is unchanged. The bounds, and the rows
+/// if not exchanged, are written as by [`fill_stage_qp`].
+pub fn with_stage_qp<R>(
+    cfg: &OcpConfig,
+    data: &mut OcpData,
+    qp: &mut OcpQp,
+    solve: impl FnOnce(&OcpQp) -> R,
+) -> R {
+    // All rows active: `Cx_k`, `Cu_k` are `Hx_k`, `Hu_k` (both `NH x NX`, `NH x NU`).
+    let lend_rows = qp.cx.len() == data.hx.len() && qp.cu.len() == data.hu.len();
+    fill_bounds(cfg, data, qp);
+    if !lend_rows {
+        fill_rows(cfg, data, qp);
+    }
+    exchange_blocks(data, qp, lend_rows);
+    let result = solve(qp);
+    exchange_blocks(data, qp, lend_rows);
+    result
+}
+
+/// Swaps the buffers `data` and `qp` hold in common (a pointer swap each),
+/// the constraint Jacobians if `rows`.
+fn exchange_blocks(data: &mut OcpData, qp: &mut OcpQp, rows: bool) {
+    use std::mem::swap;
+    if rows {
+        swap(&mut qp.cx, &mut data.hx);
+        swap(&mut qp.cu, &mut data.hu);
+    }
+    swap(&mut qp.a, &mut data.a);
+    swap(&mut qp.b, &mut data.b);
+    swap(&mut qp.c, &mut data.gap);
+    swap(&mut qp.q, &mut data.q);
+    swap(&mut qp.s, &mut data.s);
+    swap(&mut qp.r, &mut data.r);
+    swap(&mut qp.qx, &mut data.qx);
+    swap(&mut qp.qu, &mut data.qu);
+    swap(&mut qp.x0, &mut data.dx0);
+}
+
+/// Writes the box bounds of `qp` and the bounds of its general rows from `data`.
+fn fill_bounds(cfg: &OcpConfig, data: &OcpData, qp: &mut OcpQp) {
+    let n = cfg.horizon();
     for k in 0..=n {
         let mut o = qp.box_offset(k);
         if k < n {
@@ -68,22 +119,29 @@ pub fn fill_stage_qp(cfg: &OcpConfig, data: &OcpData, qp: &mut OcpQp) {
             }
         }
         if k < n {
-            let (o, ng) = (qp.row_offset(k), qp.ng(k));
-            let (h, hx, hu) = (data.h_k(k), data.hx_k(k), data.hu_k(k));
-            for (row, (r, b)) in cfg
-                .constraint_bounds
-                .iter()
-                .enumerate()
-                .filter(|(_, b)| is_active(b))
-                .enumerate()
-            {
-                for j in 0..nx {
-                    qp.cx_k_mut(k)[j * ng + row] = hx[j * nh + r];
-                }
-                for j in 0..nu {
-                    qp.cu_k_mut(k)[j * ng + row] = hu[j * nh + r];
-                }
+            let (o, h) = (qp.row_offset(k), data.h_k(k));
+            let active = cfg.constraint_bounds.iter().enumerate().filter(|(_, b)| is_active(b));
+            for (row, (r, b)) in active.enumerate() {
                 (qp.lower[o + row], qp.upper[o + row]) = (b.lower - h[r], b.upper - h[r]);
+            }
+        }
+    }
+}
+
+/// Writes the general rows `Cx_k`, `Cu_k` of `qp`: the active rows of `Hx_k`, `Hu_k`.
+fn fill_rows(cfg: &OcpConfig, data: &OcpData, qp: &mut OcpQp) {
+    let (nx, nu, nh) = (cfg.nx, cfg.nu, cfg.nh);
+    for k in 0..cfg.horizon() {
+        let (o, ng) = (qp.row_offset(k), qp.ng(k));
+        let (hx, hu) = (data.hx_k(k), data.hu_k(k));
+        let (cx, cu) = (&mut qp.cx[o * nx..(o + ng) * nx], &mut qp.cu[o * nu..(o + ng) * nu]);
+        let active = cfg.constraint_bounds.iter().enumerate().filter(|(_, b)| is_active(b));
+        for (row, (r, _)) in active.enumerate() {
+            for (c, hc) in cx.chunks_exact_mut(ng).zip(hx.chunks_exact(nh)) {
+                c[row] = hc[r];
+            }
+            for (c, hc) in cu.chunks_exact_mut(ng).zip(hu.chunks_exact(nh)) {
+                c[row] = hc[r];
             }
         }
     }

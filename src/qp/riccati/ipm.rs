@@ -16,9 +16,11 @@
 //! Step length: the fraction of the distance to the boundary grows as the
 //! iterate converges ([`step_fraction`], HPIPM's rule).
 //!
-//! Residuals: computed from the iterate at the start, then stepped (the
-//! linear residuals shrink by `1 - alpha`, `Kkt::stepped_residuals`); every
-//! verdict below is confirmed on residuals computed afresh from the iterate.
+//! Residuals: computed from the iterate at the start (whose states are rolled
+//! out through the dynamics, so the dynamics residual is zero there,
+//! `Kkt::start_residuals`), then stepped (the linear residuals shrink by
+//! `1 - alpha`, `Kkt::stepped_residuals`); every verdict below is confirmed
+//! on residuals computed afresh from the iterate.
 //!
 //! Convergence: stationarity within `tol_feas` times `1 + max |linear cost|`,
 //! dynamics and rows within `tol_feas` times `1 + max |data|`, and the duality
@@ -90,6 +92,9 @@ impl RiccatiSolver {
     pub fn solve(&mut self, qp: &OcpQp) -> QpOutcome {
         let start = Instant::now();
         let warm = self.warm;
+        // Loaded once: an attempt changes nothing `load` wrote (the reduced
+        // Hessian's changed entries are rewritten from `qp` by every factorisation).
+        self.kkt.load(qp);
         let mut outcome = self.solve_from_start(qp, warm, start);
         if warm && !outcome.status.is_usable() && outcome.status != QpStatus::MaxTime {
             let first = outcome.iterations;
@@ -105,11 +110,10 @@ impl RiccatiSolver {
         self.warm = false;
     }
 
-    /// One interior point run, warm or cold, its time limit counted from `start`.
+    /// One interior point run on the loaded `qp`, warm or cold, its time limit counted from `start`.
     fn solve_from_start(&mut self, qp: &OcpQp, warm: bool, start: Instant) -> QpOutcome {
         let s = &self.settings;
         let k = &mut self.kkt;
-        k.load(qp);
         if warm {
             k.warm_start(qp, s.warm_start_floor);
         } else {
@@ -117,7 +121,7 @@ impl RiccatiSolver {
         }
         let scale = k.scales(qp);
         let mut it = 0;
-        let mut res = k.residuals(qp);
+        let mut res = k.start_residuals(qp);
         // The duality gap of the last STALL_WINDOW iterations, by `it % STALL_WINDOW`.
         let mut gaps = [f64::INFINITY; STALL_WINDOW];
         // Whether `res` was computed from the iterate rather than stepped.

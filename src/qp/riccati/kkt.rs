@@ -52,6 +52,8 @@ pub(crate) struct Kkt {
     /// Number of box bounds (the first entries of every inequality array).
     nb: usize,
     active: usize,
+    /// The largest finite bound end in magnitude (of the loaded problem).
+    bound_max: f64,
     ab: Vec<f64>,
     abt: Vec<f64>,
     range: Vec<(usize, usize)>,
@@ -109,6 +111,7 @@ impl Kkt {
             nu,
             nb: qp.boxes(),
             active: 0,
+            bound_max: 0.0,
             ab: v(n * nx * (nx + nu)),
             abt: v(n * nx * (nx + nu)),
             tc: v(nx + nu),
@@ -208,11 +211,20 @@ impl Kkt {
         self.lo[nb..].copy_from_slice(&qp.lower);
         self.hi[nb..].copy_from_slice(&qp.upper);
         self.active = 0;
+        let mut bound_max = 0.0f64;
         for i in 0..self.lo.len() {
-            self.has_l[i] = self.lo[i].is_finite();
-            self.has_u[i] = self.hi[i].is_finite();
+            let (lo, hi) = (self.lo[i], self.hi[i]);
+            self.has_l[i] = lo.is_finite();
+            self.has_u[i] = hi.is_finite();
             self.active += usize::from(self.has_l[i]) + usize::from(self.has_u[i]);
+            if self.has_l[i] {
+                bound_max = bound_max.max(lo.abs());
+            }
+            if self.has_u[i] {
+                bound_max = bound_max.max(hi.abs());
+            }
         }
+        self.bound_max = bound_max;
     }
 
     /// `x_{k+1} = A x_k + B u_k + c_k` from `x_0 = x0` for the current `u`.
@@ -288,7 +300,7 @@ impl Kkt {
         }
     }
 
-    /// The tolerance scales of `qp`.
+    /// The tolerance scales of `qp` (loaded: the bounds' part is taken in [`Kkt::load`]).
     pub fn scales(&self, qp: &OcpQp) -> Scales {
         let amax = |v: &[f64]| {
             v.iter()
@@ -296,11 +308,7 @@ impl Kkt {
                 .fold(0.0f64, |m, x| m.max(x.abs()))
         };
         let cost = 1.0 + amax(&qp.qx).max(amax(&qp.qu));
-        let primal = 1.0
-            + amax(&qp.c)
-                .max(amax(&qp.x0))
-                .max(amax(&self.lo))
-                .max(amax(&self.hi));
+        let primal = 1.0 + amax(&qp.c).max(amax(&qp.x0)).max(self.bound_max);
         Scales { cost, primal }
     }
 

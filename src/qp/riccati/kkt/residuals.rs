@@ -2,16 +2,30 @@
 //! Newton step (every residual but complementarity is linear).
 
 use super::{Kkt, Residuals};
-use crate::ocp::dense::{gemv_n, gemv_t};
+use crate::ocp::dense::{dot, gemv_n};
 use crate::ocp::kernels::mul_add;
 use crate::qp::riccati::OcpQp;
 
 impl Kkt {
     /// Every residual at the current iterate (stored for the directions).
     pub fn residuals(&mut self, qp: &OcpQp) -> Residuals {
+        self.values(qp);
+        self.residuals_with(qp, false)
+    }
+
+    /// Every residual right after [`Kkt::warm_start`] or [`Kkt::cold_start`],
+    /// which leave the constraint values of the iterate computed, `u = 0`
+    /// and the states rolled out through the dynamics: the dynamics residual
+    /// is then zero (to the rounding of the roll-out) and is set so, and the
+    /// input terms are skipped; everything else is computed as by [`Kkt::residuals`].
+    pub fn start_residuals(&mut self, qp: &OcpQp) -> Residuals {
+        self.residuals_with(qp, true)
+    }
+
+    /// The residuals from the constraint values in `cw`; `start` as in [`Kkt::start_residuals`].
+    fn residuals_with(&mut self, qp: &OcpQp, start: bool) -> Residuals {
         let (n, nx, nu, nb) = (self.n, self.nx, self.nu, self.nb);
         let (xx, xu, uu, nc) = (nx * nx, nx * nu, nu * nu, nx + nu);
-        self.values(qp);
         let (mut ineq, mut comp) = (0.0f64, 0.0);
         for i in 0..self.lo.len() {
             self.rl[i] = if self.has_l[i] {
@@ -28,6 +42,8 @@ impl Kkt {
             comp += self.sl[i] * self.laml[i] + self.su[i] * self.lamu[i];
             self.row[i] = self.laml[i] - self.lamu[i];
         }
+        // A cold start's `pi` is zero: `[A B]' pi` is skipped with it.
+        let has_pi = !(start && self.pi.iter().all(|p| *p == 0.0));
         let mut stat = 0.0f64;
         let mut dyn_ = 0.0f64;
         for k in 0..=n {
@@ -43,39 +59,52 @@ impl Kkt {
             }
             if k < n {
                 let ru = &mut self.rdu[k * nu..(k + 1) * nu];
-                let (ab, range) = (
-                    &self.ab[k * nx * nc..(k + 1) * nx * nc],
-                    &self.range[k * nc..(k + 1) * nc],
-                );
-                let uk = &self.u[k * nu..(k + 1) * nu];
-                let pik = &self.pi[k * nx..(k + 1) * nx];
-                gemv_n(nx, nu, 1.0, &qp.s[k * xu..(k + 1) * xu], uk, 1.0, rx);
-                self.kernels.gemv(
-                    nc,
-                    nx,
-                    1.0,
-                    &self.abt[k * nx * nc..(k + 1) * nx * nc],
-                    pik,
-                    0.0,
-                    &mut self.tc,
-                );
-                rx.iter_mut().zip(&self.tc[..nx]).for_each(|(r, t)| *r += t);
                 ru.copy_from_slice(&qp.qu[k * nu..(k + 1) * nu]);
-                ru.iter_mut().zip(&self.tc[nx..]).for_each(|(r, t)| *r += t);
-                gemv_n(nu, nu, 1.0, &qp.r[k * uu..(k + 1) * uu], uk, 1.0, ru);
-                gemv_t(nx, nu, 1.0, &qp.s[k * xu..(k + 1) * xu], xk, 1.0, ru);
+                let uk = &self.u[k * nu..(k + 1) * nu];
+                let sk = &qp.s[k * xu..(k + 1) * xu];
+                // rx += S u, ru += S' x + R u, one pass over S's columns.
+                for ((r, col), &uj) in ru.iter_mut().zip(sk.chunks_exact(nx)).zip(uk) {
+                    *r += dot(col, xk);
+                    if !start && uj != 0.0 {
+                        rx.iter_mut().zip(col).for_each(|(r, c)| *r += uj * c);
+                    }
+                }
+                if !start {
+                    gemv_n(nu, nu, 1.0, &qp.r[k * uu..(k + 1) * uu], uk, 1.0, ru);
+                }
+                if has_pi {
+                    self.kernels.gemv(
+                        nc,
+                        nx,
+                        1.0,
+                        &self.abt[k * nx * nc..(k + 1) * nx * nc],
+                        &self.pi[k * nx..(k + 1) * nx],
+                        0.0,
+                        &mut self.tc,
+                    );
+                    rx.iter_mut().zip(&self.tc[..nx]).for_each(|(r, t)| *r += t);
+                    ru.iter_mut().zip(&self.tc[nx..]).for_each(|(r, t)| *r += t);
+                }
                 Self::add_transposed(qp, &self.rows, nb, k, &self.row, rx, ru, -1.0);
                 stat = ru.iter().fold(stat, |m, v| m.max(v.abs()));
                 // e_k = A x_k + B u_k + c_k - x_{k+1}: the step's
                 // dx_{k+1} = A dx_k + B du_k + e_k closes the gap.
                 let e = &mut self.e[k * nx..(k + 1) * nx];
-                e.iter_mut()
-                    .zip(&qp.c[k * nx..(k + 1) * nx])
-                    .zip(&self.x[(k + 1) * nx..(k + 2) * nx])
-                    .for_each(|((v, c), xn)| *v = c - xn);
-                mul_add(nx, ab, &range[..nx], 1.0, xk, e);
-                mul_add(nx, &ab[xx..], &range[nx..], 1.0, uk, e);
-                dyn_ = e.iter().fold(dyn_, |m, v| m.max(v.abs()));
+                if start {
+                    e.fill(0.0);
+                } else {
+                    let (ab, range) = (
+                        &self.ab[k * nx * nc..(k + 1) * nx * nc],
+                        &self.range[k * nc..(k + 1) * nc],
+                    );
+                    e.iter_mut()
+                        .zip(&qp.c[k * nx..(k + 1) * nx])
+                        .zip(&self.x[(k + 1) * nx..(k + 2) * nx])
+                        .for_each(|((v, c), xn)| *v = c - xn);
+                    mul_add(nx, ab, &range[..nx], 1.0, xk, e);
+                    mul_add(nx, &ab[xx..], &range[nx..], 1.0, uk, e);
+                    dyn_ = e.iter().fold(dyn_, |m, v| m.max(v.abs()));
+                }
             } else {
                 Self::add_transposed(qp, &self.rows, nb, k, &self.row, rx, &mut [], -1.0);
             }
