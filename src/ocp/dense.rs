@@ -86,22 +86,27 @@ pub(crate) fn set_identity(n: usize, a: &mut [f64]) {
 /// in 4 x 4 blocks (four contiguous reads, four contiguous writes), the
 /// edges entry by entry.
 pub(crate) fn transpose(m: usize, n: usize, a: &[f64], t: &mut [f64]) {
-    let (mb, nb) = (m / 4 * 4, n / 4 * 4);
-    for j in (0..nb).step_by(4) {
-        for i in (0..mb).step_by(4) {
-            let mut c = [[0.0f64; 4]; 4];
-            for (q, cq) in c.iter_mut().enumerate() {
-                cq.copy_from_slice(&a[(j + q) * m + i..(j + q) * m + i + 4]);
-            }
+    let (a, t) = (&a[..m * n], &mut t[..m * n]);
+    let mb = m / 4 * 4;
+    let mut j = 0;
+    while j + 4 <= n {
+        let col = |q: usize| a[(j + q) * m..(j + q + 1) * m].chunks_exact(4);
+        let blocks = col(0).zip(col(1)).zip(col(2)).zip(col(3));
+        for (b, (((c0, c1), c2), c3)) in blocks.enumerate() {
             for r in 0..4 {
-                t[(i + r) * n + j..(i + r) * n + j + 4]
-                    .copy_from_slice(&[c[0][r], c[1][r], c[2][r], c[3][r]]);
+                let o = (4 * b + r) * n + j;
+                t[o..o + 4].copy_from_slice(&[c0[r], c1[r], c2[r], c3[r]]);
             }
         }
+        for i in mb..m {
+            for q in 0..4 {
+                t[i * n + j + q] = a[(j + q) * m + i];
+            }
+        }
+        j += 4;
     }
-    for j in 0..n {
-        let from = if j < nb { mb } else { 0 };
-        for i in from..m {
+    for j in j..n {
+        for i in 0..m {
             t[i * n + j] = a[j * m + i];
         }
     }

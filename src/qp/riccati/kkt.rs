@@ -240,7 +240,9 @@ impl Kkt {
             let (prev, next) = self.x.split_at_mut((k + 1) * nx);
             let xn = &mut next[..nx];
             xn.copy_from_slice(&qp.c[k * nx..(k + 1) * nx]);
-            mul_add(nx, ab, &range[..nx], 1.0, &prev[k * nx..], xn);
+            self.kernels
+                .gemv(nx, nx, 1.0, &ab[..nx * nx], &prev[k * nx..(k + 1) * nx], 1.0, xn);
+            // (`u` is zero at both starts: the zero inputs' columns are skipped.)
             mul_add(
                 nx,
                 &ab[nx * nx..],

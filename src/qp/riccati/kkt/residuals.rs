@@ -3,7 +3,6 @@
 
 use super::{Kkt, Residuals};
 use crate::ocp::dense::{dot, gemv_n};
-use crate::ocp::kernels::mul_add;
 use crate::qp::riccati::OcpQp;
 
 impl Kkt {
@@ -93,16 +92,13 @@ impl Kkt {
                 if start {
                     e.fill(0.0);
                 } else {
-                    let (ab, range) = (
-                        &self.ab[k * nx * nc..(k + 1) * nx * nc],
-                        &self.range[k * nc..(k + 1) * nc],
-                    );
+                    let ab = &self.ab[k * nx * nc..(k + 1) * nx * nc];
                     e.iter_mut()
                         .zip(&qp.c[k * nx..(k + 1) * nx])
                         .zip(&self.x[(k + 1) * nx..(k + 2) * nx])
                         .for_each(|((v, c), xn)| *v = c - xn);
-                    mul_add(nx, ab, &range[..nx], 1.0, xk, e);
-                    mul_add(nx, &ab[xx..], &range[nx..], 1.0, uk, e);
+                    self.kernels.gemv(nx, nx, 1.0, &ab[..xx], xk, 1.0, e);
+                    self.kernels.gemv(nx, nu, 1.0, &ab[xx..], uk, 1.0, e);
                     dyn_ = e.iter().fold(dyn_, |m, v| m.max(v.abs()));
                 }
             } else {
