@@ -19,7 +19,8 @@ pub struct Nmpc<M: Model, B: QpBackend = ClarabelBackend> {
     pub(crate) assembler: QpAssembler,
     pub(crate) qp: QpProblem,
     pub(crate) backend: B,
-    /// The stage-wise QP and its solver under [`QpFormulation::Riccati`] (then `backend` is unused).
+    /// The stage-wise QP and its solver under [`QpFormulation::Riccati`] (then `backend` is unused);
+    /// the QP's stage blocks are the linearisation's, lent for each solve ([`crate::ocp::with_stage_qp`]).
     pub(crate) structured: Option<(OcpQp, RiccatiSolver)>,
     /// The current plan.
     pub(crate) plan: Plan,
