@@ -86,22 +86,27 @@ pub(crate) fn set_identity(n: usize, a: &mut [f64]) {
 /// in 4 x 4 blocks (four contiguous reads, four contiguous writes), the
 /// edges entry by entry.
 pub(crate) fn transpose(m: usize, n: usize, a: &[f64], t: &mut [f64]) {
-    let (mb, nb) = (m / 4 * 4, n / 4 * 4);
-    for j in (0..nb).step_by(4) {
-        for i in (0..mb).step_by(4) {
-            let mut c = [[0.0f64; 4]; 4];
-            for (q, cq) in c.iter_mut().enumerate() {
-                cq.copy_from_slice(&a[(j + q) * m + i..(j + q) * m + i + 4]);
-            }
+    let (a, t) = (&a[..m * n], &mut t[..m * n]);
+    let mb = m / 4 * 4;
+    let mut j = 0;
+    while j + 4 <= n {
+        let col = |q: usize| a[(j + q) * m..(j + q + 1) * m].chunks_exact(4);
+        let blocks = col(0).zip(col(1)).zip(col(2)).zip(col(3));
+        for (b, (((c0, c1), c2), c3)) in blocks.enumerate() {
             for r in 0..4 {
-                t[(i + r) * n + j..(i + r) * n + j + 4]
-                    .copy_from_slice(&[c[0][r], c[1][r], c[2][r], c[3][r]]);
+                let o = (4 * b + r) * n + j;
+                t[o..o + 4].copy_from_slice(&[c0[r], c1[r], c2[r], c3[r]]);
             }
         }
+        for i in mb..m {
+            for q in 0..4 {
+                t[i * n + j + q] = a[(j + q) * m + i];
+            }
+        }
+        j += 4;
     }
-    for j in 0..n {
-        let from = if j < nb { mb } else { 0 };
-        for i in from..m {
+    for j in j..n {
+        for i in 0..m {
             t[i * n + j] = a[j * m + i];
         }
     }
@@ -109,10 +114,11 @@ pub(crate) fn transpose(m: usize, n: usize, a: &[f64], t: &mut [f64]) {
 
 /// Whether every entry is finite.
 pub(crate) fn all_finite(x: &[f64]) -> bool {
-    // `0 v` is 0 for a finite `v` and NaN otherwise; summed four lanes at a
-    // time without an early exit, so the loop vectorises.
-    let mut acc = [0.0f64; 4];
-    let mut chunks = x.chunks_exact(4);
+    // `0 v` is 0 for a finite `v` and NaN otherwise; summed without an early
+    // exit, so the loop vectorises, in sixteen lanes: with four, the adds
+    // wait on each other (latency-bound, ~0.75 cycles an entry).
+    let mut acc = [0.0f64; 16];
+    let mut chunks = x.chunks_exact(16);
     for c in &mut chunks {
         for (a, v) in acc.iter_mut().zip(c) {
             *a += 0.0 * v;
@@ -129,7 +135,7 @@ mod tests {
     // Every non-finite value, alone, in the vectorised part and in the remainder.
     #[test]
     fn all_finite_finds_every_non_finite_entry() {
-        let finite: Vec<f64> = (0..11).map(|i| i as f64 * 1e300 - 3e300).collect();
+        let finite: Vec<f64> = (0..37).map(|i| i as f64 * 1e299 - 3e300).collect();
         assert!(all_finite(&finite));
         assert!(all_finite(&[]));
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
