@@ -35,6 +35,7 @@ pub(crate) fn gemm_tn(m: usize, n: usize, k: usize, alpha: f64, a: &[f64], b: &[
 }
 
 /// `y = alpha * a * x + beta * y` with `a: m x n`.
+#[inline]
 pub(crate) fn gemv_n(m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], beta: f64, y: &mut [f64]) {
     scale(beta, &mut y[..m]);
     for (j, &xj) in x[..n].iter().enumerate() {
@@ -46,6 +47,7 @@ pub(crate) fn gemv_n(m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], beta:
 }
 
 /// `y = alpha * a^T * x + beta * y` with `a: m x n` (so `x: m`, `y: n`).
+#[inline]
 pub(crate) fn gemv_t(m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], beta: f64, y: &mut [f64]) {
     for (j, yj) in y[..n].iter_mut().enumerate() {
         let d = dot(&a[j * m..(j + 1) * m], &x[..m]);
@@ -54,6 +56,7 @@ pub(crate) fn gemv_t(m: usize, n: usize, alpha: f64, a: &[f64], x: &[f64], beta:
 }
 
 /// `y += s * x`.
+#[inline]
 pub(crate) fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
         *yi += s * xi;
@@ -61,6 +64,7 @@ pub(crate) fn axpy(s: f64, x: &[f64], y: &mut [f64]) {
 }
 
 /// `x *= s` (`s = 0` writes exact zeros, so non-finite garbage is cleared).
+#[inline]
 pub(crate) fn scale(s: f64, x: &mut [f64]) {
     if s == 0.0 {
         x.fill(0.0);
@@ -70,6 +74,7 @@ pub(crate) fn scale(s: f64, x: &mut [f64]) {
 }
 
 /// Inner product.
+#[inline]
 pub(crate) fn dot(x: &[f64], y: &[f64]) -> f64 {
     x.iter().zip(y).map(|(a, b)| a * b).sum()
 }

@@ -18,19 +18,8 @@
 //! other CPUs) run the same code with the dimensions read at run time.
 
 use crate::models::with_model_shapes;
-use crate::ocp::kernels::{self, Kernels};
-
-/// `$f::<NX, NU>(args)` for the listed shape equal to `shape`, else
-/// `$f::<0, 0>(args)` (the dimensions not constants).
-macro_rules! by_shape {
-    ($f:ident, $shape:expr, $args:tt ; $(($nx:literal, $nu:literal)),*) => {
-        match $shape {
-            $(($nx, $nu) => $f::<$nx, $nu> $args,)*
-            _ => $f::<0, 0> $args,
-        }
-    };
-}
 use crate::ocp::dense::axpy;
+use crate::ocp::kernels::{self, Kernels};
 
 /// Factor storage of one horizon, allocated once.
 #[derive(Debug, Clone)]

@@ -2,7 +2,9 @@
 //! Newton step (every residual but complementarity is linear).
 
 use super::{Kkt, Residuals};
+use crate::models::with_model_shapes;
 use crate::ocp::dense::{dot, gemv_n};
+use crate::ocp::kernels;
 use crate::qp::riccati::OcpQp;
 
 impl Kkt {
@@ -23,7 +25,21 @@ impl Kkt {
 
     /// The residuals from the constraint values in `cw`; `start` as in [`Kkt::start_residuals`].
     fn residuals_with(&mut self, qp: &OcpQp, start: bool) -> Residuals {
-        let (n, nx, nu, nb) = (self.n, self.nx, self.nu, self.nb);
+        #[cfg(target_arch = "x86_64")]
+        if self.kernels.fma() {
+            // SAFETY: `fma()` only where the CPU has AVX2 and FMA.
+            return unsafe {
+                with_model_shapes!(by_shape, residuals_avx, (self.nx, self.nu), (self, qp, start))
+            };
+        }
+        self.residuals_body::<false>(qp, start, self.nx, self.nu)
+    }
+
+    /// [`Kkt::residuals_with`] for `nx`, `nu` (constants where the caller can
+    /// make them so), with fused multiply-adds if `F`.
+    #[inline(always)]
+    fn residuals_body<const F: bool>(&mut self, qp: &OcpQp, start: bool, nx: usize, nu: usize) -> Residuals {
+        let (n, nb) = (self.n, self.nb);
         let (xx, xu, uu, nc) = (nx * nx, nx * nu, nu * nu, nx + nu);
         let (mut ineq, mut comp) = (0.0f64, 0.0);
         for i in 0..self.lo.len() {
@@ -49,8 +65,7 @@ impl Kkt {
             let xk = &self.x[k * nx..(k + 1) * nx];
             let rx = &mut self.rdx[k * nx..(k + 1) * nx];
             rx.copy_from_slice(&qp.qx[k * nx..(k + 1) * nx]);
-            self.kernels
-                .gemv(nx, nx, 1.0, &qp.q[k * xx..(k + 1) * xx], xk, 1.0, rx);
+            kernels::gemv::<F>(nx, nx, 1.0, &qp.q[k * xx..(k + 1) * xx], xk, 1.0, rx);
             if k > 0 {
                 rx.iter_mut()
                     .zip(&self.pi[(k - 1) * nx..k * nx])
@@ -72,7 +87,7 @@ impl Kkt {
                     gemv_n(nu, nu, 1.0, &qp.r[k * uu..(k + 1) * uu], uk, 1.0, ru);
                 }
                 if has_pi {
-                    self.kernels.gemv(
+                    kernels::gemv::<F>(
                         nc,
                         nx,
                         1.0,
@@ -97,8 +112,8 @@ impl Kkt {
                         .zip(&qp.c[k * nx..(k + 1) * nx])
                         .zip(&self.x[(k + 1) * nx..(k + 2) * nx])
                         .for_each(|((v, c), xn)| *v = c - xn);
-                    self.kernels.gemv(nx, nx, 1.0, &ab[..xx], xk, 1.0, e);
-                    self.kernels.gemv(nx, nu, 1.0, &ab[xx..], uk, 1.0, e);
+                    kernels::gemv::<F>(nx, nx, 1.0, &ab[..xx], xk, 1.0, e);
+                    kernels::gemv::<F>(nx, nu, 1.0, &ab[xx..], uk, 1.0, e);
                     dyn_ = e.iter().fold(dyn_, |m, v| m.max(v.abs()));
                 }
             } else {
@@ -154,4 +169,13 @@ impl Kkt {
         }
     }
 
+}
+
+/// [`Kkt::residuals_with`] compiled for AVX2 + FMA, for `NX x NU` stages
+/// (`0, 0`: the iterate's own dimensions).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn residuals_avx<const NX: usize, const NU: usize>(k: &mut Kkt, qp: &OcpQp, start: bool) -> Residuals {
+    let (nx, nu) = if NX == 0 { (k.nx, k.nu) } else { (NX, NU) };
+    k.residuals_body::<true>(qp, start, nx, nu)
 }
