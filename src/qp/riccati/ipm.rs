@@ -180,7 +180,7 @@ impl RiccatiSolver {
                 };
             }
             // Predictor (affine) step.
-            k.direction(qp, 0.0, false);
+            k.direction(0.0, false);
             let alpha_aff = k.max_step(1.0);
             let mu_aff = k.mu_after(alpha_aff);
             let sigma = if res.mu > 0.0 {
@@ -190,7 +190,7 @@ impl RiccatiSolver {
             };
             k.keep_affine();
             // Corrector step.
-            k.direction(qp, sigma * res.mu, true);
+            k.direction(sigma * res.mu, true);
             // The fraction applies to the distance to the boundary: a full
             // step stays full when the boundary lies beyond it.
             let fraction = step_fraction(res.mu);

@@ -7,6 +7,8 @@
 //! a diagonal entry to the reduced Hessian and reads one variable; a general
 //! row adds `C' d C` and reads `C w`.
 
+mod boxes;
+mod lanes;
 mod newton;
 mod residuals;
 mod step;
@@ -17,6 +19,7 @@ use super::rows::PackedRows;
 use super::OcpQp;
 use crate::ocp::dense::transpose;
 use crate::ocp::kernels::{mul_add, profile, Kernels};
+use boxes::BoxMap;
 
 /// Infinity norms of the KKT residuals and the mean complementarity.
 #[derive(Debug, Clone, Copy)]
@@ -86,14 +89,24 @@ pub(crate) struct Kkt {
     dlamu: Vec<f64>,
     aff: [Vec<f64>; 4],
     row: Vec<f64>,
+    /// `1 / s` and `1 / lam` at the finite ends, 0 at the infinite ones (set by `factorise`).
+    inv_sl: Vec<f64>,
+    inv_su: Vec<f64>,
+    inv_laml: Vec<f64>,
+    inv_lamu: Vec<f64>,
+    /// The largest `-d / v` over the slacks and multipliers `v` of the last
+    /// direction (0 if none tightens): the largest step is its reciprocal.
+    ratio: f64,
+    /// `sum s lam`, `sum (s dlam + lam ds)`, `sum ds dlam` of the last direction.
+    comp_poly: [f64; 3],
+    /// `sum s lam` after the last `take_step`.
+    comp: f64,
+    /// The box bounds by kind of variable.
+    boxes: BoxMap,
     /// `[A B]' v` scratch.
     tc: Vec<f64>,
     /// The general rows, packed to the columns they read.
     rows: PackedRows,
-    /// One node's packed row columns scaled by the rows' weights, `diag(d) C`.
-    weighted: Vec<f64>,
-    /// Per node (`NX + NU` slots, `w_k = [x_k; u_k]`), whether the entry has a box bound.
-    boxed: Vec<bool>,
     riccati: Riccati,
 }
 
@@ -113,15 +126,6 @@ impl Kkt {
             abt: v(n * nx * (nx + nu)),
             tc: v(nx + nu),
             rows: PackedRows::new(qp),
-            weighted: v(qp.rows() * (nx + nu)),
-            boxed: (0..=n)
-                .flat_map(|k| {
-                    (0..nx + nu).map(move |j| {
-                        let i = if j < nx { nu + j } else { j - nx };
-                        qp.box_index(k).contains(&i)
-                    })
-                })
-                .collect(),
             range: vec![(0, 0); n * (nx + nu)],
             x: v((n + 1) * nx),
             u: v(n * nu),
@@ -154,6 +158,14 @@ impl Kkt {
             dlamu: v(m),
             aff: [v(m), v(m), v(m), v(m)],
             row: v(m),
+            inv_sl: v(m),
+            inv_su: v(m),
+            inv_laml: v(m),
+            inv_lamu: v(m),
+            ratio: 0.0,
+            comp_poly: [0.0; 3],
+            comp: 0.0,
+            boxes: BoxMap::new(qp),
             riccati: Riccati::new(n, nx, nu),
         }
     }
@@ -307,30 +319,16 @@ impl Kkt {
     /// `out` = the values of every inequality for the step `(x, u)`: boxes read
     /// their variable, rows `Cx x + Cu u`.
     fn constraint_values(
-        qp: &OcpQp,
+        boxes: &BoxMap,
         rows: &PackedRows,
         nb: usize,
         x: &[f64],
         u: &[f64],
         out: &mut [f64],
     ) {
-        let (n, nx, nu) = (qp.horizon(), qp.nx(), qp.nu());
-        for k in 0..=n {
-            let o = qp.box_offset(k);
-            for (v, &i) in out[o..o + qp.nb(k)].iter_mut().zip(qp.box_index(k)) {
-                *v = if i < nu {
-                    u[k * nu + i]
-                } else {
-                    x[k * nx + i - nu]
-                };
-            }
-            let (o, ng) = (nb + qp.row_offset(k), qp.ng(k));
-            if ng == 0 {
-                continue;
-            }
-            let uk = if k < n { &u[k * nu..(k + 1) * nu] } else { &[][..] };
-            rows.values(k, &x[k * nx..(k + 1) * nx], uk, &mut out[o..o + ng]);
-        }
+        let (b, g) = out.split_at_mut(nb);
+        boxes.gather(x, u, b);
+        rows.values_all(x, u, g);
     }
 
     /// `gx += C' v`, `gu += C' v` over every inequality of node `k` (`v` over all inequalities).
@@ -358,8 +356,10 @@ impl Kkt {
         rows.add_transposed(k, &v[o..o + ng], alpha, gx, gu);
     }
 
-    fn values(&mut self, qp: &OcpQp) {
-        Self::constraint_values(qp, &self.rows, self.nb, &self.x, &self.u, &mut self.cw);
+    /// `cw` = the values of every inequality at the iterate (`_qp`: the
+    /// problem `load` read, whose layout `boxes` and `rows` hold).
+    fn values(&mut self, _qp: &OcpQp) {
+        Self::constraint_values(&self.boxes, &self.rows, self.nb, &self.x, &self.u, &mut self.cw);
     }
 
     /// The largest bound multiplier.

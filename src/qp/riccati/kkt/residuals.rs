@@ -103,19 +103,13 @@ impl Kkt {
     /// residuals were `before`, without recomputing them: every equation but
     /// complementarity is linear and the Newton direction solves it, so the
     /// stored stationarity, dynamics and slack residuals shrink by `1 - alpha`
-    /// (to rounding); the complementarity is summed afresh.
+    /// (to rounding); the complementarity is the one `take_step` summed.
     pub fn stepped_residuals(&mut self, before: &Residuals, alpha: f64) -> Residuals {
         let f = 1.0 - alpha;
         for v in [&mut self.rl, &mut self.ru, &mut self.rdx, &mut self.rdu, &mut self.e] {
             v.iter_mut().for_each(|r| *r *= f);
         }
-        let comp: f64 = self
-            .sl
-            .iter()
-            .zip(&self.laml)
-            .zip(self.su.iter().zip(&self.lamu))
-            .map(|((sl, ll), (su, lu))| sl * ll + su * lu)
-            .sum();
+        let comp = self.comp;
         Residuals {
             stat: f * before.stat,
             dyn_: f * before.dyn_,
@@ -128,5 +122,4 @@ impl Kkt {
             gap: comp,
         }
     }
-
 }

@@ -1,53 +1,41 @@
 //! Step lengths along a Newton direction and the update of the iterate.
 
+use super::lanes::dot;
 use super::Kkt;
+use crate::ocp::dense::all_finite;
 
 impl Kkt {
-    /// The largest step in `[0, cap]` keeping every slack and multiplier nonnegative.
+    /// The largest step in `[0, cap]` keeping every slack and multiplier
+    /// nonnegative along the last [`Kkt::direction`].
     pub fn max_step(&self, cap: f64) -> f64 {
-        let mut alpha = cap;
-        for (v, d) in [
-            (&self.sl, &self.dsl),
-            (&self.su, &self.dsu),
-            (&self.laml, &self.dlaml),
-            (&self.lamu, &self.dlamu),
-        ] {
-            for (vi, di) in v.iter().zip(d.iter()) {
-                // Divides only where the bound tightens (`v + alpha d < 0`).
-                if *di < 0.0 && alpha * -di > *vi {
-                    alpha = -vi / di;
-                }
-            }
+        // ratio = max -d / v over the entries that tighten (`d < 0`), 0 if none.
+        if self.ratio * cap > 1.0 {
+            1.0 / self.ratio
+        } else {
+            cap
         }
-        alpha
     }
 
-    /// Mean complementarity after a step of `alpha`.
+    /// Mean complementarity after a step of `alpha` along the last [`Kkt::direction`].
     pub fn mu_after(&self, alpha: f64) -> f64 {
         if self.active == 0 {
             return 0.0;
         }
-        let mut sum = 0.0;
-        for i in 0..self.sl.len() {
-            if self.has_l[i] {
-                sum += (self.sl[i] + alpha * self.dsl[i]) * (self.laml[i] + alpha * self.dlaml[i]);
-            }
-            if self.has_u[i] {
-                sum += (self.su[i] + alpha * self.dsu[i]) * (self.lamu[i] + alpha * self.dlamu[i]);
-            }
-        }
-        sum / self.active as f64
+        let [c0, c1, c2] = self.comp_poly;
+        (c0 + alpha * (c1 + alpha * c2)) / self.active as f64
     }
 
-    /// Stores the current direction's slack and multiplier parts as the affine one.
+    /// Keeps the current direction's slack and multiplier parts as the affine
+    /// one (by swapping buffers: the next direction overwrites every entry).
     pub fn keep_affine(&mut self) {
-        self.aff[0].copy_from_slice(&self.dsl);
-        self.aff[1].copy_from_slice(&self.dsu);
-        self.aff[2].copy_from_slice(&self.dlaml);
-        self.aff[3].copy_from_slice(&self.dlamu);
+        std::mem::swap(&mut self.aff[0], &mut self.dsl);
+        std::mem::swap(&mut self.aff[1], &mut self.dsu);
+        std::mem::swap(&mut self.aff[2], &mut self.dlaml);
+        std::mem::swap(&mut self.aff[3], &mut self.dlamu);
     }
 
-    /// Moves the iterate by `alpha` along the direction; false if it is not finite.
+    /// Moves the iterate by `alpha` along the direction; false if it is not
+    /// finite. Also sums the new complementarity for [`Kkt::stepped_residuals`].
     pub fn take_step(&mut self, alpha: f64) -> bool {
         let pairs: [(&mut Vec<f64>, &Vec<f64>); 7] = [
             (&mut self.x, &self.dx),
@@ -60,11 +48,12 @@ impl Kkt {
         ];
         let mut finite = true;
         for (v, d) in pairs {
-            for (vi, di) in v.iter_mut().zip(d.iter()) {
-                *vi += alpha * di;
-                finite &= vi.is_finite();
-            }
+            v.iter_mut()
+                .zip(d.iter())
+                .for_each(|(v, d)| *v += alpha * d);
+            finite &= all_finite(v);
         }
+        self.comp = dot(&self.sl, &self.laml) + dot(&self.su, &self.lamu);
         finite
     }
 }
