@@ -8,6 +8,7 @@
 //! row adds `C' d C` and reads `C w`.
 
 mod boxes;
+mod ends;
 mod lanes;
 mod newton;
 mod residuals;

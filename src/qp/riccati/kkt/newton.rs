@@ -9,8 +9,7 @@
 //! [`Kkt::factorise`]: the reciprocals of the slacks and multipliers, which
 //! both directions and both step lengths use.
 
-use super::lanes::{dot, max_ratio};
-use super::Kkt;
+use super::{ends, Kkt};
 use crate::qp::riccati::recursion::LqData;
 use crate::qp::riccati::OcpQp;
 
@@ -43,21 +42,27 @@ impl Kkt {
     /// The reciprocals of the slacks and multipliers at the finite ends (0 at
     /// the infinite ones) and the reduced-Hessian weights `lam/s` into `row`.
     fn invert(&mut self) {
-        let m = self.lo.len();
-        let (has_l, has_u) = (&self.has_l[..m], &self.has_u[..m]);
-        let (sl, su) = (&self.sl[..m], &self.su[..m]);
-        let (laml, lamu) = (&self.laml[..m], &self.lamu[..m]);
-        let (isl, isu) = (&mut self.inv_sl[..m], &mut self.inv_su[..m]);
-        let (ill, ilu) = (&mut self.inv_laml[..m], &mut self.inv_lamu[..m]);
-        let row = &mut self.row[..m];
-        for i in 0..m {
-            let (l, u) = (has_l[i], has_u[i]);
-            isl[i] = if l { 1.0 / sl[i] } else { 0.0 };
-            isu[i] = if u { 1.0 / su[i] } else { 0.0 };
-            ill[i] = if l { 1.0 / laml[i] } else { 0.0 };
-            ilu[i] = if u { 1.0 / lamu[i] } else { 0.0 };
-            row[i] = laml[i] * isl[i] + lamu[i] * isu[i];
-        }
+        ends::invert(
+            &self.has_l,
+            &self.sl,
+            &self.laml,
+            &mut self.inv_sl,
+            &mut self.inv_laml,
+        );
+        ends::invert(
+            &self.has_u,
+            &self.su,
+            &self.lamu,
+            &mut self.inv_su,
+            &mut self.inv_lamu,
+        );
+        ends::weights(
+            &self.laml,
+            &self.inv_sl,
+            &self.lamu,
+            &self.inv_su,
+            &mut self.row,
+        );
     }
 
     /// The Newton direction for the complementarity target `target_mu`, with the
@@ -108,60 +113,69 @@ impl Kkt {
     /// slack residuals add, `(rc_l + lam_l r_l) / s_l - (rc_u + lam_u r_u) / s_u`,
     /// into `row`.
     fn slack_gradient<const CORRECTOR: bool>(&mut self, target_mu: f64) {
-        let m = self.lo.len();
-        let (sl, su) = (&self.sl[..m], &self.su[..m]);
-        let (laml, lamu) = (&self.laml[..m], &self.lamu[..m]);
-        let (isl, isu) = (&self.inv_sl[..m], &self.inv_su[..m]);
-        let (rl, ru) = (&self.rl[..m], &self.ru[..m]);
         let [asl, asu, all, alu] = &self.aff;
-        let (asl, asu, all, alu) = (&asl[..m], &asu[..m], &all[..m], &alu[..m]);
-        let (rcl, rcu) = (&mut self.dlaml[..m], &mut self.dlamu[..m]);
-        let row = &mut self.row[..m];
-        for i in 0..m {
-            let (second_l, second_u) = if CORRECTOR {
-                (asl[i] * all[i], asu[i] * alu[i])
-            } else {
-                (0.0, 0.0)
-            };
-            rcl[i] = sl[i] * laml[i] - target_mu + second_l;
-            rcu[i] = su[i] * lamu[i] - target_mu + second_u;
-            row[i] = (rcl[i] + laml[i] * rl[i]) * isl[i] - (rcu[i] + lamu[i] * ru[i]) * isu[i];
-        }
+        ends::gradient::<CORRECTOR, false>(
+            &self.sl,
+            &self.laml,
+            &self.inv_sl,
+            &self.rl,
+            (asl, all),
+            target_mu,
+            &mut self.dlaml,
+            &mut self.row,
+        );
+        ends::gradient::<CORRECTOR, true>(
+            &self.su,
+            &self.lamu,
+            &self.inv_su,
+            &self.ru,
+            (asu, alu),
+            target_mu,
+            &mut self.dlamu,
+            &mut self.row,
+        );
     }
 
     /// The slack and multiplier directions from `row = C dw` (0 at the
     /// infinite ends), with the largest ratio `-d / v` over them and the
     /// coefficients of `sum (s + a ds)(lam + a dlam)` in `a`.
     fn recover(&mut self) {
-        let m = self.lo.len();
-        let (has_l, has_u) = (&self.has_l[..m], &self.has_u[..m]);
-        let (laml, lamu) = (&self.laml[..m], &self.lamu[..m]);
-        let (isl, isu) = (&self.inv_sl[..m], &self.inv_su[..m]);
-        let (rl, ru, cdw) = (&self.rl[..m], &self.ru[..m], &self.row[..m]);
-        let (dsl, dsu) = (&mut self.dsl[..m], &mut self.dsu[..m]);
-        let (dll, dlu) = (&mut self.dlaml[..m], &mut self.dlamu[..m]);
-        for i in 0..m {
-            dsl[i] = if has_l[i] { rl[i] + cdw[i] } else { 0.0 };
-            dsu[i] = if has_u[i] { ru[i] - cdw[i] } else { 0.0 };
-            // dlam holds the complementarity residual (`slack_gradient`).
-            dll[i] = -(dll[i] + laml[i] * dsl[i]) * isl[i];
-            dlu[i] = -(dlu[i] + lamu[i] * dsu[i]) * isu[i];
-        }
-        let (sl, su) = (&self.sl[..m], &self.su[..m]);
-        let (dsl, dsu, dll, dlu) = (
-            &self.dsl[..m],
-            &self.dsu[..m],
-            &self.dlaml[..m],
-            &self.dlamu[..m],
+        let (inv_sl, inv_su) = (&self.inv_sl, &self.inv_su);
+        ends::recover::<false>(
+            &self.has_l,
+            &self.rl,
+            &self.row,
+            &self.laml,
+            inv_sl,
+            &mut self.dsl,
+            &mut self.dlaml,
         );
-        let ratio_s = max_ratio(dsl, isl).max(max_ratio(dsu, isu));
-        let ratio_lam =
-            max_ratio(dll, &self.inv_laml[..m]).max(max_ratio(dlu, &self.inv_lamu[..m]));
-        self.ratio = ratio_s.max(ratio_lam);
-        self.comp_poly = [
-            dot(sl, laml) + dot(su, lamu),
-            (dot(sl, dll) + dot(laml, dsl)) + (dot(su, dlu) + dot(lamu, dsu)),
-            dot(dsl, dll) + dot(dsu, dlu),
-        ];
+        ends::recover::<true>(
+            &self.has_u,
+            &self.ru,
+            &self.row,
+            &self.lamu,
+            inv_su,
+            &mut self.dsu,
+            &mut self.dlamu,
+        );
+        let (ratio_l, cl) = ends::step_terms(
+            &self.sl,
+            &self.laml,
+            &self.dsl,
+            &self.dlaml,
+            inv_sl,
+            &self.inv_laml,
+        );
+        let (ratio_u, cu) = ends::step_terms(
+            &self.su,
+            &self.lamu,
+            &self.dsu,
+            &self.dlamu,
+            inv_su,
+            &self.inv_lamu,
+        );
+        self.ratio = ratio_l.max(ratio_u);
+        self.comp_poly = [cl[0] + cu[0], cl[1] + cu[1], cl[2] + cu[2]];
     }
 }

@@ -2,7 +2,7 @@
 
 use super::lanes::dot;
 use super::Kkt;
-use crate::ocp::dense::all_finite;
+use crate::ocp::dense::{all_finite, axpy};
 
 impl Kkt {
     /// The largest step in `[0, cap]` keeping every slack and multiplier
@@ -48,9 +48,7 @@ impl Kkt {
         ];
         let mut finite = true;
         for (v, d) in pairs {
-            v.iter_mut()
-                .zip(d.iter())
-                .for_each(|(v, d)| *v += alpha * d);
+            axpy(alpha, d, v);
             finite &= all_finite(v);
         }
         self.comp = dot(&self.sl, &self.laml) + dot(&self.su, &self.lamu);
