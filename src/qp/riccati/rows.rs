@@ -7,6 +7,7 @@
 mod gram;
 
 use super::OcpQp;
+use crate::ocp::dense::axpy;
 use gram::Scatter;
 
 /// The packed rows of every node, sized at construction.
@@ -139,7 +140,7 @@ impl PackedRows {
             let (xk, uk) = (&x[k * nx..(k + 1) * nx], &u[(k * (nc - nx)).min(u.len())..]);
             for (col, &j) in c.chunks_exact(ng).zip(nz) {
                 let wj = if j < nx { xk[j] } else { uk[j - nx] };
-                out.iter_mut().zip(col).for_each(|(o, ci)| *o += wj * ci);
+                axpy(wj, col, out);
             }
         }
     }

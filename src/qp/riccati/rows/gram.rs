@@ -6,6 +6,7 @@
 //! no branch on where an entry goes.
 
 use super::PackedRows;
+use crate::ocp::dense::axpy;
 
 /// Where Gram entries go in one kind of Hessian block (`Q`, `S` or `R`):
 /// `(gram index, flat index)` pairs.
@@ -124,7 +125,7 @@ impl PackedRows {
             gram.fill(0.0);
             for (w, c) in dct.chunks_exact(nnz).zip(ct.chunks_exact(nnz)) {
                 for (col, cb) in gram.chunks_exact_mut(nnz).zip(c) {
-                    col.iter_mut().zip(w).for_each(|(g, w)| *g += w * cb);
+                    axpy(*cb, w, col);
                 }
             }
         }
