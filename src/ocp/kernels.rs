@@ -21,6 +21,19 @@ pub(crate) fn profile(col: &[f64]) -> (usize, usize) {
     }
 }
 
+/// `$f::<NX, NU>(args)` for the listed shape equal to `shape`, else
+/// `$f::<0, 0>(args)` (the dimensions not constants); with
+/// `crate::models::with_model_shapes!` listing the shapes.
+macro_rules! by_shape {
+    ($f:ident, $shape:expr, $args:tt ; $(($nx:literal, $nu:literal)),*) => {
+        match $shape {
+            $(($nx, $nu) => $f::<$nx, $nu> $args,)*
+            _ => $f::<0, 0> $args,
+        }
+    };
+}
+pub(crate) use by_shape;
+
 /// The kernel set of this CPU.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Kernels {
@@ -49,17 +62,6 @@ impl Kernels {
         Self { fma: false }
     }
 
-    /// `out = a b` for the `m x k` `a` and the `k x n` `b` (column-major).
-    #[allow(clippy::too_many_arguments)]
-    pub fn gemm(self, m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if self.fma {
-            // SAFETY: `fma` is set only where the CPU reports AVX2 and FMA.
-            return unsafe { x86::gemm(m, n, k, a, b, out) };
-        }
-        gemm::<false>(m, n, k, a, b, out)
-    }
-
     /// `y = alpha * a x + beta * y` for the `m x n` column-major `a`.
     #[allow(clippy::too_many_arguments)]
     pub fn gemv(
@@ -74,7 +76,7 @@ impl Kernels {
     ) {
         #[cfg(target_arch = "x86_64")]
         if self.fma {
-            // SAFETY: as in `gemm`.
+            // SAFETY: `fma` is set only where the CPU reports AVX2 and FMA.
             return unsafe { x86::gemv(m, n, alpha, a, x, beta, y) };
         }
         gemv::<false>(m, n, alpha, a, x, beta, y)
@@ -84,11 +86,6 @@ impl Kernels {
 #[cfg(target_arch = "x86_64")]
 mod x86 {
     //! The kernels compiled for AVX2 + FMA (callers check the CPU first).
-
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) fn gemm(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
-        super::gemm::<true>(m, n, k, a, b, out)
-    }
 
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn gemv(
@@ -180,7 +177,8 @@ pub(crate) fn gram_upper<const F: bool>(
     }
 }
 
-/// [`Kernels::gemm`]'s loops, with fused multiply-adds if `F`.
+/// `out = a b` for the `m x k` `a` and the `k x n` `b` (column-major), with
+/// fused multiply-adds if `F`. Inlined as [`mul_profiled`].
 #[inline(always)]
 pub(crate) fn gemm<const F: bool>(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
     let mut j = 0;
@@ -579,7 +577,7 @@ mod tests {
                     .zip(&cv)
                     .all(|(a, b)| (a - (1.0 + 2.0 * b)).abs() < 1e-12));
                 let mut wg = vec![f64::NAN; n * nc];
-                kernels.gemm(n, nc, n, &p, &c, &mut wg);
+                gemm::<F>(n, nc, n, &p, &c, &mut wg);
                 assert!(
                     close(&wg, &naive_mul(n, n, nc, &p, &c)),
                     "{kernels:?}: gemm {n}x{nc}"

@@ -6,10 +6,10 @@
 
 use super::config::OcpConfig;
 use super::gauss_newton::{gauss_newton, RowScratch};
-use super::kernels::Kernels;
+use super::kernels::{self, by_shape, Kernels};
 use super::lane_schedule::{LaneSchedule, LANES};
 use super::stage_data::OcpData;
-use crate::models::{DimensionError, Model};
+use crate::models::{with_model_shapes, DimensionError, Model};
 
 /// Scratch buffers of [`linearise`], allocated once. The residual
 /// Jacobians write only their structural nonzeros (`Signature::writes_zeros`),
@@ -174,13 +174,7 @@ fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWor
                 a.copy_from_slice(a1);
                 b.copy_from_slice(b1);
             } else {
-                // B <- A1 B + B1, A <- A1 A.
-                w.kernels.gemm(nx, nu, nx, a1, b, &mut w.a_tmp[..nx * nu]);
-                for (bi, (t, b1)) in b.iter_mut().zip(w.a_tmp.iter().zip(b1)) {
-                    *bi = t + b1;
-                }
-                w.kernels.gemm(nx, nx, nx, a1, a, &mut w.a_tmp);
-                a.copy_from_slice(&w.a_tmp);
+                chain(w.kernels, (nx, nu), (a1, b1), (a, b), &mut w.a_tmp);
             }
             w.lane_x[l * nx..(l + 1) * nx].copy_from_slice(x_next);
             substep[l] += 1;
@@ -195,6 +189,41 @@ fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWor
         }
     }
     Ok(())
+}
+
+/// One substep of the sensitivity chain: `B <- A1 B + B1`, `A <- A1 A`
+/// (through `tmp`, `NX x NX`); compiled for AVX2 + FMA once per model stage
+/// shape where the CPU has them.
+fn chain(kernels: Kernels, shape: (usize, usize), step: (&[f64], &[f64]), ab: (&mut [f64], &mut [f64]), tmp: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if kernels.fma() {
+        // SAFETY: `fma()` only where the CPU has AVX2 and FMA.
+        return unsafe { with_model_shapes!(by_shape, chain_avx, shape, (shape, step, ab, tmp)) };
+    }
+    chain_body::<false>(shape, step, ab, tmp)
+}
+
+/// [`chain`] compiled for AVX2 + FMA, for `NX x NU` stages (`0, 0`: `shape`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn chain_avx<const NX: usize, const NU: usize>(
+    shape: (usize, usize),
+    step: (&[f64], &[f64]),
+    ab: (&mut [f64], &mut [f64]),
+    tmp: &mut [f64],
+) {
+    chain_body::<true>(if NX == 0 { shape } else { (NX, NU) }, step, ab, tmp)
+}
+
+/// [`chain`] with fused multiply-adds if `F`.
+#[inline(always)]
+fn chain_body<const F: bool>((nx, nu): (usize, usize), (a1, b1): (&[f64], &[f64]), (a, b): (&mut [f64], &mut [f64]), tmp: &mut [f64]) {
+    kernels::gemm::<F>(nx, nu, nx, a1, b, &mut tmp[..nx * nu]);
+    for (bi, (t, b1)) in b.iter_mut().zip(tmp.iter().zip(b1)) {
+        *bi = t + b1;
+    }
+    kernels::gemm::<F>(nx, nx, nx, a1, a, tmp);
+    a.copy_from_slice(&tmp[..nx * nx]);
 }
 
 /// `buffer` (at least `LANES * len` long) as one `len`-slice per lane.

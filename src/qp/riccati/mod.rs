@@ -7,17 +7,6 @@
 //! [`OcpQp`] holds the stage-wise data, [`RiccatiSolver`] every buffer; after
 //! [`RiccatiSolver::new`] a solve allocates nothing.
 
-/// `$f::<NX, NU>(args)` for the listed shape equal to `shape`, else
-/// `$f::<0, 0>(args)` (the dimensions not constants).
-macro_rules! by_shape {
-    ($f:ident, $shape:expr, $args:tt ; $(($nx:literal, $nu:literal)),*) => {
-        match $shape {
-            $(($nx, $nu) => $f::<$nx, $nu> $args,)*
-            _ => $f::<0, 0> $args,
-        }
-    };
-}
-
 mod ipm;
 mod kkt;
 mod problem;

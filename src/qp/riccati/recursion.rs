@@ -18,6 +18,7 @@
 //! other CPUs) run the same code with the dimensions read at run time.
 
 use crate::models::with_model_shapes;
+use crate::ocp::kernels::by_shape;
 use crate::ocp::dense::axpy;
 use crate::ocp::kernels::{self, Kernels};
 

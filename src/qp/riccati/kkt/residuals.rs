@@ -3,6 +3,7 @@
 
 use super::{Kkt, Residuals};
 use crate::models::with_model_shapes;
+use crate::ocp::kernels::by_shape;
 use crate::ocp::dense::{dot, gemv_n};
 use crate::ocp::kernels;
 use crate::qp::riccati::OcpQp;
