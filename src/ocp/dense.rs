@@ -79,6 +79,27 @@ pub(crate) fn dot(x: &[f64], y: &[f64]) -> f64 {
     x.iter().zip(y).map(|(a, b)| a * b).sum()
 }
 
+/// Inner product summed in four independent lanes, so the loop vectorises
+/// (a single running sum is one long dependency chain the compiler may not
+/// reorder); rounds differently from [`dot`].
+#[inline]
+pub(crate) fn dot_lanes(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let rest: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest
+}
+
 /// Writes the `n x n` identity into `a`.
 pub(crate) fn set_identity(n: usize, a: &mut [f64]) {
     a[..n * n].fill(0.0);
@@ -90,6 +111,7 @@ pub(crate) fn set_identity(n: usize, a: &mut [f64]) {
 /// `t = a'` for the `m x n` column-major `a` (`t` is `n x m`, column-major),
 /// in 4 x 4 blocks (four contiguous reads, four contiguous writes), the
 /// edges entry by entry.
+#[inline]
 pub(crate) fn transpose(m: usize, n: usize, a: &[f64], t: &mut [f64]) {
     let (a, t) = (&a[..m * n], &mut t[..m * n]);
     let mb = m / 4 * 4;
@@ -136,6 +158,17 @@ pub(crate) fn all_finite(x: &[f64]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn dot_lanes_matches_the_sequential_sum_for_every_remainder() {
+        for n in 0..11 {
+            let a: Vec<f64> = (0..n).map(|i| ((i * 7 % 11) as f64 - 5.0) * 0.25).collect();
+            let b: Vec<f64> = (0..n).map(|i| 1.0 + (i * 3 % 5) as f64).collect();
+            let expect: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+            // Quarter-integers times small integers: every partial sum is exact.
+            assert_eq!(dot_lanes(&a, &b), expect, "n = {n}");
+        }
+    }
 
     // Every non-finite value, alone, in the vectorised part and in the remainder.
     #[test]

@@ -9,7 +9,6 @@
 
 mod boxes;
 mod ends;
-mod lanes;
 mod newton;
 mod residuals;
 mod step;

@@ -18,9 +18,8 @@
 //! other CPUs) run the same code with the dimensions read at run time.
 
 use crate::models::with_model_shapes;
-use crate::ocp::kernels::by_shape;
 use crate::ocp::dense::axpy;
-use crate::ocp::kernels::{self, Kernels};
+use crate::ocp::kernels::{self, by_shape, Kernels};
 
 /// Factor storage of one horizon, allocated once.
 #[derive(Debug, Clone)]
@@ -33,6 +32,7 @@ pub(crate) struct Riccati {
     l: Vec<f64>,
     /// Reciprocals of the diagonal of every `L_k`.
     dinv: Vec<f64>,
+    /// `Y_k` of the stage being factorised.
     y: Vec<f64>,
     /// `K_k'`, `N` blocks of `NX x NU`.
     kt: Vec<f64>,
@@ -90,7 +90,7 @@ impl Riccati {
             p: vec![0.0; (n + 1) * nx * nx],
             l: vec![0.0; n * nu * nu],
             dinv: vec![0.0; n * nu],
-            y: vec![0.0; n * nx * nu],
+            y: vec![0.0; nx * nu],
             kt: vec![0.0; n * nx * nu],
             k: vec![0.0; n * nx * nu],
             yt: vec![0.0; nx * nu],
@@ -173,7 +173,7 @@ impl Riccati {
                 break;
             }
             // Y = M L^-T with M = S + G_xu.
-            let y = &mut self.y[k * xu..(k + 1) * xu];
+            let y = &mut self.y;
             let hs = &d.hs[k * xu..(k + 1) * xu];
             for c in 0..nu {
                 let gc = &g[(nx + c) * nc..(nx + c) * nc + nx];
@@ -190,15 +190,13 @@ impl Riccati {
             let kt = &mut self.kt[k * xu..(k + 1) * xu];
             kt.copy_from_slice(y);
             solve_right_l(nx, nu, l, dinv, kt);
+            kt.iter_mut().for_each(|v| *v = -*v);
+            // K and Y' by loops over the constant dimensions (cheaper here
+            // than the blocked `dense::transpose` with its edge rows).
             let gain = &mut self.k[k * xu..(k + 1) * xu];
             for c in 0..nu {
                 for j in 0..nx {
-                    gain[j * nu + c] = -kt[c * nx + j];
-                }
-            }
-            kt.iter_mut().for_each(|v| *v = -*v);
-            for c in 0..nu {
-                for j in 0..nx {
+                    gain[j * nu + c] = kt[c * nx + j];
                     self.yt[j * nu + c] = y[c * nx + j];
                 }
             }

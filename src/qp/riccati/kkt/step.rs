@@ -1,8 +1,7 @@
 //! Step lengths along a Newton direction and the update of the iterate.
 
-use super::lanes::dot;
 use super::Kkt;
-use crate::ocp::dense::{all_finite, axpy};
+use crate::ocp::dense::{all_finite, axpy, dot_lanes};
 
 impl Kkt {
     /// The largest step in `[0, cap]` keeping every slack and multiplier
@@ -51,7 +50,7 @@ impl Kkt {
             axpy(alpha, d, v);
             finite &= all_finite(v);
         }
-        self.comp = dot(&self.sl, &self.laml) + dot(&self.su, &self.lamu);
+        self.comp = dot_lanes(&self.sl, &self.laml) + dot_lanes(&self.su, &self.lamu);
         finite
     }
 }
