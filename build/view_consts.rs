@@ -1,5 +1,5 @@
 //! The `pub const` items of a generated model module: dimensions, names,
-//! units, defaults, weights, bounds and index constants.
+//! units, defaults, weights, bounds, Jacobian sparsity and index constants.
 
 use std::collections::HashMap;
 
@@ -17,6 +17,20 @@ fn names(list: &[Quantity]) -> String {
 
 fn units(list: &[Quantity]) -> String {
     slice(list.iter().map(|q| string(&q.unit)))
+}
+
+/// The `Sparsity` literal of output `output` of function `function`: its
+/// compressed-column pattern as the IR declares it.
+fn sparsity(ir: &ModelIr, file: &str, function: &str, output: &str) -> Result<String, IrError> {
+    let missing = |field: String, expected: String| IrError {
+        file: file.to_string(),
+        field,
+        problem: Problem::Invalid { expected, found: "none".to_string() },
+    };
+    let (index, f) = ir.functions.iter().enumerate().find(|(_, f)| f.name == function).ok_or_else(|| missing("functions".to_string(), format!("a function `{function}`")))?;
+    let o = f.outputs.iter().find(|o| o.name == output).ok_or_else(|| missing(format!("functions[{index}].outputs"), format!("an output `{output}`")))?;
+    let list = |values: &[usize]| slice(values.iter().map(|v| v.to_string()));
+    Ok(format!("Sparsity {{ rows: {}, cols: {}, colind: {}, row: {} }}", o.rows, o.cols, list(&o.colind), list(&o.row)))
 }
 
 /// Every constant of the module for `ir`; fails (naming the IR field) if two
@@ -61,6 +75,9 @@ pub fn consts(ir: &ModelIr, file: &str) -> Result<Vec<ConstView>, IrError> {
         ),
         item("Default bounds of the path constraints, one per row of `h`.", "CONSTRAINT_BOUNDS", "[Bound; NH]", array(ir.constraint_bounds.iter().map(|b| bound(b.lower, b.upper)))),
         item("Longest RK4 substep declared stable over the whole input range (s).", "MAX_SUBSTEP", "f64", float(ir.max_substep)),
+        item("Structural sparsity of `residual_jac`'s `jx` (NY x NX).", "RESIDUAL_JX_SPARSITY", "Sparsity", sparsity(ir, file, "residual_jac", "jx")?),
+        item("Structural sparsity of `residual_jac`'s `ju` (NY x NU).", "RESIDUAL_JU_SPARSITY", "Sparsity", sparsity(ir, file, "residual_jac", "ju")?),
+        item("Structural sparsity of `terminal_residual_jac`'s `jx` (NYE x NX).", "TERMINAL_JX_SPARSITY", "Sparsity", sparsity(ir, file, "terminal_residual_jac", "jx")?),
     ];
     let mut fields: HashMap<String, String> = items.iter().map(|c| (c.name.clone(), String::new())).collect();
     let mut indexed = Vec::new();

@@ -15,7 +15,7 @@ use super::{NmpcError, NmpcSettings, TickStats};
 pub struct Nmpc<M: Model, B: QpBackend = ClarabelBackend> {
     pub(crate) cfg: OcpConfig,
     pub(crate) data: OcpData,
-    pub(crate) lin_work: LineariseWork,
+    pub(crate) lin_work: LineariseWork<M>,
     pub(crate) assembler: QpAssembler,
     pub(crate) qp: QpProblem,
     pub(crate) backend: B,

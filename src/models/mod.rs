@@ -10,7 +10,9 @@
 //! [`Model::terminal_residual_jac`], [`Model::constraints_jac`]) write only
 //! their structural nonzeros: pass buffers that are zero elsewhere (allocated
 //! zeroed and written only by that function of that model). Every other
-//! function writes every entry of its outputs.
+//! function writes every entry of its outputs. The residual Jacobians'
+//! patterns are constants ([`Model::RESIDUAL_JX_SPARSITY`], ...), so the
+//! Gauss-Newton cost visits only their nonzeros.
 //!
 //! [`Model::step_sens_x4`] evaluates the RK4 sensitivities at four points at
 //! once (each point's results bit-identical to [`Model::step_sens`]); the
@@ -29,7 +31,7 @@ mod registry;
 pub use by_name::{evaluate, Arguments, Output, FUNCTION_NAMES};
 pub use dimension_error::DimensionError;
 use fixed_size::{fixed, fixed_lanes, fixed_lanes_mut, fixed_mut};
-pub use layout::{Bound, StateGroup};
+pub use layout::{Bound, Sparsity, StateGroup};
 pub use registry::{ModelInfo, ModelVisitor};
 
 /// Length of the flat full-state reference consumed by [`Model::reference`]:
@@ -97,6 +99,13 @@ pub trait Model: Send + Sync + 'static {
     const CONSTRAINT_BOUNDS: &'static [Bound];
     /// Longest RK4 substep the model declares stable over its whole input range (s).
     const MAX_SUBSTEP: f64;
+    /// Structural sparsity of [`Model::residual_jac`]'s `jx` (NY x NX): the
+    /// only entries it writes, every other one is zero.
+    const RESIDUAL_JX_SPARSITY: Sparsity;
+    /// Structural sparsity of [`Model::residual_jac`]'s `ju` (NY x NU).
+    const RESIDUAL_JU_SPARSITY: Sparsity;
+    /// Structural sparsity of [`Model::terminal_residual_jac`]'s `jx` (NYE x NX).
+    const TERMINAL_JX_SPARSITY: Sparsity;
 
     /// Continuous dynamics `xdot = f(x, u, p)`.
     fn dynamics(x: &[f64], u: &[f64], p: &[f64], xdot: &mut [f64]) -> Result<(), DimensionError>;

@@ -2,10 +2,12 @@
 //! sensitivities (RK4 substeps chained: `A = A2 A1`, `B = A2 B1 + B2`),
 //! evaluated four points at a time ([`Model::step_sens_x4`], intervals on
 //! lanes by [`LaneSchedule`]), and the Gauss-Newton cost `J' W J`, `J' W y`
-//! ([`super::gauss_newton`]).
+//! over the residual Jacobians' structural nonzeros ([`super::gauss_newton`]).
+
+use std::marker::PhantomData;
 
 use super::config::OcpConfig;
-use super::gauss_newton::{gauss_newton, RowScratch};
+use super::gauss_newton::{gauss_newton, GaussNewtonPlan};
 use super::kernels::{self, by_shape, Kernels};
 use super::lane_schedule::{LaneSchedule, LANES};
 use super::stage_data::OcpData;
@@ -14,10 +16,12 @@ use crate::models::{with_model_shapes, DimensionError, Model};
 /// Scratch buffers of [`linearise`], allocated once. The residual
 /// Jacobians write only their structural nonzeros (`Signature::writes_zeros`),
 /// so each has its own zeroed buffer: `jx`, `ju` for the stage residual,
-/// `jxe` for the terminal one. `lane_*` hold each lane's state and the
-/// outputs of one [`Model::step_sens_x4`] call, lane after lane.
+/// `jxe` for the terminal one, and `stage_plan`, `terminal_plan` list their
+/// nonzeros row by row (from `M`'s sparsity constants). `lane_*` hold each
+/// lane's state and the outputs of one [`Model::step_sens_x4`] call, lane
+/// after lane.
 #[derive(Debug, Clone)]
-pub struct LineariseWork {
+pub struct LineariseWork<M: Model> {
     kernels: Kernels,
     schedule: LaneSchedule,
     lane_x: Vec<f64>,
@@ -29,11 +33,14 @@ pub struct LineariseWork {
     jx: Vec<f64>,
     ju: Vec<f64>,
     jxe: Vec<f64>,
-    rows: RowScratch,
+    stage_plan: GaussNewtonPlan,
+    terminal_plan: GaussNewtonPlan,
+    model: PhantomData<fn() -> M>,
 }
 
-impl LineariseWork {
-    /// Buffers sized for `cfg`, and its intervals' lane schedule.
+impl<M: Model> LineariseWork<M> {
+    /// Buffers sized for `cfg`, its intervals' lane schedule, and the
+    /// Gauss-Newton plans of `M`'s residual Jacobians.
     pub fn new(cfg: &OcpConfig) -> Self {
         let (nx, nu, ny) = (cfg.nx, cfg.nu, cfg.ny.max(cfg.nye));
         Self {
@@ -48,24 +55,34 @@ impl LineariseWork {
             jx: vec![0.0; cfg.ny * nx],
             ju: vec![0.0; cfg.ny * nu],
             jxe: vec![0.0; cfg.nye * nx],
-            rows: RowScratch::new(nx + nu),
+            stage_plan: GaussNewtonPlan::new((M::NY, M::NX, M::NU), M::RESIDUAL_JX_SPARSITY.nonzeros(), M::RESIDUAL_JU_SPARSITY.nonzeros()),
+            terminal_plan: GaussNewtonPlan::new((M::NYE, M::NX, 0), M::TERMINAL_JX_SPARSITY.nonzeros(), []),
+            model: PhantomData,
         }
     }
 }
 
 /// Fills `data` (dynamics, gaps, cost, path constraints) around the plan stored
 /// in `data.xbar` / `data.ubar`, with per-node references `xref` ((N+1) x NX)
-/// and `uref` ((N+1) x NU). `w` must be built for a configuration of the
-/// same horizon and dimensions (else [`DimensionError`] on argument `work`).
+/// and `uref` ((N+1) x NU). `cfg` must be `M`'s and `w` built for a
+/// configuration of the same horizon and dimensions (else
+/// [`DimensionError`] on argument `work`).
 pub fn linearise<M: Model>(
     cfg: &OcpConfig,
     xref: &[f64],
     uref: &[f64],
     data: &mut OcpData,
-    w: &mut LineariseWork,
+    w: &mut LineariseWork<M>,
 ) -> Result<(), DimensionError> {
     let (n, nx, nu, ny, nye) = (cfg.horizon(), cfg.nx, cfg.nu, cfg.ny, cfg.nye);
     integrate::<M>(cfg, data, w)?;
+    // The plans are `M`'s: `cfg` must have its dimensions (else the plans' indices would not fit).
+    let (plan, terminal) = (w.stage_plan.dims(), w.terminal_plan.dims());
+    for (expected, found) in [(ny, plan.0), (nx, plan.1), (nu, plan.2), (nye, terminal.0), (ny.max(nye), w.y.len())] {
+        if expected != found {
+            return Err(DimensionError { function: "ocp::linearise", argument: "work", expected, found });
+        }
+    }
     for k in 0..n {
         let p = cfg.stage_params(k);
         let u: &[f64] = &data.ubar[k * nu..(k + 1) * nu];
@@ -73,7 +90,7 @@ pub fn linearise<M: Model>(
         let (xr, ur) = (&xref[k * nx..(k + 1) * nx], &uref[k * nu..(k + 1) * nu]);
         M::residual_jac(x, u, p, xr, ur, &mut w.y[..ny], &mut w.jx, &mut w.ju)?;
         gauss_newton(
-            (ny, nx, nu),
+            &w.stage_plan,
             &cfg.stage_weights,
             cfg.stage_cost_scale[k],
             &w.jx,
@@ -86,7 +103,6 @@ pub fn linearise<M: Model>(
             ),
             &mut data.qx[k * nx..(k + 1) * nx],
             &mut data.qu[k * nu..(k + 1) * nu],
-            &mut w.rows,
         );
 
         let nh = cfg.nh;
@@ -103,7 +119,7 @@ pub fn linearise<M: Model>(
     let xr = &xref[n * nx..(n + 1) * nx];
     M::terminal_residual_jac(x, cfg.stage_params(n), xr, &mut w.y[..nye], &mut w.jxe)?;
     gauss_newton(
-        (nye, nx, 0),
+        &w.terminal_plan,
         &cfg.terminal_weights,
         1.0,
         &w.jxe,
@@ -112,7 +128,6 @@ pub fn linearise<M: Model>(
         (&mut data.q[n * nx * nx..(n + 1) * nx * nx], &mut [], &mut []),
         &mut data.qx[n * nx..(n + 1) * nx],
         &mut [],
-        &mut w.rows,
     );
     Ok(())
 }
@@ -124,7 +139,7 @@ pub fn linearise<M: Model>(
 /// is chained into `A_k`, `B_k` as in a one-point loop. A lane whose queue
 /// is done repeats another lane's point (finite whenever the plan is) and
 /// its outputs are ignored.
-fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWork) -> Result<(), DimensionError> {
+fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWork<M>) -> Result<(), DimensionError> {
     let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
     // `w` must be built for this horizon and these dimensions (else the lanes' slices would not fit).
     for (expected, found) in [(w.schedule.horizon(), n), (w.lane_x.len(), LANES * nx), (w.lane_b.len(), LANES * nx * nu)] {

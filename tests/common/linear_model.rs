@@ -5,7 +5,7 @@
 
 #![allow(dead_code)]
 
-use lolnmpc::models::{Bound, DimensionError, Model, StateGroup};
+use lolnmpc::models::{Bound, DimensionError, Model, Sparsity, StateGroup};
 
 /// Continuous state matrix (row-major, for readability).
 pub const AC: [[f64; 3]; 3] = [[0.0, 1.0, 0.0], [-2.0, -0.5, 1.0], [0.0, 0.0, -3.0]];
@@ -77,6 +77,10 @@ macro_rules! linear_model {
             const STATE_BOUNDS: &'static [(usize, Bound)] = &$sb;
             const CONSTRAINT_BOUNDS: &'static [Bound] = &$cb;
             const MAX_SUBSTEP: f64 = $ms;
+            // The residuals are `x - xr` and `u - ur`: identity rows.
+            const RESIDUAL_JX_SPARSITY: Sparsity = Sparsity { rows: 5, cols: 3, colind: &[0, 1, 2, 3], row: &[0, 1, 2] };
+            const RESIDUAL_JU_SPARSITY: Sparsity = Sparsity { rows: 5, cols: 2, colind: &[0, 1, 2], row: &[3, 4] };
+            const TERMINAL_JX_SPARSITY: Sparsity = Sparsity { rows: 3, cols: 3, colind: &[0, 1, 2, 3], row: &[0, 1, 2] };
 
             fn dynamics(x: &[f64], u: &[f64], _p: &[f64], out: &mut [f64]) -> Result<(), DimensionError> {
                 check("dynamics", "x", x, 3)?;
