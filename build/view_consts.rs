@@ -78,6 +78,8 @@ pub fn consts(ir: &ModelIr, file: &str) -> Result<Vec<ConstView>, IrError> {
         item("Structural sparsity of `residual_jac`'s `jx` (NY x NX).", "RESIDUAL_JX_SPARSITY", "Sparsity", sparsity(ir, file, "residual_jac", "jx")?),
         item("Structural sparsity of `residual_jac`'s `ju` (NY x NU).", "RESIDUAL_JU_SPARSITY", "Sparsity", sparsity(ir, file, "residual_jac", "ju")?),
         item("Structural sparsity of `terminal_residual_jac`'s `jx` (NYE x NX).", "TERMINAL_JX_SPARSITY", "Sparsity", sparsity(ir, file, "terminal_residual_jac", "jx")?),
+        item("Structural sparsity of `step_sens`'s `a` (NX x NX).", "STEP_SENS_A_SPARSITY", "Sparsity", sparsity(ir, file, "step_sens", "a")?),
+        item("Structural sparsity of `step_sens`'s `b` (NX x NU).", "STEP_SENS_B_SPARSITY", "Sparsity", sparsity(ir, file, "step_sens", "b")?),
     ];
     let mut fields: HashMap<String, String> = items.iter().map(|c| (c.name.clone(), String::new())).collect();
     let mut indexed = Vec::new();

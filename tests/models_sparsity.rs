@@ -1,9 +1,12 @@
-//! The residual Jacobians' sparsity constants (`Model::RESIDUAL_JX_SPARSITY`,
+//! The sparsity constants of the residual Jacobians (`Model::RESIDUAL_JX_SPARSITY`,
 //! `RESIDUAL_JU_SPARSITY`, `TERMINAL_JX_SPARSITY`), which the Gauss-Newton
-//! cost trusts to hold every nonzero: they are the IR's compressed-column
-//! patterns as CasADi wrote them, and at every golden point (CasADi's random
-//! points) the generated functions, given NaN-filled buffers, write exactly
-//! the entries they list and nothing else.
+//! cost trusts to hold every nonzero, and of the step sensitivities
+//! (`STEP_SENS_A_SPARSITY`, `STEP_SENS_B_SPARSITY`), which the sensitivity
+//! chain trusts likewise: they are the IR's compressed-column patterns as
+//! CasADi wrote them, and at every golden point (CasADi's random points) the
+//! generated Jacobians, given NaN-filled buffers, write exactly the entries
+//! they list and nothing else, and `step_sens` (which writes every entry)
+//! writes zeros outside its patterns.
 
 mod model_support;
 
@@ -26,6 +29,21 @@ fn written(sparsity: &Sparsity, values: &[f64], label: &str, failures: &mut Vec<
     }
 }
 
+/// `sparsity`'s failures against the `values` of a function that writes every
+/// entry: each entry outside the pattern must be zero.
+fn zero_outside(sparsity: &Sparsity, values: &[f64], label: &str, failures: &mut Vec<String>) {
+    assert_eq!(values.len(), sparsity.rows * sparsity.cols, "{label}: length");
+    let mut listed = vec![false; values.len()];
+    for (i, j) in sparsity.nonzeros() {
+        listed[j * sparsity.rows + i] = true;
+    }
+    for (index, (value, listed)) in values.iter().zip(listed).enumerate() {
+        if !listed && *value != 0.0 {
+            failures.push(format!("{label}: entry ({}, {}) = {value} outside the pattern", index % sparsity.rows, index / sparsity.rows));
+        }
+    }
+}
+
 struct Constants;
 
 impl ModelVisitor for Constants {
@@ -37,6 +55,8 @@ impl ModelVisitor for Constants {
             ("residual_jac", "jx", M::RESIDUAL_JX_SPARSITY),
             ("residual_jac", "ju", M::RESIDUAL_JU_SPARSITY),
             ("terminal_residual_jac", "jx", M::TERMINAL_JX_SPARSITY),
+            ("step_sens", "a", M::STEP_SENS_A_SPARSITY),
+            ("step_sens", "b", M::STEP_SENS_B_SPARSITY),
         ] {
             let f = ir.functions.iter().find(|f| f.name == function).expect("function in IR");
             let o = f.outputs.iter().find(|o| o.name == output).expect("output in IR");
@@ -72,7 +92,12 @@ impl ModelVisitor for Writes {
             let (mut ye, mut jxe) = (vec![0.0; nye], vec![f64::NAN; nye * nx]);
             M::terminal_residual_jac(&g.x, &g.p, &g.xref, &mut ye, &mut jxe).expect("sizes");
             written(&M::TERMINAL_JX_SPARSITY, &jxe, &label("terminal_residual_jac.jx"), &mut failures);
+            let (mut x_next, mut a, mut b) = (vec![0.0; nx], vec![f64::NAN; nx * nx], vec![f64::NAN; nx * nu]);
+            M::step_sens(&g.x, &g.u, &g.p, g.dt, &mut x_next, &mut a, &mut b).expect("sizes");
+            zero_outside(&M::STEP_SENS_A_SPARSITY, &a, &label("step_sens.a"), &mut failures);
+            zero_outside(&M::STEP_SENS_B_SPARSITY, &b, &label("step_sens.b"), &mut failures);
             listed += M::RESIDUAL_JX_SPARSITY.row.len() + M::RESIDUAL_JU_SPARSITY.row.len() + M::TERMINAL_JX_SPARSITY.row.len();
+            listed += M::STEP_SENS_A_SPARSITY.row.len() + M::STEP_SENS_B_SPARSITY.row.len();
         }
         (failures, listed)
     }

@@ -106,6 +106,11 @@ pub trait Model: Send + Sync + 'static {
     const RESIDUAL_JU_SPARSITY: Sparsity;
     /// Structural sparsity of [`Model::terminal_residual_jac`]'s `jx` (NYE x NX).
     const TERMINAL_JX_SPARSITY: Sparsity;
+    /// Structural sparsity of [`Model::step_sens`]'s `a` (NX x NX): every
+    /// other entry it writes is zero.
+    const STEP_SENS_A_SPARSITY: Sparsity;
+    /// Structural sparsity of [`Model::step_sens`]'s `b` (NX x NU).
+    const STEP_SENS_B_SPARSITY: Sparsity;
 
     /// Continuous dynamics `xdot = f(x, u, p)`.
     fn dynamics(x: &[f64], u: &[f64], p: &[f64], xdot: &mut [f64]) -> Result<(), DimensionError>;

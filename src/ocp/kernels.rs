@@ -177,30 +177,72 @@ pub(crate) fn gram_upper<const F: bool>(
     }
 }
 
-/// `out = a b` for the `m x k` `a` and the `k x n` `b` (column-major), with
-/// fused multiply-adds if `F`. Inlined as [`mul_profiled`].
-#[inline(always)]
-pub(crate) fn gemm<const F: bool>(m: usize, n: usize, k: usize, a: &[f64], b: &[f64], out: &mut [f64]) {
+/// One output block of a planned product (see [`plan_tiles`]): the
+/// `mr x nr` block at `(i, j)` and the inner range `lo..hi` outside which its
+/// terms are structurally zero (`lo == hi`: the block is zero).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct TileSpan {
+    i: usize,
+    mr: usize,
+    j: usize,
+    nr: usize,
+    lo: usize,
+    hi: usize,
+}
+
+#[cfg(test)]
+impl TileSpan {
+    /// The products the block computes.
+    pub(crate) fn terms(&self) -> usize {
+        self.mr * self.nr * (self.hi - self.lo)
+    }
+}
+
+/// The blocks of the `m x n` product `a b` (8 x 4 tiles, then the edges), for
+/// the structural patterns of `a` (the nonzero column range of each of its
+/// `m` rows, `a_rows`) and of `b` (the nonzero row range of each of its `n`
+/// columns, `b_cols`); `(0, 0)` is an empty row or column.
+pub(crate) fn plan_tiles(m: usize, n: usize, a_rows: &[(usize, usize)], b_cols: &[(usize, usize)]) -> Vec<TileSpan> {
+    assert!(a_rows.len() == m && b_cols.len() == n, "plan_tiles: {} row ranges for {m} rows, {} column ranges for {n} columns", a_rows.len(), b_cols.len());
+    let mut tiles = Vec::new();
     let mut j = 0;
     while j < n {
         let nr = if j + 4 <= n { 4 } else { 1 };
+        let (b_lo, b_hi) = union(&b_cols[j..j + nr]);
         let mut i = 0;
         while i < m {
             let mr = tile_rows(m - i);
-            let t = Tile {
-                a,
-                lda: m,
-                i,
-                b,
-                ldb: k,
-                j,
-                lo: 0,
-                hi: k,
-            };
-            t.compute_into::<F>(mr, nr, out, m);
+            let (a_lo, a_hi) = union(&a_rows[i..i + mr]);
+            let (lo, hi) = (a_lo.max(b_lo), a_hi.min(b_hi));
+            let (lo, hi) = if lo < hi { (lo, hi) } else { (0, 0) };
+            tiles.push(TileSpan { i, mr, j, nr, lo, hi });
             i += mr;
         }
         j += nr;
+    }
+    tiles
+}
+
+/// `out = a b` for the `m x k` `a` and the `k x n` `b` (column-major) over
+/// the blocks `tiles` planned for them ([`plan_tiles`]), with fused
+/// multiply-adds if `F`. Every entry of `out` is written (the zero blocks
+/// with zeros). Where `a` and `b` are zero outside their patterns this is
+/// the dense product's sums, bit for bit: the skipped terms are zeros at the
+/// ends of each sum. Inlined as [`mul_profiled`].
+#[inline(always)]
+pub(crate) fn gemm_planned<const F: bool>(m: usize, k: usize, a: &[f64], b: &[f64], tiles: &[TileSpan], out: &mut [f64]) {
+    for t in tiles {
+        let tile = Tile {
+            a,
+            lda: m,
+            i: t.i,
+            b,
+            ldb: k,
+            j: t.j,
+            lo: t.lo,
+            hi: t.hi,
+        };
+        tile.compute_into::<F>(t.mr, t.nr, out, m);
     }
 }
 
@@ -576,12 +618,16 @@ mod tests {
                     .iter()
                     .zip(&cv)
                     .all(|(a, b)| (a - (1.0 + 2.0 * b)).abs() < 1e-12));
-                let mut wg = vec![f64::NAN; n * nc];
-                gemm::<F>(n, nc, n, &p, &c, &mut wg);
-                assert!(
-                    close(&wg, &naive_mul(n, n, nc, &p, &c)),
-                    "{kernels:?}: gemm {n}x{nc}"
-                );
+                // Planned products: dense, and over `c`'s column profiles.
+                let full_rows = vec![(0, n); n];
+                for cols in [vec![(0, n); nc], range.clone()] {
+                    let mut wg = vec![f64::NAN; n * nc];
+                    gemm_planned::<F>(n, n, &p, &c, &plan_tiles(n, nc, &full_rows, &cols), &mut wg);
+                    assert!(
+                        close(&wg, &naive_mul(n, n, nc, &p, &c)),
+                        "{kernels:?}: gemm_planned {n}x{nc}"
+                    );
+                }
                 let mut z = vec![1.0; n];
                 kernels.gemv(n, nc, -0.5, &c, &v, 3.0, &mut z);
                 assert!(

@@ -1,5 +1,6 @@
 //! Linearisation of every stage around the plan with the model's generated
-//! sensitivities (RK4 substeps chained: `A = A2 A1`, `B = A2 B1 + B2`),
+//! sensitivities (RK4 substeps chained: `A = A2 A1`, `B = A2 B1 + B2`, over
+//! their structural patterns, [`super::sens_chain`]),
 //! evaluated four points at a time ([`Model::step_sens_x4`], intervals on
 //! lanes by [`LaneSchedule`]), and the Gauss-Newton cost `J' W J`, `J' W y`
 //! over the residual Jacobians' structural nonzeros ([`super::gauss_newton`]).
@@ -8,10 +9,11 @@ use std::marker::PhantomData;
 
 use super::config::OcpConfig;
 use super::gauss_newton::{gauss_newton, GaussNewtonPlan};
-use super::kernels::{self, by_shape, Kernels};
+use super::kernels::Kernels;
 use super::lane_schedule::{LaneSchedule, LANES};
+use super::sens_chain::ChainPlan;
 use super::stage_data::OcpData;
-use crate::models::{with_model_shapes, DimensionError, Model};
+use crate::models::{DimensionError, Model};
 
 /// Scratch buffers of [`linearise`], allocated once. The residual
 /// Jacobians write only their structural nonzeros (`Signature::writes_zeros`),
@@ -29,6 +31,7 @@ pub struct LineariseWork<M: Model> {
     lane_a: Vec<f64>,
     lane_b: Vec<f64>,
     a_tmp: Vec<f64>,
+    chain: ChainPlan,
     y: Vec<f64>,
     jx: Vec<f64>,
     ju: Vec<f64>,
@@ -51,6 +54,7 @@ impl<M: Model> LineariseWork<M> {
             lane_a: vec![0.0; LANES * nx * nx],
             lane_b: vec![0.0; LANES * nx * nu],
             a_tmp: vec![0.0; nx * nx],
+            chain: ChainPlan::new(M::NX, M::NU, &M::STEP_SENS_A_SPARSITY, &M::STEP_SENS_B_SPARSITY),
             y: vec![0.0; ny],
             jx: vec![0.0; cfg.ny * nx],
             ju: vec![0.0; cfg.ny * nu],
@@ -142,7 +146,8 @@ pub fn linearise<M: Model>(
 fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWork<M>) -> Result<(), DimensionError> {
     let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
     // `w` must be built for this horizon and these dimensions (else the lanes' slices would not fit).
-    for (expected, found) in [(w.schedule.horizon(), n), (w.lane_x.len(), LANES * nx), (w.lane_b.len(), LANES * nx * nu)] {
+    let chain = w.chain.dims();
+    for (expected, found) in [(w.schedule.horizon(), n), (w.lane_x.len(), LANES * nx), (w.lane_b.len(), LANES * nx * nu), (nx, chain.0), (nu, chain.1)] {
         if expected != found {
             return Err(DimensionError { function: "ocp::linearise", argument: "work", expected, found });
         }
@@ -189,7 +194,7 @@ fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWor
                 a.copy_from_slice(a1);
                 b.copy_from_slice(b1);
             } else {
-                chain(w.kernels, (nx, nu), (a1, b1), (a, b), &mut w.a_tmp);
+                w.chain.chain(w.kernels, (a1, b1), (a, b), &mut w.a_tmp);
             }
             w.lane_x[l * nx..(l + 1) * nx].copy_from_slice(x_next);
             substep[l] += 1;
@@ -204,41 +209,6 @@ fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWor
         }
     }
     Ok(())
-}
-
-/// One substep of the sensitivity chain: `B <- A1 B + B1`, `A <- A1 A`
-/// (through `tmp`, `NX x NX`); compiled for AVX2 + FMA once per model stage
-/// shape where the CPU has them.
-fn chain(kernels: Kernels, shape: (usize, usize), step: (&[f64], &[f64]), ab: (&mut [f64], &mut [f64]), tmp: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if kernels.fma() {
-        // SAFETY: `fma()` only where the CPU has AVX2 and FMA.
-        return unsafe { with_model_shapes!(by_shape, chain_avx, shape, (shape, step, ab, tmp)) };
-    }
-    chain_body::<false>(shape, step, ab, tmp)
-}
-
-/// [`chain`] compiled for AVX2 + FMA, for `NX x NU` stages (`0, 0`: `shape`).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn chain_avx<const NX: usize, const NU: usize>(
-    shape: (usize, usize),
-    step: (&[f64], &[f64]),
-    ab: (&mut [f64], &mut [f64]),
-    tmp: &mut [f64],
-) {
-    chain_body::<true>(if NX == 0 { shape } else { (NX, NU) }, step, ab, tmp)
-}
-
-/// [`chain`] with fused multiply-adds if `F`.
-#[inline(always)]
-fn chain_body<const F: bool>((nx, nu): (usize, usize), (a1, b1): (&[f64], &[f64]), (a, b): (&mut [f64], &mut [f64]), tmp: &mut [f64]) {
-    kernels::gemm::<F>(nx, nu, nx, a1, b, &mut tmp[..nx * nu]);
-    for (bi, (t, b1)) in b.iter_mut().zip(tmp.iter().zip(b1)) {
-        *bi = t + b1;
-    }
-    kernels::gemm::<F>(nx, nx, nx, a1, a, tmp);
-    a.copy_from_slice(&tmp[..nx * nx]);
 }
 
 /// `buffer` (at least `LANES * len` long) as one `len`-slice per lane.

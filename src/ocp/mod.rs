@@ -13,6 +13,7 @@ mod grid;
 mod lane_schedule;
 mod layout;
 mod linearise;
+mod sens_chain;
 mod stage_data;
 mod stage_qp;
 

@@ -81,6 +81,9 @@ macro_rules! linear_model {
             const RESIDUAL_JX_SPARSITY: Sparsity = Sparsity { rows: 5, cols: 3, colind: &[0, 1, 2, 3], row: &[0, 1, 2] };
             const RESIDUAL_JU_SPARSITY: Sparsity = Sparsity { rows: 5, cols: 2, colind: &[0, 1, 2], row: &[3, 4] };
             const TERMINAL_JX_SPARSITY: Sparsity = Sparsity { rows: 3, cols: 3, colind: &[0, 1, 2, 3], row: &[0, 1, 2] };
+            // The step's sensitivities, dense.
+            const STEP_SENS_A_SPARSITY: Sparsity = Sparsity { rows: 3, cols: 3, colind: &[0, 3, 6, 9], row: &[0, 1, 2, 0, 1, 2, 0, 1, 2] };
+            const STEP_SENS_B_SPARSITY: Sparsity = Sparsity { rows: 3, cols: 2, colind: &[0, 3, 6], row: &[0, 1, 2, 0, 1, 2] };
 
             fn dynamics(x: &[f64], u: &[f64], _p: &[f64], out: &mut [f64]) -> Result<(), DimensionError> {
                 check("dynamics", "x", x, 3)?;
