@@ -1,15 +1,16 @@
 //! The rows' term of the reduced Hessian, `[Q S; S' R] = H + C' diag(d) C`
 //! on the entries the rows read. Each node's Gram matrix
-//! `Cc_k' diag(d_k) Cc_k` over its read columns is formed densely, then
-//! scattered into `Q`, `S` and `R` by index lists planned once per load (the
-//! read columns can change from problem to problem), so an iteration spends
-//! no branch on where an entry goes.
+//! `Cc_k' diag(d_k) Cc_k` over its read columns is formed densely (its upper
+//! triangle, [`LANES`] entries of a column at a time from the node's panels),
+//! then scattered into `Q`, `S` and `R` by index lists planned once per load
+//! (the read columns can change from problem to problem), so an iteration
+//! spends no branch on where an entry goes.
 
-use super::PackedRows;
-use crate::ocp::dense::axpy;
+use super::{padded, PackedRows, LANES};
 
 /// Where Gram entries go in one kind of Hessian block (`Q`, `S` or `R`):
-/// `(gram index, flat index)` pairs.
+/// `(gram index, flat index)` pairs, every one checked at planning against
+/// the lengths the Gram matrices and the block have.
 #[derive(Debug, Clone)]
 pub(crate) struct Scatter {
     /// `h[dst] = base[dst] + gram[g]`.
@@ -17,14 +18,22 @@ pub(crate) struct Scatter {
     /// `h[dst] += gram[g]`: the diagonals of boxed entries, which the box
     /// update has already written from the problem's.
     add: Vec<(u32, u32)>,
+    /// Every `dst` is below this, the length of the block.
+    h_len: usize,
+    /// Every `g` is below this, the length of the Gram matrices.
+    gram_len: usize,
 }
 
 impl Scatter {
-    /// Room for `n` destinations of each kind (so planning never reallocates).
-    pub fn with_capacity(n: usize) -> Self {
+    /// An empty plan into a block of `h_len` entries from Gram matrices of
+    /// `gram_len` (room for `h_len` destinations of each kind, so planning
+    /// never reallocates).
+    pub fn new(h_len: usize, gram_len: usize) -> Self {
         Self {
-            set: Vec::with_capacity(n),
-            add: Vec::with_capacity(n),
+            set: Vec::with_capacity(h_len),
+            add: Vec::with_capacity(h_len),
+            h_len,
+            gram_len,
         }
     }
 
@@ -34,6 +43,12 @@ impl Scatter {
     }
 
     fn push(&mut self, g: usize, dst: usize, onto_box: bool) {
+        assert!(
+            g < self.gram_len && dst < self.h_len,
+            "Gram scatter: entry {g} of {} to {dst} of {}",
+            self.gram_len,
+            self.h_len
+        );
         let pair = (
             u32::try_from(g).expect("Gram index exceeds u32"),
             u32::try_from(dst).expect("Hessian index exceeds u32"),
@@ -46,12 +61,17 @@ impl Scatter {
     }
 
     fn apply(&self, gram: &[f64], base: &[f64], h: &mut [f64]) {
+        assert!(gram.len() >= self.gram_len && base.len() >= self.h_len && h.len() >= self.h_len);
         for &(g, dst) in &self.set {
             let (g, dst) = (g as usize, dst as usize);
-            h[dst] = base[dst] + gram[g];
+            // SAFETY: `push` admitted only `g < gram_len <= gram.len()` and
+            // `dst < h_len <= base.len(), h.len()` (asserted above).
+            unsafe { *h.get_unchecked_mut(dst) = base.get_unchecked(dst) + gram.get_unchecked(g) };
         }
         for &(g, dst) in &self.add {
-            h[dst as usize] += gram[g as usize];
+            let (g, dst) = (g as usize, dst as usize);
+            // SAFETY: as above.
+            unsafe { *h.get_unchecked_mut(dst) += gram.get_unchecked(g) };
         }
     }
 }
@@ -71,9 +91,10 @@ impl PackedRows {
             let nz = &self.nz[k * nc..k * nc + self.nnz[k]];
             let boxed = &self.boxed[k * nc..(k + 1) * nc];
             let (o, nnz) = (self.gram_off[k], nz.len());
+            let stride = padded(nnz);
             for (b, &jb) in nz.iter().enumerate() {
                 for (a, &ja) in nz[..=b].iter().enumerate() {
-                    let g = o + b * nnz + a;
+                    let g = o + b * stride + a;
                     // ja <= jb (nz is increasing).
                     if jb < nx {
                         self.to_q
@@ -93,7 +114,7 @@ impl PackedRows {
                     }
                 }
             }
-            self.gram_off[k + 1] = o + nnz * nnz;
+            self.gram_off[k + 1] = o + nnz * stride;
         }
     }
 
@@ -111,22 +132,17 @@ impl PackedRows {
             if nnz == 0 {
                 continue;
             }
-            let dk = &d[rows];
-            let (ct, gram) = (
-                &self.ct[self.off[k]..self.off[k + 1]],
+            let ng = rows.len();
+            let (c, panels, gram) = (
+                &self.c[self.off[k]..self.off[k + 1]],
+                &self.panels[self.panel_off[k]..self.panel_off[k + 1]],
                 &mut self.gram[self.gram_off[k]..self.gram_off[k + 1]],
             );
-            // Row by row, every column at full length (fixed trip counts):
-            // G[.., b] += (d_r c_r) c_r[b].
-            let dct = &mut self.weighted[..ct.len()];
-            for ((w, c), d) in dct.chunks_exact_mut(nnz).zip(ct.chunks_exact(nnz)).zip(dk) {
-                w.iter_mut().zip(c).for_each(|(w, c)| *w = c * d);
-            }
-            gram.fill(0.0);
-            for (w, c) in dct.chunks_exact(nnz).zip(ct.chunks_exact(nnz)) {
-                for (col, cb) in gram.chunks_exact_mut(nnz).zip(c) {
-                    axpy(*cb, w, col);
-                }
+            let weighted = &mut self.weighted[..panels.len()];
+            if ng == LANES {
+                node_gram::<LANES>(ng, c, panels, &d[rows], weighted, gram);
+            } else {
+                node_gram::<0>(ng, c, panels, &d[rows], weighted, gram);
             }
         }
         self.to_q.apply(&self.gram, base.0, h.0);
@@ -135,27 +151,53 @@ impl PackedRows {
     }
 }
 
+/// One node's Gram matrix `C' diag(d) C` (`ng` rows, `NG` the count if not
+/// 0; `c` its read columns, `panels` the same by [`LANES`]) into `gram`, one
+/// column of the padded length per read column, the entries on and above
+/// the diagonal written (by whole panels). Every entry is the sum over the
+/// rows in order of `(c_ra d_r) c_rb`, from 0.
+#[inline(always)]
+fn node_gram<const NG: usize>(
+    ng: usize,
+    c: &[f64],
+    panels: &[f64],
+    d: &[f64],
+    weighted: &mut [f64],
+    gram: &mut [f64],
+) {
+    let ng = if NG == 0 { ng } else { NG };
+    let (d, panel) = (&d[..ng], ng * LANES);
+    for (wp, cp) in weighted.chunks_exact_mut(panel).zip(panels.chunks_exact(panel)) {
+        for ((w, c), dr) in wp.chunks_exact_mut(LANES).zip(cp.chunks_exact(LANES)).zip(d) {
+            for l in 0..LANES {
+                w[l] = c[l] * dr;
+            }
+        }
+    }
+    let stride = weighted.len() / ng;
+    for (b, (col, cb)) in gram.chunks_exact_mut(stride).zip(c.chunks_exact(ng)).enumerate() {
+        let cb = &cb[..ng];
+        for (g, wp) in col
+            .chunks_exact_mut(LANES)
+            .zip(weighted.chunks_exact(panel))
+            .take(b / LANES + 1)
+        {
+            let mut acc = [0.0f64; LANES];
+            for (w, cr) in wp.chunks_exact(LANES).zip(cb) {
+                for l in 0..LANES {
+                    acc[l] += w[l] * cr;
+                }
+            }
+            g.copy_from_slice(&acc);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::super::PackedRows;
+    use super::super::{tests::problem, PackedRows};
     use crate::qp::riccati::OcpQp;
     use nalgebra::DMatrix;
-
-    /// N = 2, NX = 3, NU = 2; boxes on u_0 (node 0), u_1 and x_1 (node 1),
-    /// x_2 (node 2); rows 2, 3, 1, node 1's never reading x_0.
-    fn problem() -> OcpQp {
-        let boxes = vec![vec![0], vec![1, 2 + 1], vec![2 + 2]];
-        let mut qp = OcpQp::with_boxes(2, 3, 2, &boxes, &[2, 3, 1]).unwrap();
-        let mut v = 0.3;
-        let mut next = || {
-            v = (v * 7.31 + 0.17) % 2.0 - 1.0;
-            v
-        };
-        qp.cx.iter_mut().for_each(|c| *c = next());
-        qp.cu.iter_mut().for_each(|c| *c = next());
-        qp.cx_k_mut(1)[..3].fill(0.0);
-        qp
-    }
 
     #[test]
     fn set_hessian_adds_the_dense_gram_on_the_read_entries() {
@@ -164,7 +206,7 @@ mod tests {
         check(&mut rows, &qp);
         // Other read columns: the scatter is planned again, and back.
         let mut other = qp.clone();
-        other.cx_k_mut(1)[..3].fill(0.5);
+        other.cx_k_mut(1)[..4].fill(0.5);
         other.cu_k_mut(0)[2..4].fill(0.0);
         check(&mut rows, &other);
         check(&mut rows, &qp);
@@ -173,9 +215,9 @@ mod tests {
     /// Loads `qp` into `rows` and compares `set_hessian` with the dense
     /// `H + C_k' diag(d_k) C_k` of every node.
     fn check(rows: &mut PackedRows, qp: &OcpQp) {
-        let (n, nx, nu) = (2, 3, 2);
+        let (n, nx, nu) = (qp.horizon(), qp.nx(), qp.nu());
         rows.load(qp);
-        let d = [0.5, 2.0, 1.5, 0.25, 3.0, 0.75];
+        let d: Vec<f64> = (0..qp.rows()).map(|i| 0.25 + (i * 5 % 7) as f64 * 0.5).collect();
         let dbox = 10.0;
         let q: Vec<f64> = (0..(n + 1) * nx * nx).map(|i| i as f64).collect();
         let s: Vec<f64> = (0..n * nx * nu).map(|i| 100.0 + i as f64).collect();
