@@ -12,6 +12,7 @@ mod gram;
 
 use super::OcpQp;
 use crate::ocp::dense::{axpy, dot};
+use crate::ocp::kernels::Kernels;
 use gram::Scatter;
 
 /// The row count whose loops are compiled with it a constant, and the width
@@ -21,6 +22,8 @@ const LANES: usize = 4;
 /// The packed rows of every node, sized at construction.
 #[derive(Debug, Clone)]
 pub(crate) struct PackedRows {
+    /// Whether the node loops run compiled for AVX2 (see [`Kernels`]).
+    kernels: Kernels,
     nx: usize,
     nc: usize,
     /// Per node (`NX + NU` slots each), the entries of `w_k = [x_k; u_k]`
@@ -72,6 +75,7 @@ impl PackedRows {
         let nc = nx + nu;
         let gram_len = (n + 1) * nc * padded(nc);
         Self {
+            kernels: Kernels::detect(),
             nx,
             nc,
             nz: vec![0; (n + 1) * nc],
@@ -104,48 +108,36 @@ impl PackedRows {
     /// Packs `qp`'s rows (same shape as at construction); plans the Gram
     /// scatter again if the read columns changed.
     pub fn load(&mut self, qp: &OcpQp) {
-        let (n, nx, nc) = (qp.horizon(), self.nx, self.nc);
+        let (n, nc) = (qp.horizon(), self.nc);
         let mut same = self.planned;
         self.off[0] = 0;
         self.panel_off[0] = 0;
         for k in 0..=n {
             let ng = qp.ng(k);
             let (cx, cu) = (qp.cx_k(k), if k < n { qp.cu_k(k) } else { &[][..] });
-            let (nz, slot) = (
+            let node = (
                 &mut self.nz[k * nc..(k + 1) * nc],
                 &mut self.slot[k * nc..(k + 1) * nc],
+                &mut self.c[self.off[k]..],
             );
-            let (mut count, mut states) = (0, 0);
-            let o = self.off[k];
-            for j in 0..nc {
-                let col = if j < nx {
-                    &cx[j * ng..(j + 1) * ng]
-                } else {
-                    cu.get((j - nx) * ng..(j - nx + 1) * ng).unwrap_or(&[])
-                };
-                if col.iter().any(|v| *v != 0.0) {
-                    same &= nz[count] == j;
-                    nz[count] = j;
-                    slot[count] = if j < nx { j } else { j - nx };
-                    states += usize::from(j < nx);
-                    self.c[o + count * ng..o + (count + 1) * ng].copy_from_slice(col);
-                    count += 1;
-                }
-            }
-            same &= self.nnz[k] == count;
+            let (count, states, same_k) = if ng == LANES {
+                pack::<LANES>(ng, cx, cu, node)
+            } else {
+                pack::<0>(ng, cx, cu, node)
+            };
+            same &= same_k && self.nnz[k] == count;
             self.nnz[k] = count;
             self.nnzx[k] = states;
+            let o = self.off[k];
             self.off[k + 1] = o + count * ng;
             let po = self.panel_off[k];
             self.panel_off[k + 1] = po + ng * padded(count);
             let c = &self.c[o..o + count * ng];
             let panels = &mut self.panels[po..po + ng * padded(count)];
-            panels.fill(0.0);
-            for (a, col) in c.chunks_exact(ng.max(1)).enumerate() {
-                let panel = &mut panels[(a / LANES) * ng * LANES..][..ng * LANES];
-                for (r, v) in col.iter().enumerate() {
-                    panel[r * LANES + a % LANES] = *v;
-                }
+            if ng == LANES {
+                to_panels::<LANES>(ng, c, panels);
+            } else {
+                to_panels::<0>(ng, c, panels);
             }
         }
         if !same {
@@ -168,6 +160,17 @@ impl PackedRows {
 
     /// `out = C w` over every row of every node.
     pub fn values_all(&self, x: &[f64], u: &[f64], out: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.kernels.fma() {
+            // SAFETY: `fma()` only where the CPU has AVX2 and FMA.
+            return unsafe { values_avx(self, x, u, out) };
+        }
+        self.values_body(x, u, out);
+    }
+
+    /// [`PackedRows::values_all`] (inlined into each instruction set's build).
+    #[inline(always)]
+    fn values_body(&self, x: &[f64], u: &[f64], out: &mut [f64]) {
         let (nx, nu) = (self.nx, self.nc - self.nx);
         for k in 0..self.nnz.len() {
             let out = &mut out[self.row_off[k]..self.row_off[k + 1]];
@@ -183,22 +186,105 @@ impl PackedRows {
 
     /// `gx += C' v`, `gu += C' v` over every row of every node.
     pub fn add_transposed_all(&self, v: &[f64], gx: &mut [f64], gu: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.kernels.fma() {
+            // SAFETY: `fma()` only where the CPU has AVX2 and FMA.
+            return unsafe { transposed_avx(self, v, gx, gu) };
+        }
+        self.transposed_body(v, gx, gu);
+    }
+
+    /// [`PackedRows::add_transposed_all`] (inlined into each instruction set's build).
+    #[inline(always)]
+    fn transposed_body(&self, v: &[f64], gx: &mut [f64], gu: &mut [f64]) {
         let (nx, nu) = (self.nx, self.nc - self.nx);
         for k in 0..self.nnz.len() {
             let v = &v[self.row_off[k]..self.row_off[k + 1]];
             let gx = &mut gx[k * nx..(k + 1) * nx];
             let gu = gu.get_mut(k * nu..).unwrap_or(&mut []);
-            self.add_transposed(k, v, 1.0, gx, gu);
+            self.add_transposed_node(k, v, 1.0, gx, gu);
         }
     }
 
     /// `gx += alpha Cx_k' v`, `gu += alpha Cu_k' v` (`ng` entries of `v`).
     pub fn add_transposed(&self, k: usize, v: &[f64], alpha: f64, gx: &mut [f64], gu: &mut [f64]) {
+        self.add_transposed_node(k, v, alpha, gx, gu);
+    }
+
+    /// [`PackedRows::add_transposed`] (inlined into each instruction set's build).
+    #[inline(always)]
+    fn add_transposed_node(&self, k: usize, v: &[f64], alpha: f64, gx: &mut [f64], gu: &mut [f64]) {
         let (ng, c, slot, nnzx) = self.node(k);
         if ng == LANES {
             node_transposed::<LANES>(ng, c, slot, nnzx, v, alpha, gx, gu);
         } else {
             node_transposed::<0>(ng, c, slot, nnzx, v, alpha, gx, gu);
+        }
+    }
+}
+
+/// [`PackedRows::values_all`] compiled for AVX2 + FMA (no product is fused:
+/// the results are the portable build's).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn values_avx(rows: &PackedRows, x: &[f64], u: &[f64], out: &mut [f64]) {
+    rows.values_body(x, u, out);
+}
+
+/// [`PackedRows::add_transposed_all`] compiled for AVX2 + FMA (as [`values_avx`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn transposed_avx(rows: &PackedRows, v: &[f64], gx: &mut [f64], gu: &mut [f64]) {
+    rows.transposed_body(v, gx, gu);
+}
+
+/// Packs one node's `ng x NX` `cx` and `ng x NU` `cu` (`NG` the row count if
+/// not 0): the read entries of `w_k` into `nz` (their slots into `slot`),
+/// their columns into `c`; returns how many are read, how many of them are
+/// states, and whether `nz` held them already.
+#[inline(always)]
+fn pack<const NG: usize>(
+    ng: usize,
+    cx: &[f64],
+    cu: &[f64],
+    (nz, slot, c): (&mut [usize], &mut [usize], &mut [f64]),
+) -> (usize, usize, bool) {
+    let ng = if NG == 0 { ng } else { NG };
+    if ng == 0 {
+        return (0, 0, true);
+    }
+    let (mut count, mut states, mut same) = (0, 0, true);
+    let nx = cx.len() / ng;
+    for (j, col) in cx.chunks_exact(ng).chain(cu.chunks_exact(ng)).enumerate() {
+        if col.iter().fold(false, |any, v| any | (*v != 0.0)) {
+            same &= nz[count] == j;
+            nz[count] = j;
+            slot[count] = if j < nx { j } else { j - nx };
+            states += usize::from(j < nx);
+            c[count * ng..(count + 1) * ng].copy_from_slice(col);
+            count += 1;
+        }
+    }
+    (count, states, same)
+}
+
+/// One node's read columns `c` (`ng` rows, `NG` the count if not 0) by
+/// [`LANES`] into row-major `ng x LANES` panels, the last zero-padded.
+#[inline(always)]
+fn to_panels<const NG: usize>(ng: usize, c: &[f64], panels: &mut [f64]) {
+    let ng = if NG == 0 { ng } else { NG };
+    if ng == 0 {
+        return;
+    }
+    for (panel, cols) in panels
+        .chunks_exact_mut(ng * LANES)
+        .zip(c.chunks(ng * LANES))
+    {
+        panel.fill(0.0);
+        for (l, col) in cols.chunks_exact(ng).enumerate() {
+            for (p, v) in panel.chunks_exact_mut(LANES).zip(col) {
+                p[l] = *v;
+            }
         }
     }
 }
@@ -262,6 +348,7 @@ fn node_transposed<const NG: usize>(
 #[cfg(test)]
 pub(super) mod tests {
     use super::PackedRows;
+    use crate::ocp::kernels::Kernels;
     use crate::qp::riccati::OcpQp;
     use nalgebra::{DMatrix, DVector};
 
@@ -296,20 +383,33 @@ pub(super) mod tests {
     }
 
     fn numbers(len: usize, seed: f64) -> Vec<f64> {
-        (0..len).map(|i| ((i as f64 + seed) * 0.618).sin()).collect()
+        (0..len)
+            .map(|i| ((i as f64 + seed) * 0.618).sin())
+            .collect()
     }
 
     fn close(got: &[f64], expect: &[f64], what: &str) {
         assert_eq!(got.len(), expect.len(), "{what}");
         for (i, (g, e)) in got.iter().zip(expect).enumerate() {
-            assert!((g - e).abs() <= 1e-12 * e.abs().max(1.0), "{what} [{i}]: {g} != {e}");
+            assert!(
+                (g - e).abs() <= 1e-12 * e.abs().max(1.0),
+                "{what} [{i}]: {g} != {e}"
+            );
         }
     }
 
     #[test]
     fn values_and_transposed_products_match_the_dense_rows() {
+        for kernels in [Kernels::portable(), Kernels::detect()] {
+            check_products(kernels);
+        }
+    }
+
+    /// The products of [`PackedRows`] with `kernels` against the dense rows'.
+    fn check_products(kernels: Kernels) {
         let mut qp = problem();
         let mut rows = PackedRows::new(&qp);
+        rows.kernels = kernels;
         for round in 0..2 {
             // The second round reads other columns (and x_0 at node 1).
             if round == 1 {
@@ -333,20 +433,40 @@ pub(super) mod tests {
                     w.extend_from_slice(&u[k * nu..(k + 1) * nu]);
                 }
                 let cw = &c * DVector::from_vec(w);
-                close(&out[rows_k.clone()], cw.as_slice(), &format!("C w, node {k}"));
+                close(
+                    &out[rows_k.clone()],
+                    cw.as_slice(),
+                    &format!("C w, node {k}"),
+                );
                 let ctv = c.transpose() * DVector::from_column_slice(&v[rows_k.clone()]);
                 let (tx, tu) = ctv.as_slice().split_at(nx);
                 let plus = |a: &[f64], b: &[f64], s: f64| -> Vec<f64> {
                     a.iter().zip(b).map(|(a, b)| a + s * b).collect()
                 };
                 let (sx, su) = (k * nx..(k + 1) * nx, k * nu..k * nu + tu.len());
-                close(&gx[sx.clone()], &plus(&gx0[sx.clone()], tx, 1.0), &format!("Cx' v, node {k}"));
-                close(&gu[su.clone()], &plus(&gu0[su.clone()], tu, 1.0), &format!("Cu' v, node {k}"));
+                close(
+                    &gx[sx.clone()],
+                    &plus(&gx0[sx.clone()], tx, 1.0),
+                    &format!("Cx' v, node {k}"),
+                );
+                close(
+                    &gu[su.clone()],
+                    &plus(&gu0[su.clone()], tu, 1.0),
+                    &format!("Cu' v, node {k}"),
+                );
                 // One node, scaled.
                 let (mut hx, mut hu) = (gx0[sx.clone()].to_vec(), gu0[su.clone()].to_vec());
                 rows.add_transposed(k, &v[rows_k], -0.5, &mut hx, &mut hu);
-                close(&hx, &plus(&gx0[sx], tx, -0.5), &format!("-Cx' v / 2, node {k}"));
-                close(&hu, &plus(&gu0[su], tu, -0.5), &format!("-Cu' v / 2, node {k}"));
+                close(
+                    &hx,
+                    &plus(&gx0[sx], tx, -0.5),
+                    &format!("-Cx' v / 2, node {k}"),
+                );
+                close(
+                    &hu,
+                    &plus(&gu0[su], tu, -0.5),
+                    &format!("-Cu' v / 2, node {k}"),
+                );
             }
         }
     }

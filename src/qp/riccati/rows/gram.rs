@@ -127,6 +127,24 @@ impl PackedRows {
         base: (&[f64], &[f64], &[f64]),
         h: (&mut [f64], &mut [f64], &mut [f64]),
     ) {
+        #[cfg(target_arch = "x86_64")]
+        if self.kernels.fma() {
+            // SAFETY: `fma()` only where the CPU has AVX2 and FMA.
+            unsafe { grams_avx(self, d) };
+        } else {
+            self.grams(d);
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        self.grams(d);
+        self.to_q.apply(&self.gram, base.0, h.0);
+        self.to_s.apply(&self.gram, base.1, h.1);
+        self.to_r.apply(&self.gram, base.2, h.2);
+    }
+
+    /// Every node's Gram matrix for the row weights `d` (inlined into each
+    /// instruction set's build).
+    #[inline(always)]
+    fn grams(&mut self, d: &[f64]) {
         for k in 0..self.nnz.len() {
             let (nnz, rows) = (self.nnz[k], self.row_off[k]..self.row_off[k + 1]);
             if nnz == 0 {
@@ -145,10 +163,15 @@ impl PackedRows {
                 node_gram::<0>(ng, c, panels, &d[rows], weighted, gram);
             }
         }
-        self.to_q.apply(&self.gram, base.0, h.0);
-        self.to_s.apply(&self.gram, base.1, h.1);
-        self.to_r.apply(&self.gram, base.2, h.2);
     }
+}
+
+/// [`PackedRows::grams`] compiled for AVX2 + FMA (no product is fused: the
+/// results are the portable build's).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn grams_avx(rows: &mut PackedRows, d: &[f64]) {
+    rows.grams(d);
 }
 
 /// One node's Gram matrix `C' diag(d) C` (`ng` rows, `NG` the count if not
@@ -167,15 +190,26 @@ fn node_gram<const NG: usize>(
 ) {
     let ng = if NG == 0 { ng } else { NG };
     let (d, panel) = (&d[..ng], ng * LANES);
-    for (wp, cp) in weighted.chunks_exact_mut(panel).zip(panels.chunks_exact(panel)) {
-        for ((w, c), dr) in wp.chunks_exact_mut(LANES).zip(cp.chunks_exact(LANES)).zip(d) {
+    for (wp, cp) in weighted
+        .chunks_exact_mut(panel)
+        .zip(panels.chunks_exact(panel))
+    {
+        for ((w, c), dr) in wp
+            .chunks_exact_mut(LANES)
+            .zip(cp.chunks_exact(LANES))
+            .zip(d)
+        {
             for l in 0..LANES {
                 w[l] = c[l] * dr;
             }
         }
     }
     let stride = weighted.len() / ng;
-    for (b, (col, cb)) in gram.chunks_exact_mut(stride).zip(c.chunks_exact(ng)).enumerate() {
+    for (b, (col, cb)) in gram
+        .chunks_exact_mut(stride)
+        .zip(c.chunks_exact(ng))
+        .enumerate()
+    {
         let cb = &cb[..ng];
         for (g, wp) in col
             .chunks_exact_mut(LANES)
@@ -196,20 +230,24 @@ fn node_gram<const NG: usize>(
 #[cfg(test)]
 mod tests {
     use super::super::{tests::problem, PackedRows};
+    use crate::ocp::kernels::Kernels;
     use crate::qp::riccati::OcpQp;
     use nalgebra::DMatrix;
 
     #[test]
     fn set_hessian_adds_the_dense_gram_on_the_read_entries() {
-        let qp = problem();
-        let mut rows = PackedRows::new(&qp);
-        check(&mut rows, &qp);
-        // Other read columns: the scatter is planned again, and back.
-        let mut other = qp.clone();
-        other.cx_k_mut(1)[..4].fill(0.5);
-        other.cu_k_mut(0)[2..4].fill(0.0);
-        check(&mut rows, &other);
-        check(&mut rows, &qp);
+        for kernels in [Kernels::portable(), Kernels::detect()] {
+            let qp = problem();
+            let mut rows = PackedRows::new(&qp);
+            rows.kernels = kernels;
+            check(&mut rows, &qp);
+            // Other read columns: the scatter is planned again, and back.
+            let mut other = qp.clone();
+            other.cx_k_mut(1)[..4].fill(0.5);
+            other.cu_k_mut(0)[2..4].fill(0.0);
+            check(&mut rows, &other);
+            check(&mut rows, &qp);
+        }
     }
 
     /// Loads `qp` into `rows` and compares `set_hessian` with the dense
@@ -217,7 +255,9 @@ mod tests {
     fn check(rows: &mut PackedRows, qp: &OcpQp) {
         let (n, nx, nu) = (qp.horizon(), qp.nx(), qp.nu());
         rows.load(qp);
-        let d: Vec<f64> = (0..qp.rows()).map(|i| 0.25 + (i * 5 % 7) as f64 * 0.5).collect();
+        let d: Vec<f64> = (0..qp.rows())
+            .map(|i| 0.25 + (i * 5 % 7) as f64 * 0.5)
+            .collect();
         let dbox = 10.0;
         let q: Vec<f64> = (0..(n + 1) * nx * nx).map(|i| i as f64).collect();
         let s: Vec<f64> = (0..n * nx * nu).map(|i| 100.0 + i as f64).collect();
