@@ -11,7 +11,7 @@
 mod gram;
 
 use super::OcpQp;
-use crate::ocp::dense::axpy;
+use crate::ocp::dense::{axpy, dot};
 use crate::ocp::kernels::Kernels;
 use gram::Scatter;
 
@@ -214,12 +214,11 @@ impl PackedRows {
     /// [`PackedRows::add_transposed`] (inlined into each instruction set's build).
     #[inline(always)]
     fn add_transposed_node(&self, k: usize, v: &[f64], alpha: f64, gx: &mut [f64], gu: &mut [f64]) {
-        let (ng, _, slot, nnzx) = self.node(k);
-        let panels = &self.panels[self.panel_off[k]..self.panel_off[k + 1]];
+        let (ng, c, slot, nnzx) = self.node(k);
         if ng == LANES {
-            node_transposed::<LANES>(ng, panels, slot, nnzx, v, alpha, gx, gu);
+            node_transposed::<LANES>(ng, c, slot, nnzx, v, alpha, gx, gu);
         } else {
-            node_transposed::<0>(ng, panels, slot, nnzx, v, alpha, gx, gu);
+            node_transposed::<0>(ng, c, slot, nnzx, v, alpha, gx, gu);
         }
     }
 }
@@ -318,15 +317,12 @@ fn node_values<const NG: usize>(
     }
 }
 
-/// One node's `gx += alpha Cx' v`, `gu += alpha Cu' v` (`panels` its read
-/// columns by [`LANES`], the rest as in [`node_values`]): a panel's
-/// [`LANES`] inner products at once, each summed over the rows in order
-/// (from -0, as [`dot`](crate::ocp::dense::dot)).
+/// One node's `gx += alpha Cx' v`, `gu += alpha Cu' v` (arguments as in [`node_values`]).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn node_transposed<const NG: usize>(
     ng: usize,
-    panels: &[f64],
+    c: &[f64],
     slot: &[usize],
     nnzx: usize,
     v: &[f64],
@@ -339,24 +335,13 @@ fn node_transposed<const NG: usize>(
         return;
     }
     let v = &v[..ng];
-    for (a0, (panel, slots)) in panels
-        .chunks_exact(ng * LANES)
-        .zip(slot.chunks(LANES))
-        .enumerate()
-    {
-        let mut t = [-0.0f64; LANES];
-        for (p, vr) in panel.chunks_exact(LANES).zip(v) {
-            for l in 0..LANES {
-                t[l] += p[l] * vr;
-            }
-        }
-        for ((a, &j), t) in (a0 * LANES..).zip(slots).zip(t) {
-            if a < nnzx {
-                gx[j] += alpha * t;
-            } else {
-                gu[j] += alpha * t;
-            }
-        }
+    let (cx, cu) = c.split_at(nnzx * ng);
+    let (sx, su) = slot.split_at(nnzx);
+    for (col, &j) in cx.chunks_exact(ng).zip(sx) {
+        gx[j] += alpha * dot(col, v);
+    }
+    for (col, &j) in cu.chunks_exact(ng).zip(su) {
+        gu[j] += alpha * dot(col, v);
     }
 }
 
