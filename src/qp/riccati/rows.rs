@@ -253,18 +253,24 @@ fn pack<const NG: usize>(
     if ng == 0 {
         return (0, 0, true);
     }
-    let (mut count, mut states, mut same) = (0, 0, true);
-    let nx = cx.len() / ng;
-    for (j, col) in cx.chunks_exact(ng).chain(cu.chunks_exact(ng)).enumerate() {
+    let (mut count, mut same) = (0, true);
+    let mut keep = |j: usize, s: usize, col: &[f64]| {
         if col.iter().fold(false, |any, v| any | (*v != 0.0)) {
             same &= nz[count] == j;
             nz[count] = j;
-            slot[count] = if j < nx { j } else { j - nx };
-            states += usize::from(j < nx);
+            slot[count] = s;
             c[count * ng..(count + 1) * ng].copy_from_slice(col);
             count += 1;
         }
+    };
+    let nx = cx.len() / ng;
+    for (j, col) in cx.chunks_exact(ng).enumerate() {
+        keep(j, j, col);
     }
+    for (i, col) in cu.chunks_exact(ng).enumerate() {
+        keep(nx + i, i, col);
+    }
+    let states = nz[..count].partition_point(|&j| j < nx);
     (count, states, same)
 }
 
