@@ -33,6 +33,8 @@ pub(crate) struct PackedRows {
     slot: Vec<usize>,
     /// Per node, how many entries are read.
     nnz: Vec<usize>,
+    /// The nodes that read some entry (the only ones the products visit).
+    live: Vec<usize>,
     /// Per node, how many of them are states.
     nnzx: Vec<usize>,
     /// Per node, where its rows start among all rows (`N + 2` entries).
@@ -81,6 +83,7 @@ impl PackedRows {
             nz: vec![0; (n + 1) * nc],
             slot: vec![0; (n + 1) * nc],
             nnz: vec![0; n + 1],
+            live: Vec::with_capacity(n + 1),
             nnzx: vec![0; n + 1],
             row_off: (0..=n + 1).map(|k| qp.row_offset(k)).collect(),
             off: vec![0; n + 2],
@@ -112,6 +115,7 @@ impl PackedRows {
         let mut same = self.planned;
         self.off[0] = 0;
         self.panel_off[0] = 0;
+        self.live.clear();
         for k in 0..=n {
             let ng = qp.ng(k);
             let (cx, cu) = (qp.cx_k(k), if k < n { qp.cu_k(k) } else { &[][..] });
@@ -126,6 +130,9 @@ impl PackedRows {
                 pack::<0>(ng, cx, cu, node)
             };
             same &= same_k && self.nnz[k] == count;
+            if count > 0 {
+                self.live.push(k);
+            }
             self.nnz[k] = count;
             self.nnzx[k] = states;
             let o = self.off[k];
@@ -172,7 +179,8 @@ impl PackedRows {
     #[inline(always)]
     fn values_body(&self, x: &[f64], u: &[f64], out: &mut [f64]) {
         let (nx, nu) = (self.nx, self.nc - self.nx);
-        for k in 0..self.nnz.len() {
+        out.fill(0.0);
+        for &k in &self.live {
             let out = &mut out[self.row_off[k]..self.row_off[k + 1]];
             let (ng, c, slot, nnzx) = self.node(k);
             let (xk, uk) = (&x[k * nx..(k + 1) * nx], u.get(k * nu..).unwrap_or(&[]));
@@ -198,7 +206,7 @@ impl PackedRows {
     #[inline(always)]
     fn transposed_body(&self, v: &[f64], gx: &mut [f64], gu: &mut [f64]) {
         let (nx, nu) = (self.nx, self.nc - self.nx);
-        for k in 0..self.nnz.len() {
+        for &k in &self.live {
             let v = &v[self.row_off[k]..self.row_off[k + 1]];
             let gx = &mut gx[k * nx..(k + 1) * nx];
             let gu = gu.get_mut(k * nu..).unwrap_or(&mut []);
@@ -214,6 +222,9 @@ impl PackedRows {
     /// [`PackedRows::add_transposed`] (inlined into each instruction set's build).
     #[inline(always)]
     fn add_transposed_node(&self, k: usize, v: &[f64], alpha: f64, gx: &mut [f64], gu: &mut [f64]) {
+        if self.nnz[k] == 0 {
+            return;
+        }
         let (ng, c, slot, nnzx) = self.node(k);
         if ng == LANES {
             node_transposed::<LANES>(ng, c, slot, nnzx, v, alpha, gx, gu);
@@ -295,7 +306,7 @@ fn to_panels<const NG: usize>(ng: usize, c: &[f64], panels: &mut [f64]) {
     }
 }
 
-/// One node's `out = C w` (`ng` rows; `NG` the count if not 0): the read
+/// One node's `out += C w` (`ng` rows; `NG` the count if not 0): the read
 /// columns `c` times the entries of `xk` (`slot[..nnzx]`) and `uk` (the rest).
 #[inline(always)]
 fn node_values<const NG: usize>(
@@ -309,7 +320,6 @@ fn node_values<const NG: usize>(
 ) {
     let ng = if NG == 0 { ng } else { NG };
     let out = &mut out[..ng];
-    out.fill(0.0);
     if ng == 0 {
         return;
     }
@@ -417,10 +427,12 @@ pub(super) mod tests {
         let mut rows = PackedRows::new(&qp);
         rows.kernels = kernels;
         for round in 0..2 {
-            // The second round reads other columns (and x_0 at node 1).
+            // The second round reads other columns (and x_0 at node 1),
+            // none at node 2 (its rows' values are 0).
             if round == 1 {
                 qp.cx_k_mut(1)[..4].fill(0.5);
                 qp.cu_k_mut(0)[2..4].fill(0.0);
+                qp.cx_k_mut(2).fill(0.0);
             }
             rows.load(&qp);
             let (n, nx, nu) = (qp.horizon(), qp.nx(), qp.nu());

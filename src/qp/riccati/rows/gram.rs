@@ -145,11 +145,8 @@ impl PackedRows {
     /// instruction set's build).
     #[inline(always)]
     fn grams(&mut self, d: &[f64]) {
-        for k in 0..self.nnz.len() {
-            let (nnz, rows) = (self.nnz[k], self.row_off[k]..self.row_off[k + 1]);
-            if nnz == 0 {
-                continue;
-            }
+        for &k in &self.live {
+            let rows = self.row_off[k]..self.row_off[k + 1];
             let ng = rows.len();
             let (c, panels, gram) = (
                 &self.c[self.off[k]..self.off[k + 1]],
