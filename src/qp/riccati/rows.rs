@@ -35,6 +35,8 @@ pub(crate) struct PackedRows {
     nnz: Vec<usize>,
     /// The nodes that read some entry (the only ones the products visit).
     live: Vec<usize>,
+    /// Whether some node has rows that read nothing (their values are 0).
+    idle_rows: bool,
     /// Per node, how many of them are states.
     nnzx: Vec<usize>,
     /// Per node, where its rows start among all rows (`N + 2` entries).
@@ -84,6 +86,7 @@ impl PackedRows {
             slot: vec![0; (n + 1) * nc],
             nnz: vec![0; n + 1],
             live: Vec::with_capacity(n + 1),
+            idle_rows: false,
             nnzx: vec![0; n + 1],
             row_off: (0..=n + 1).map(|k| qp.row_offset(k)).collect(),
             off: vec![0; n + 2],
@@ -116,6 +119,7 @@ impl PackedRows {
         self.off[0] = 0;
         self.panel_off[0] = 0;
         self.live.clear();
+        self.idle_rows = false;
         for k in 0..=n {
             let ng = qp.ng(k);
             let (cx, cu) = (qp.cx_k(k), if k < n { qp.cu_k(k) } else { &[][..] });
@@ -132,6 +136,8 @@ impl PackedRows {
             same &= same_k && self.nnz[k] == count;
             if count > 0 {
                 self.live.push(k);
+            } else {
+                self.idle_rows |= ng > 0;
             }
             self.nnz[k] = count;
             self.nnzx[k] = states;
@@ -179,7 +185,9 @@ impl PackedRows {
     #[inline(always)]
     fn values_body(&self, x: &[f64], u: &[f64], out: &mut [f64]) {
         let (nx, nu) = (self.nx, self.nc - self.nx);
-        out.fill(0.0);
+        if self.idle_rows {
+            out.fill(0.0);
+        }
         for &k in &self.live {
             let out = &mut out[self.row_off[k]..self.row_off[k + 1]];
             let (ng, c, slot, nnzx) = self.node(k);
@@ -210,7 +218,7 @@ impl PackedRows {
             let v = &v[self.row_off[k]..self.row_off[k + 1]];
             let gx = &mut gx[k * nx..(k + 1) * nx];
             let gu = gu.get_mut(k * nu..).unwrap_or(&mut []);
-            self.add_transposed_node(k, v, 1.0, gx, gu);
+            self.live_transposed(k, v, 1.0, gx, gu);
         }
     }
 
@@ -222,9 +230,14 @@ impl PackedRows {
     /// [`PackedRows::add_transposed`] (inlined into each instruction set's build).
     #[inline(always)]
     fn add_transposed_node(&self, k: usize, v: &[f64], alpha: f64, gx: &mut [f64], gu: &mut [f64]) {
-        if self.nnz[k] == 0 {
-            return;
+        if self.nnz[k] > 0 {
+            self.live_transposed(k, v, alpha, gx, gu);
         }
+    }
+
+    /// [`PackedRows::add_transposed`] for a node that reads some entry.
+    #[inline(always)]
+    fn live_transposed(&self, k: usize, v: &[f64], alpha: f64, gx: &mut [f64], gu: &mut [f64]) {
         let (ng, c, slot, nnzx) = self.node(k);
         if ng == LANES {
             node_transposed::<LANES>(ng, c, slot, nnzx, v, alpha, gx, gu);
@@ -306,7 +319,7 @@ fn to_panels<const NG: usize>(ng: usize, c: &[f64], panels: &mut [f64]) {
     }
 }
 
-/// One node's `out += C w` (`ng` rows; `NG` the count if not 0): the read
+/// One node's `out = C w` (`ng` rows; `NG` the count if not 0): the read
 /// columns `c` times the entries of `xk` (`slot[..nnzx]`) and `uk` (the rest).
 #[inline(always)]
 fn node_values<const NG: usize>(
@@ -320,6 +333,7 @@ fn node_values<const NG: usize>(
 ) {
     let ng = if NG == 0 { ng } else { NG };
     let out = &mut out[..ng];
+    out.fill(0.0);
     if ng == 0 {
         return;
     }
