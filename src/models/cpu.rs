@@ -9,3 +9,11 @@
 pub(crate) fn has_avx() -> bool {
     std::is_x86_feature_detected!("avx")
 }
+
+/// Whether this CPU supports AVX-512 F and VL (32 registers for the 256-bit
+/// lanes of the `*_x4` functions). Cached by `std` as [`has_avx`].
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub(crate) fn has_avx512vl() -> bool {
+    std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512vl")
+}
