@@ -30,7 +30,10 @@ pub struct LineariseWork<M: Model> {
     lane_x_next: Vec<f64>,
     lane_a: Vec<f64>,
     lane_b: Vec<f64>,
-    a_tmp: Vec<f64>,
+    /// Two `NX x NX` buffers per lane between which the chained `A` of a
+    /// several-substep interval passes (the last product lands in `A_k`).
+    acc: Vec<f64>,
+    b_tmp: Vec<f64>,
     chain: ChainPlan,
     y: Vec<f64>,
     jx: Vec<f64>,
@@ -53,7 +56,8 @@ impl<M: Model> LineariseWork<M> {
             lane_x_next: vec![0.0; LANES * nx],
             lane_a: vec![0.0; LANES * nx * nx],
             lane_b: vec![0.0; LANES * nx * nu],
-            a_tmp: vec![0.0; nx * nx],
+            acc: vec![0.0; 2 * LANES * nx * nx],
+            b_tmp: vec![0.0; nx * nu],
             chain: ChainPlan::new(M::NX, M::NU, &M::STEP_SENS_A_SPARSITY, &M::STEP_SENS_B_SPARSITY),
             y: vec![0.0; ny],
             jx: vec![0.0; cfg.ny * nx],
@@ -147,14 +151,17 @@ fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWor
     let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
     // `w` must be built for this horizon and these dimensions (else the lanes' slices would not fit).
     let chain = w.chain.dims();
-    for (expected, found) in [(w.schedule.horizon(), n), (w.lane_x.len(), LANES * nx), (w.lane_b.len(), LANES * nx * nu), (nx, chain.0), (nu, chain.1)] {
+    let (xx, xu) = (nx * nx, nx * nu);
+    for (expected, found) in [(w.schedule.horizon(), n), (w.lane_x.len(), LANES * nx), (w.lane_b.len(), LANES * xu), (w.acc.len(), 2 * LANES * xx), (nx, chain.0), (nu, chain.1)] {
         if expected != found {
             return Err(DimensionError { function: "ocp::linearise", argument: "work", expected, found });
         }
     }
     let intervals = cfg.grid.intervals();
-    // Per lane: the position in its queue and the substep within that interval.
-    let (mut position, mut substep) = ([0usize; LANES], [0usize; LANES]);
+    let substeps = |k: usize| cfg.substeps[k].max(1);
+    // Per lane: the position in its queue, the substep within that interval,
+    // and which of its two buffers holds the chained `A`.
+    let (mut position, mut substep, mut held) = ([0usize; LANES], [0usize; LANES], [0usize; LANES]);
     loop {
         let current: [Option<usize>; LANES] = std::array::from_fn(|l| w.schedule.queue(l).get(position[l]).copied());
         let Some((donor, donor_k)) = (0..LANES).find_map(|l| current[l].map(|k| (l, k))) else {
@@ -175,30 +182,40 @@ fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWor
         let u = std::array::from_fn(|l| &data.ubar[k[l] * nu..(k[l] + 1) * nu]);
         let p = std::array::from_fn(|l| cfg.stage_params(k[l]));
         let dt = std::array::from_fn(|l| intervals[k[l]] / cfg.substeps[k[l]] as f64);
-        M::step_sens_x4(
-            x,
-            u,
-            p,
-            dt,
-            lanes(&mut w.lane_x_next, nx),
-            lanes(&mut w.lane_a, nx * nx),
-            lanes(&mut w.lane_b, nx * nu),
-        )?;
+        // A first substep's `A1` goes where the chain starts: `A_k` itself
+        // for a one-substep interval, else the lane's first buffer; every
+        // other lane's (idle or chaining) to its scratch.
+        let mut a_out = lanes(&mut w.lane_a, xx);
+        for (k, a) in data.a.chunks_exact_mut(xx).enumerate() {
+            if let Some(l) = (0..LANES).find(|&l| current[l] == Some(k) && substep[l] == 0 && substeps(k) == 1) {
+                a_out[l] = a;
+            }
+        }
+        for (l, first) in w.acc.chunks_exact_mut(2 * xx).enumerate() {
+            if current[l].is_some_and(|k| substep[l] == 0 && substeps(k) > 1) {
+                a_out[l] = &mut first[..xx];
+            }
+        }
+        M::step_sens_x4(x, u, p, dt, lanes(&mut w.lane_x_next, nx), a_out, lanes(&mut w.lane_b, xu))?;
         for (l, k) in current.into_iter().enumerate() {
             let Some(k) = k else { continue };
             let x_next = &w.lane_x_next[l * nx..(l + 1) * nx];
-            let (a1, b1) = (&w.lane_a[l * nx * nx..(l + 1) * nx * nx], &w.lane_b[l * nx * nu..(l + 1) * nx * nu]);
-            let (a, b) = (&mut data.a[k * nx * nx..(k + 1) * nx * nx], &mut data.b[k * nx * nu..(k + 1) * nx * nu]);
+            let (a1, b1) = (&w.lane_a[l * xx..(l + 1) * xx], &w.lane_b[l * xu..(l + 1) * xu]);
+            let b = &mut data.b[k * xu..(k + 1) * xu];
             if substep[l] == 0 {
                 // The first substep's sensitivities are the chain's start.
-                a.copy_from_slice(a1);
                 b.copy_from_slice(b1);
+                held[l] = 0;
             } else {
-                w.chain.chain(w.kernels, (a1, b1), (a, b), &mut w.a_tmp);
+                let (first, second) = w.acc[2 * l * xx..(2 * l + 2) * xx].split_at_mut(xx);
+                let (from, to) = if held[l] == 0 { (&*first, second) } else { (&*second, first) };
+                let to = if substep[l] + 1 == substeps(k) { &mut data.a[k * xx..(k + 1) * xx] } else { to };
+                w.chain.chain(w.kernels, (a1, b1), (from, to), b, &mut w.b_tmp);
+                held[l] = 1 - held[l];
             }
             w.lane_x[l * nx..(l + 1) * nx].copy_from_slice(x_next);
             substep[l] += 1;
-            if substep[l] >= cfg.substeps[k].max(1) {
+            if substep[l] >= substeps(k) {
                 let next = &data.xbar[(k + 1) * nx..(k + 2) * nx];
                 for ((c, f), xn) in data.gap[k * nx..(k + 1) * nx].iter_mut().zip(x_next).zip(next) {
                     *c = f - xn;

@@ -45,34 +45,34 @@ impl ChainPlan {
         (self.nx, self.nu)
     }
 
-    /// One substep: `B <- A1 B + B1`, `A <- A1 A` (through `tmp`, `NX x NX`);
-    /// compiled for AVX2 + FMA once per model stage shape where the CPU has them.
-    pub fn chain(&self, kernels: Kernels, step: (&[f64], &[f64]), ab: (&mut [f64], &mut [f64]), tmp: &mut [f64]) {
+    /// One substep: `B <- A1 B + B1` (in place, through `tmp`, `NX x NU`) and
+    /// `A' = A1 A` from `a = (A, A')`; compiled for AVX2 + FMA once per model
+    /// stage shape where the CPU has them.
+    pub fn chain(&self, kernels: Kernels, step: (&[f64], &[f64]), a: (&[f64], &mut [f64]), b: &mut [f64], tmp: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
         if kernels.fma() {
             // SAFETY: `fma()` only where the CPU has AVX2 and FMA.
-            return unsafe { with_model_shapes!(by_shape, chain_avx, (self.nx, self.nu), (self, step, ab, tmp)) };
+            return unsafe { with_model_shapes!(by_shape, chain_avx, (self.nx, self.nu), (self, step, a, b, tmp)) };
         }
-        self.chain_body::<false>((self.nx, self.nu), step, ab, tmp)
+        self.chain_body::<false>((self.nx, self.nu), step, a, b, tmp)
     }
 
     /// [`ChainPlan::chain`] with fused multiply-adds if `F`.
     #[inline(always)]
-    fn chain_body<const F: bool>(&self, (nx, nu): (usize, usize), (a1, b1): (&[f64], &[f64]), (a, b): (&mut [f64], &mut [f64]), tmp: &mut [f64]) {
+    fn chain_body<const F: bool>(&self, (nx, nu): (usize, usize), (a1, b1): (&[f64], &[f64]), (a, a_next): (&[f64], &mut [f64]), b: &mut [f64], tmp: &mut [f64]) {
         kernels::gemm_planned::<F>(nx, nx, a1, b, &self.b_tiles, &mut tmp[..nx * nu]);
         for (bi, (t, b1)) in b.iter_mut().zip(tmp.iter().zip(b1)) {
             *bi = t + b1;
         }
-        kernels::gemm_planned::<F>(nx, nx, a1, a, &self.a_tiles, tmp);
-        a.copy_from_slice(&tmp[..nx * nx]);
+        kernels::gemm_planned::<F>(nx, nx, a1, a, &self.a_tiles, a_next);
     }
 }
 
 /// [`ChainPlan::chain`] compiled for AVX2 + FMA, for `NX x NU` stages (`0, 0`: the plan's own).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn chain_avx<const NX: usize, const NU: usize>(plan: &ChainPlan, step: (&[f64], &[f64]), ab: (&mut [f64], &mut [f64]), tmp: &mut [f64]) {
-    plan.chain_body::<true>(if NX == 0 { plan.dims() } else { (NX, NU) }, step, ab, tmp)
+fn chain_avx<const NX: usize, const NU: usize>(plan: &ChainPlan, step: (&[f64], &[f64]), a: (&[f64], &mut [f64]), b: &mut [f64], tmp: &mut [f64]) {
+    plan.chain_body::<true>(if NX == 0 { plan.dims() } else { (NX, NU) }, step, a, b, tmp)
 }
 
 /// `pattern` as a dense column-major `rows x cols` mask; panics (naming the
@@ -169,10 +169,11 @@ mod tests {
         for kernels in [Kernels::portable(), Kernels::detect()] {
             let (mut a, mut b) = (filled(&a_mask, 0), filled(&b_mask, 1));
             let (mut a_ref, mut b_ref) = (a.clone(), b.clone());
-            let mut tmp = vec![f64::NAN; nx * nx];
+            let (mut a_next, mut tmp) = (vec![f64::NAN; nx * nx], vec![f64::NAN; nx * nu]);
             for s in 2..5 {
                 let (a1, b1) = (filled(&a_mask, s), filled(&b_mask, s + 7));
-                plan.chain(kernels, (&a1, &b1), (&mut a, &mut b), &mut tmp);
+                plan.chain(kernels, (&a1, &b1), (&a, &mut a_next), &mut b, &mut tmp);
+                std::mem::swap(&mut a, &mut a_next);
                 b_ref = matmul(nx, nx, nu, &a1, &b_ref).iter().zip(&b1).map(|(p, q)| p + q).collect();
                 a_ref = matmul(nx, nx, nx, &a1, &a_ref);
             }
