@@ -21,7 +21,8 @@ use crate::models::{DimensionError, Model};
 /// `jxe` for the terminal one, and `stage_plan`, `terminal_plan` list their
 /// nonzeros row by row (from `M`'s sparsity constants). `lane_*` hold each
 /// lane's state and the outputs of one [`Model::step_sens_x4`] call, lane
-/// after lane.
+/// after lane (a first substep's `A1` is written where its chain starts
+/// instead, see `integrate`).
 #[derive(Debug, Clone)]
 pub struct LineariseWork<M: Model> {
     kernels: Kernels,
