@@ -14,14 +14,20 @@ use lolnmpc::ir::load_ir;
 use lolnmpc::models::{visit_model, Model, ModelVisitor, Sparsity, MODEL_NAMES};
 use model_support::{generated, golden};
 
-/// `sparsity`'s failures against the `values` one call wrote into NaN-filled buffers.
-fn written(sparsity: &Sparsity, values: &[f64], label: &str, failures: &mut Vec<String>) {
+/// Per entry of the column-major `values` (checked to have `sparsity`'s
+/// shape), whether `sparsity` lists it.
+fn listed(sparsity: &Sparsity, values: &[f64], label: &str) -> Vec<bool> {
     assert_eq!(values.len(), sparsity.rows * sparsity.cols, "{label}: length");
     let mut listed = vec![false; values.len()];
     for (i, j) in sparsity.nonzeros() {
         listed[j * sparsity.rows + i] = true;
     }
-    for (index, (value, listed)) in values.iter().zip(listed).enumerate() {
+    listed
+}
+
+/// `sparsity`'s failures against the `values` one call wrote into NaN-filled buffers.
+fn written(sparsity: &Sparsity, values: &[f64], label: &str, failures: &mut Vec<String>) {
+    for (index, (value, listed)) in values.iter().zip(listed(sparsity, values, label)).enumerate() {
         if value.is_nan() == listed {
             let what = if listed { "listed but not written" } else { "written but not listed" };
             failures.push(format!("{label}: entry ({}, {}) {what}", index % sparsity.rows, index / sparsity.rows));
@@ -32,12 +38,7 @@ fn written(sparsity: &Sparsity, values: &[f64], label: &str, failures: &mut Vec<
 /// `sparsity`'s failures against the `values` of a function that writes every
 /// entry: each entry outside the pattern must be zero.
 fn zero_outside(sparsity: &Sparsity, values: &[f64], label: &str, failures: &mut Vec<String>) {
-    assert_eq!(values.len(), sparsity.rows * sparsity.cols, "{label}: length");
-    let mut listed = vec![false; values.len()];
-    for (i, j) in sparsity.nonzeros() {
-        listed[j * sparsity.rows + i] = true;
-    }
-    for (index, (value, listed)) in values.iter().zip(listed).enumerate() {
+    for (index, (value, listed)) in values.iter().zip(listed(sparsity, values, label)).enumerate() {
         if !listed && *value != 0.0 {
             failures.push(format!("{label}: entry ({}, {}) = {value} outside the pattern", index % sparsity.rows, index / sparsity.rows));
         }
