@@ -50,10 +50,10 @@ fn the_generated_ir_is_valid() {
 
 #[test]
 fn schema_version_mismatch_names_versions_and_the_regeneration_command() {
-    let error = error_after(|ir| ir["schema_version"] = json!(2));
+    let error = error_after(|ir| ir["schema_version"] = json!(1));
     assert!(matches!(error.problem, Problem::SchemaVersion { .. }));
-    assert_message(&error, "schema_version", &["found schema version 2", "reads version 1", REGENERATE_COMMAND]);
-    // Checked before anything else: a v2 file with another layout still gets this error.
+    assert_message(&error, "schema_version", &["found schema version 1", "reads version 2", REGENERATE_COMMAND]);
+    // Checked before anything else: a v3 file with another layout still gets this error.
     let error = error_after(|ir| *ir = json!({"schema_version": 3, "layout": "new"}));
     assert_message(&error, "schema_version", &["found schema version 3", REGENERATE_COMMAND]);
 }
@@ -68,8 +68,8 @@ fn missing_unknown_and_mistyped_fields_are_named() {
     assert_message(&error, "dims.nx", &["expected a non-negative integer", "found \"13\""]);
     let error = error_after(|ir| ir["params"][2]["default"] = json!(null));
     assert_message(&error, "params[2].default", &["expected a number", "found null"]);
-    let error = error_after(|ir| ir["input_bounds"][0]["lower"] = json!("low"));
-    assert_message(&error, "input_bounds[0].lower", &["expected a number or null"]);
+    let error = error_after(|ir| ir["state_bounds"][0]["lower"] = json!("low"));
+    assert_message(&error, "state_bounds[0].lower", &["expected a number or null"]);
     let error = error_after(|ir| ir["states"] = json!({}));
     assert_message(&error, "states", &["expected an array"]);
     let error = error_after(|ir| ir["colour"] = json!("blue"));

@@ -77,7 +77,7 @@ fn every_function_agrees_with_casadi_at_every_golden_point() {
 }
 
 /// The function list of every model: the IR, the IR schema's signature
-/// table, the golden file and the by-name evaluator all carry the same 13.
+/// table, the golden file and the by-name evaluator all carry the same 14.
 struct FunctionList;
 
 impl ModelVisitor for FunctionList {
@@ -103,7 +103,7 @@ impl ModelVisitor for FunctionList {
 }
 
 #[test]
-fn every_model_has_all_thirteen_functions() {
+fn every_model_has_all_fourteen_functions() {
     let signature_names: Vec<&str> = SIGNATURES.iter().map(|s| s.name).collect();
     assert_eq!(signature_names, FUNCTION_NAMES);
     let mut ir_files: Vec<String> = std::fs::read_dir(generated(""))

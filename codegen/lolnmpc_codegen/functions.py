@@ -19,6 +19,7 @@ FUNCTION_ORDER = (
     "rotor_thrusts",
     "reference",
     "state_from_measurement",
+    "bounds",
 )
 
 
@@ -29,6 +30,20 @@ def rk4_step(dynamics, x, u, dt):
     k3 = dynamics(x + dt / 2 * k2, u)
     k4 = dynamics(x + dt * k3, u)
     return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
+def bound_ends(model, bounds):
+    """The lower and upper ends of ``bounds`` as column vectors (+-inf where unbounded),
+    checked to depend on the parameters only."""
+    lower = ca.vertcat(*[-ca.inf if b.lower is None else b.lower for b in bounds]) if bounds else ca.SX(0, 1)
+    upper = ca.vertcat(*[ca.inf if b.upper is None else b.upper for b in bounds]) if bounds else ca.SX(0, 1)
+    lower, upper = ca.SX(lower), ca.SX(upper)
+    parameters = {model.params.symbol[i].name() for i in range(model.np)}
+    for end in (lower, upper):
+        others = sorted(s.name() for s in ca.symvar(end) if s.name() not in parameters)
+        if others:
+            raise ValueError(f"model {model.name}: bounds may depend on the parameters only, not on {others}")
+    return lower, upper
 
 
 def model_functions(model):
@@ -85,6 +100,12 @@ def model_functions(model):
         ),
         "state_from_measurement": function(
             "state_from_measurement", [("meas", meas), ("p", p)], [("x", model.state_from_measurement)]
+        ),
+        "bounds": function(
+            "bounds",
+            [("p", p)],
+            list(zip(("lbu", "ubu"), bound_ends(model, model.input_bounds)))
+            + list(zip(("lbh", "ubh"), bound_ends(model, model.constraint_bounds))),
         ),
     }
     assert tuple(functions) == FUNCTION_ORDER

@@ -1,6 +1,17 @@
 """Golden values: CasADi's own evaluation of every generated function at
 seeded points (hover, large body rates, saturated inputs, quaternions far
-from identity, random), for the Rust golden tests."""
+from identity, random), for the Rust golden tests.
+
+The points are the same bits on every machine: they are made with IEEE-754
+arithmetic and square roots only (correctly rounded everywhere), from
+numpy's uniform draws (pure arithmetic on the bit generator's integers). No
+BLAS call (``np.linalg.norm`` goes through ``dot``, whose summation order
+depends on the OpenBLAS kernel), no libm function (``sin``, ``cos``, and
+``exp``/``log`` inside ``Generator.normal``, differ in the last bit between
+libm builds, SIMD paths and CPUs).
+"""
+
+import math
 
 import casadi as ca
 import numpy as np
@@ -17,15 +28,49 @@ ARGUMENTS = ("x", "x1", "u", "p", "dt", "xref", "uref", "r", "meas")
 """Every value a point carries; each function reads the ones it names (x0 = x, u0 = u)."""
 
 
+def normalised(vector):
+    """``vector`` over its Euclidean norm (an exactly rounded sum of squares, one sqrt)."""
+    vector = np.asarray(vector, dtype=float)
+    return vector / math.sqrt(math.fsum(float(v) * float(v) for v in vector))
+
+
 def random_quaternion(rng):
-    q = rng.normal(size=4)
-    return q / np.linalg.norm(q)
+    """A unit quaternion from a uniform draw in [-1, 1]^4 (away from the origin)."""
+    while True:
+        q = rng.uniform(-1.0, 1.0, 4)
+        if math.fsum(float(v) * float(v) for v in q) > 0.01:
+            return normalised(q)
+
+
+def cos_sin(angle):
+    """(cos, sin) of ``angle`` (|angle| <= 4) by their Taylor series in IEEE-754 arithmetic.
+
+    Not libm's, whose last bit differs between builds and CPUs: 60 terms
+    summed in a fixed order, accurate to ~1e-16 for these angles and the
+    same bits everywhere.
+    """
+    if abs(angle) > 4.0:
+        raise ValueError(f"cos_sin: |{angle}| > 4")
+    cos, sin, term = 0.0, 0.0, 1.0
+    for k in range(60):  # term = angle^k / k!, signs + + - - in turn
+        signed = -term if k % 4 >= 2 else term
+        if k % 2 == 0:
+            cos += signed
+        else:
+            sin += signed
+        term = term * angle / (k + 1)
+    return cos, sin
 
 
 def axis_angle(axis, angle):
-    axis = np.asarray(axis, dtype=float)
-    axis = axis / np.linalg.norm(axis)
-    return np.concatenate([[np.cos(angle / 2)], np.sin(angle / 2) * axis])
+    cos, sin = cos_sin(angle / 2)
+    return np.concatenate([[cos], sin * normalised(axis)])
+
+
+def centred_uniform(rng, scale, size):
+    """Uniform draws centred on 0 with standard deviation ``scale``: where
+    normal draws would do, without their sampler's libm calls."""
+    return rng.uniform(-math.sqrt(3.0) * scale, math.sqrt(3.0) * scale, size)
 
 
 class PointFactory:
@@ -44,10 +89,9 @@ class PointFactory:
         self.u_hover = np.array(uref).ravel()
         self.q_start = model.states.start("q")
         self.w_start = model.states.start("w")
-        lower = [b.lower for b in model.input_bounds]
-        upper = [b.upper for b in model.input_bounds]
-        self.u_lower = np.array(lower, dtype=float)
-        self.u_upper = np.array(upper, dtype=float)
+        lower, upper, _, _ = functions["bounds"](self.p)
+        self.u_lower = np.array(lower, dtype=float).ravel()
+        self.u_upper = np.array(upper, dtype=float).ravel()
 
     def point(self, label, x=None, u=None, p=None, dt=0.02, **overrides):
         x = self.x_hover.copy() if x is None else x
@@ -84,7 +128,7 @@ class PointFactory:
         return x
 
     def random_state(self):
-        x = self.x_hover * self.rng.uniform(0.5, 1.5, self.model.nx) + self.rng.normal(scale=2.0, size=self.model.nx)
+        x = self.x_hover * self.rng.uniform(0.5, 1.5, self.model.nx) + centred_uniform(self.rng, 2.0, self.model.nx)
         x[self.q_start : self.q_start + 4] = random_quaternion(self.rng)
         return x
 
@@ -93,7 +137,7 @@ class PointFactory:
         return self.u_lower - 0.1 * span + self.rng.uniform(0, 1.2, self.model.nu) * span
 
     def random_reference(self):
-        r = self.rng.normal(scale=3.0, size=REFERENCE.size)
+        r = centred_uniform(self.rng, 3.0, REFERENCE.size)
         r[REFERENCE.start("q") : REFERENCE.start("q") + 4] = random_quaternion(self.rng)
         r[REFERENCE.start("f") : REFERENCE.start("f") + 4] = self.rng.uniform(0.5, 17.0, 4)
         return r

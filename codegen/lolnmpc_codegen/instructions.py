@@ -10,6 +10,16 @@ UNARY = frozenset(
 BINARY = frozenset("ADD SUB MUL DIV POW CONSTPOW ATAN2 COPYSIGN FMIN FMAX LT LE EQ NE AND OR IF_ELSE_ZERO FMOD HYPOT".split())
 """The ops the emitter in build.rs knows (docs/ir-schema.md)."""
 
+EXACT = frozenset(
+    "INPUT OUTPUT CONST ASSIGN NEG SQ TWICE SQRT INV FABS SIGN FLOOR CEIL NOT "
+    "ADD SUB MUL DIV COPYSIGN FMIN FMAX LT LE EQ NE AND OR IF_ELSE_ZERO FMOD".split()
+)
+"""Ops whose result IEEE-754 fixes to the bit (exact or correctly rounded
+arithmetic, square root, comparisons): a function made of these alone
+evaluates to the same bits on every machine. The others (EXP, SIN, POW,
+ATAN2, HYPOT, ...) are libm's, whose last bit differs between libm builds
+and CPUs."""
+
 
 class UnsupportedOp(ValueError):
     """An instruction whose op the emitter has no rule for."""

@@ -9,7 +9,7 @@ from . import __version__
 from .functions import model_functions
 from .instructions import function_ir
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 """Bump on any change of the IR's shape; build.rs checks it."""
 
 PACKAGE_DIR = Path(__file__).resolve().parent
@@ -40,8 +40,14 @@ def source_hash():
     return digest.hexdigest()
 
 
-def _bound(bound):
-    return {"lower": bound.lower, "upper": bound.upper}
+def _state_bound(model, name, bound):
+    """A state bound as plain numbers (a state bound may not depend on a parameter)."""
+    ends = []
+    for end in (bound.lower, bound.upper):
+        if end is not None and not isinstance(end, (int, float)):
+            raise ValueError(f"model {model.name}: state bound {name} must be numbers, found {end}")
+        ends.append(None if end is None else float(end))
+    return {"lower": ends[0], "upper": ends[1]}
 
 
 def model_ir(model):
@@ -80,12 +86,10 @@ def model_ir(model):
         ],
         "residual": [{"name": t.name, "weight": float(t.weight)} for t in model.residual],
         "terminal_residual": [{"name": t.name, "weight": float(t.weight)} for t in model.terminal_residual],
-        "input_bounds": [_bound(b) for b in model.input_bounds],
         "state_bounds": [
-            {"index": state_names.index(name), **_bound(bound)}
+            {"index": state_names.index(name), **_state_bound(model, name, bound)}
             for name, bound in sorted(model.state_bounds.items(), key=lambda item: state_names.index(item[0]))
         ],
-        "constraint_bounds": [_bound(b) for b in model.constraint_bounds],
         "max_substep": float(model.max_substep),
         "functions": [function_ir(function) for function in functions.values()],
     }

@@ -27,10 +27,15 @@ class ResidualTerm:
 
 @dataclass(frozen=True)
 class Bound:
-    """A closed interval; None for an unbounded end."""
+    """A closed interval; None for an unbounded end.
 
-    lower: float | None
-    upper: float | None
+    An end is a number or an expression of the parameters (``f_max``,
+    ``f_min``, ...): the IR's ``bounds`` function evaluates it at run time,
+    so bounds follow the parameters a controller is built with.
+    """
+
+    lower: float | ca.SX | None
+    upper: float | ca.SX | None
 
 
 @dataclass

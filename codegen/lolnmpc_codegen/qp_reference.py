@@ -17,6 +17,7 @@ CasADi from the model declaration alone:
   coefficients in ``du`` and its value at ``du = 0``.
 """
 
+import argparse
 import json
 import math
 from pathlib import Path
@@ -25,6 +26,7 @@ import casadi as ca
 import numpy as np
 
 from .functions import rk4_step
+from .golden import centred_uniform, normalised
 from .models import lol_model, standard_model
 
 GRID = (0.02, 0.04, 0.08)
@@ -50,11 +52,12 @@ def hover_point(model, params):
 
 
 def perturbed(model, x, u, rng, scale):
-    """A seeded point near (x, u) with a unit quaternion."""
-    x = x + scale * rng.standard_normal(x.size)
-    u = u + 0.1 * scale * rng.standard_normal(u.size)
+    """A seeded point near (x, u) with a unit quaternion (no BLAS or libm call:
+    the same bits on every machine, as the golden points)."""
+    x = x + centred_uniform(rng, scale, x.size)
+    u = u + centred_uniform(rng, 0.1 * scale, u.size)
     q = model.states.start("q")
-    x[q : q + 4] /= np.linalg.norm(x[q : q + 4])
+    x[q : q + 4] = normalised(x[q : q + 4])
     return x, u
 
 
@@ -136,9 +139,17 @@ def document():
     return {"schema_version": 1, "casadi_version": ca.__version__, "grid": list(GRID), "cases": cases}
 
 
-def main():
-    OUT.write_text(json.dumps(document(), indent=1) + "\n")
-    print(f"wrote {OUT}")
+def dumps(doc):
+    """The golden document as the file's text."""
+    return json.dumps(doc, indent=1) + "\n"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m lolnmpc_codegen.qp_reference", description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=OUT, help=f"output file (default {OUT})")
+    args = parser.parse_args(argv)
+    args.out.write_text(dumps(document()))
+    print(f"wrote {args.out}")
 
 
 if __name__ == "__main__":

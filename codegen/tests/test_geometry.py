@@ -1,9 +1,14 @@
 """The mixer G and the allocation matrix M both come from one rotor declaration:
 check them against the paper's and PX4's own matrices and against each other."""
 
+import math
+import random
+from decimal import Decimal, localcontext
+from fractions import Fraction
+
 import numpy as np
 
-from lolnmpc_codegen.geometry import QUAD_X, allocation_matrix, px4_mixer
+from lolnmpc_codegen.geometry import QUAD_X, allocation_matrix, px4_mixer, sqrt_nearest
 
 S = 0.7071
 
@@ -55,3 +60,36 @@ def test_counter_clockwise_rotors_push_yaw_negative():
     m = np.array(allocation_matrix(0.15, 0.15, 0.012))
     for i, rotor in enumerate(QUAD_X):
         assert np.sign(m[3, i]) == -rotor.spin
+
+
+def test_mixer_entries_are_exact():
+    # PX4's normalised quad-x mixer is exactly 1 (thrust), +-1/sqrt(2) (roll, pitch), +-1 (yaw);
+    # math.sqrt is IEEE-754's correctly rounded square root.
+    s = math.sqrt(0.5)
+    expected = np.array([[1, -s, -s, -1], [1, s, s, -1], [1, s, -s, 1], [1, -s, s, 1]])
+    np.testing.assert_array_equal(np.array(px4_mixer()), expected)
+
+
+def test_mixer_equals_px4s_floating_point_derivation():
+    # px_generate_mixers.py's steps with numpy's pseudo-inverse: equal up to its round-off.
+    d = 1 / np.sqrt(2)
+    effectiveness = np.array([[r.sign_y * d for r in QUAD_X], [-r.sign_x * d for r in QUAD_X], [-r.spin for r in QUAD_X], [1.0] * 4])
+    inverse = np.linalg.pinv(effectiveness)
+    norms = np.linalg.norm(inverse, axis=0)
+    inverse[:, :2] /= max(norms[0], norms[1]) / np.sqrt(len(QUAD_X) / 2)
+    inverse[:, 2] /= np.abs(inverse[:, 2]).max()
+    inverse[:, 3] /= inverse[:, 3].mean()
+    np.testing.assert_allclose(np.array(px4_mixer()), inverse[:, [3, 0, 1, 2]], rtol=0, atol=1e-14)
+
+
+def test_sqrt_nearest_rounds_exactly():
+    # Against IEEE-754's sqrt where the argument is a double, and against 60-digit decimal
+    # square roots for rationals that are not.
+    rng = random.Random(17)
+    for _ in range(2000):
+        x = rng.uniform(0, 10) * 2.0 ** rng.randint(-60, 60)
+        assert sqrt_nearest(Fraction(x)) == math.sqrt(x), x
+    with localcontext() as context:
+        context.prec = 60
+        for num, den in [(1, 3), (2, 7), (53, 68), (10**30 + 1, 7), (1, 10**25)]:
+            assert sqrt_nearest(Fraction(num, den)) == float((Decimal(num) / Decimal(den)).sqrt()), (num, den)

@@ -36,12 +36,13 @@ def test_dims_match_the_name_lists(documents):
         assert len(document["params"]) == dims["np"]
         assert len(document["residual"]) == dims["ny"]
         assert len(document["terminal_residual"]) == dims["nye"]
-        assert len(document["constraint_bounds"]) == dims["nh"]
+        bounds = {o["name"]: o["rows"] for o in document["functions"][FUNCTION_ORDER.index("bounds")]["outputs"]}
+        assert bounds == {"lbu": dims["nu"], "ubu": dims["nu"], "lbh": dims["nh"], "ubh": dims["nh"]}
 
 
 def test_the_paper_dimensions(documents):
-    assert documents["standard"]["dims"] == {"nx": 13, "nu": 4, "np": 14, "ny": 16, "nye": 12, "nh": 0}
-    assert documents["lol"]["dims"] == {"nx": 20, "nu": 4, "np": 22, "ny": 23, "nye": 19, "nh": 4}
+    assert documents["standard"]["dims"] == {"nx": 13, "nu": 4, "np": 16, "ny": 16, "nye": 12, "nh": 0}
+    assert documents["lol"]["dims"] == {"nx": 20, "nu": 4, "np": 25, "ny": 23, "nye": 19, "nh": 4}
 
 
 def test_generation_is_deterministic(models):

@@ -19,9 +19,10 @@ pub(crate) fn resolve<M: Model>(settings: &NmpcSettings) -> Result<OcpConfig, Nm
     let stage_weights = overrides("stage_weight", M::RESIDUAL_NAMES, M::RESIDUAL_WEIGHTS, &settings.stage_weights)?;
     let terminal_weights =
         overrides("terminal_weight", M::TERMINAL_RESIDUAL_NAMES, M::TERMINAL_WEIGHTS, &settings.terminal_weights)?;
-    let input_bounds = overrides("input_bound", M::INPUT_NAMES, M::INPUT_BOUNDS, &settings.input_bounds)?;
     let params = overrides("param", M::PARAM_NAMES, M::PARAM_DEFAULTS, &settings.params)?;
     check_physical_params(M::PARAM_NAMES, M::PARAM_UNITS, &params)?;
+    let (model_input_bounds, model_constraint_bounds) = bounds_at::<M>(&params)?;
+    let input_bounds = overrides("input_bound", M::INPUT_NAMES, &model_input_bounds, &settings.input_bounds)?;
 
     let mut state_bounds: Vec<(usize, Bound)> = M::STATE_BOUNDS.to_vec();
     for (name, bound) in &settings.state_bounds {
@@ -33,7 +34,7 @@ pub(crate) fn resolve<M: Model>(settings: &NmpcSettings) -> Result<OcpConfig, Nm
     }
     state_bounds.sort_by_key(|(i, _)| *i);
 
-    let mut constraint_bounds = M::CONSTRAINT_BOUNDS.to_vec();
+    let mut constraint_bounds = model_constraint_bounds;
     for (row, bound) in &settings.constraint_bounds {
         match constraint_bounds.get_mut(*row) {
             Some(b) => *b = *bound,
@@ -86,6 +87,30 @@ pub(crate) fn resolve<M: Model>(settings: &NmpcSettings) -> Result<OcpConfig, Nm
     })
 }
 
+/// The model's input and path-constraint bounds at `params` ([`Model::bounds`]):
+/// evaluated once here, at setup, so they follow `f_max`, `f_min` and the
+/// collective limits the controller is built with, and the tick reads plain
+/// numbers. An empty or NaN interval is an error naming the bound and the
+/// parameters it comes from.
+fn bounds_at<M: Model>(params: &[f64]) -> Result<(Vec<Bound>, Vec<Bound>), NmpcError> {
+    let (mut lbu, mut ubu, mut lbh, mut ubh) = (vec![0.0; M::NU], vec![0.0; M::NU], vec![0.0; M::NH], vec![0.0; M::NH]);
+    M::bounds(params, &mut lbu, &mut ubu, &mut lbh, &mut ubh).map_err(|e| NmpcError::setting("params", e.to_string(), format!("{} values", M::NP)))?;
+    let pair = |lower: Vec<f64>, upper: Vec<f64>| lower.into_iter().zip(upper).map(|(lower, upper)| Bound { lower, upper }).collect::<Vec<_>>();
+    let (inputs, rows) = (pair(lbu, ubu), pair(lbh, ubh));
+    let named = M::INPUT_NAMES.iter().map(|n| format!("input_bound.{n}")).zip(&inputs);
+    for (field, b) in named.chain((0..M::NH).map(|r| format!("constraint_bound[{r}]")).zip(&rows)) {
+        if b.lower.is_nan() || b.upper.is_nan() || b.lower > b.upper {
+            let values: Vec<String> = M::PARAM_NAMES.iter().zip(params).map(|(n, v)| format!("{n} = {v}")).collect();
+            return Err(NmpcError::setting(
+                field,
+                format!("[{}, {}] from the parameters ({})", b.lower, b.upper, values.join(", ")),
+                "lower <= upper (check f_max, f_min and the collective limits)",
+            ));
+        }
+    }
+    Ok((inputs, rows))
+}
+
 /// The hover command `[mass * gravity, 0, 0, 0]` from the parameters named
 /// `mass` and `gravity`.
 pub(crate) fn hover_command<M: Model>(params: &[f64]) -> Result<[f64; crate::models::NCMD], NmpcError> {
@@ -104,6 +129,9 @@ const PHYSICAL_PARAMS: &[(&str, bool)] = &[
     ("inertia_z", true),
     ("gravity", true),
     ("f_max", true),
+    ("f_min", false),
+    ("collective_min", false),
+    ("collective_max", true),
     ("k_mot", true),
     ("k_mot_f", true),
     ("arm_x", true),

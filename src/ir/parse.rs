@@ -10,8 +10,8 @@ use super::schema::*;
 
 const TOP_KEYS: &[&str] = &[
     "schema_version", "generator", "casadi_version", "source_hash", "model", "description", "dims",
-    "states", "state_groups", "inputs", "params", "residual", "terminal_residual", "input_bounds",
-    "state_bounds", "constraint_bounds", "max_substep", "functions",
+    "states", "state_groups", "inputs", "params", "residual", "terminal_residual", "state_bounds",
+    "max_substep", "functions",
 ];
 
 /// Parses the JSON document into the data model, checking the schema
@@ -56,12 +56,10 @@ pub(crate) fn model_from_json(root: &Value) -> Result<ModelIr, IrError> {
         })?,
         residual: list(&top.get("residual")?, residual_component)?,
         terminal_residual: list(&top.get("terminal_residual")?, residual_component)?,
-        input_bounds: list(&top.get("input_bounds")?, |node| bound(node, &["lower", "upper"]))?,
         state_bounds: list(&top.get("state_bounds")?, |node| {
             let index = node.object(&["index", "lower", "upper"])?.get("index")?.usize()?;
             Ok(StateBoundIr { index, bound: bound(node, &["index", "lower", "upper"])? })
         })?,
-        constraint_bounds: list(&top.get("constraint_bounds")?, |node| bound(node, &["lower", "upper"]))?,
         max_substep: top.get("max_substep")?.finite()?,
         functions: list(&top.get("functions")?, function)?,
     })

@@ -3,7 +3,7 @@
 use super::op::{BinaryOp, UnaryOp};
 
 /// The schema version this build reads.
-pub const SCHEMA_VERSION: u64 = 1;
+pub const SCHEMA_VERSION: u64 = 2;
 
 /// The command that regenerates `generated/` (run from the repository root,
 /// see the README).
@@ -38,12 +38,9 @@ pub struct ModelIr {
     pub residual: Vec<ResidualComponent>,
     /// Terminal residual components and default weights.
     pub terminal_residual: Vec<ResidualComponent>,
-    /// One bound per input.
-    pub input_bounds: Vec<BoundIr>,
-    /// Bounded states.
+    /// Bounded states (input and path-constraint bounds are the `bounds`
+    /// function of the parameters).
     pub state_bounds: Vec<StateBoundIr>,
-    /// One bound per row of the path constraints `h`.
-    pub constraint_bounds: Vec<BoundIr>,
     /// Longest stable RK4 substep (s).
     pub max_substep: f64,
     /// The model's functions, in the order of [`super::SIGNATURES`].

@@ -1,4 +1,4 @@
-//! The thirteen functions every model's IR carries, with their input and
+//! The fourteen functions every model's IR carries, with their input and
 //! output names and sizes: the contract between the codegen and
 //! `models::Model`, in the IR's fixed order.
 
@@ -112,7 +112,7 @@ pub const SIGNATURES: &[Signature] = &[
     },
     Signature {
         name: "constraints",
-        doc: "Path constraints `h(x, u)` (NH), bounded by `CONSTRAINT_BOUNDS`.",
+        doc: "Path constraints `h(x, u)` (NH), bounded by `bounds`' `lbh`, `ubh`.",
         inputs: X_U_P,
         outputs: &[("h", Nh, One)],
         writes_zeros: true,
@@ -150,6 +150,13 @@ pub const SIGNATURES: &[Signature] = &[
         doc: "Model state from a measurement vector `meas`.",
         inputs: &[("meas", Measurement), ("p", Np)],
         outputs: &[("x", Nx, One)],
+        writes_zeros: true,
+    },
+    Signature {
+        name: "bounds",
+        doc: "Input bounds `lbu <= u <= ubu` (NU) and path-constraint bounds `lbh <= h <= ubh` (NH) at the parameters `p` (infinite where unbounded).",
+        inputs: &[("p", Np)],
+        outputs: &[("lbu", Nu, One), ("ubu", Nu, One), ("lbh", Nh, One), ("ubh", Nh, One)],
         writes_zeros: true,
     },
 ];

@@ -39,8 +39,6 @@ pub(crate) fn check_model(ir: &ModelIr) -> Result<(), IrError> {
         ("dims.np", dims.np, "params", ir.params.len()),
         ("dims.ny", dims.ny, "residual", ir.residual.len()),
         ("dims.nye", dims.nye, "terminal_residual", ir.terminal_residual.len()),
-        ("dims.nh", dims.nh, "constraint_bounds", ir.constraint_bounds.len()),
-        ("dims.nu", dims.nu, "input_bounds", ir.input_bounds.len()),
     ];
     for (field, dim, list, len) in counts {
         if dim != len {
@@ -69,12 +67,6 @@ pub(crate) fn check_model(ir: &ModelIr) -> Result<(), IrError> {
             let found = components[i].weight.to_string();
             return Err(IrError::invalid(format!("{list}[{i}].weight"), "a weight >= 0", found));
         }
-    }
-    for (i, bound) in ir.input_bounds.iter().enumerate() {
-        check_bound(&format!("input_bounds[{i}]"), bound)?;
-    }
-    for (i, bound) in ir.constraint_bounds.iter().enumerate() {
-        check_bound(&format!("constraint_bounds[{i}]"), bound)?;
     }
     for (i, state_bound) in ir.state_bounds.iter().enumerate() {
         if state_bound.index >= dims.nx {

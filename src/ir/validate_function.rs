@@ -7,7 +7,7 @@ use super::error::IrError;
 use super::schema::{Dims, FunctionIr, FunctionOutput, Instruction};
 use super::signature::{Signature, SIGNATURES};
 
-/// Checks that `functions` are the thirteen of [`SIGNATURES`], in order,
+/// Checks that `functions` are the fourteen of [`SIGNATURES`], in order,
 /// each one consistent.
 pub(crate) fn check_functions(functions: &[FunctionIr], dims: &Dims) -> Result<(), IrError> {
     if functions.len() != SIGNATURES.len() {

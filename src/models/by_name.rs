@@ -4,8 +4,8 @@
 
 use super::{DimensionError, Model, NCMD, NROTORS};
 
-/// The thirteen functions every model provides, in the IR's order.
-pub const FUNCTION_NAMES: [&str; 13] = [
+/// The fourteen functions every model provides, in the IR's order.
+pub const FUNCTION_NAMES: [&str; 14] = [
     "dynamics",
     "step",
     "step_sens",
@@ -19,6 +19,7 @@ pub const FUNCTION_NAMES: [&str; 13] = [
     "rotor_thrusts",
     "reference",
     "state_from_measurement",
+    "bounds",
 ];
 
 /// Every argument any function takes. `command` reads `x` as `x0`, `u` as
@@ -120,6 +121,11 @@ pub fn evaluate<M: Model>(name: &str, args: &Arguments) -> Result<Option<Vec<Out
             let mut x_out = zeros(nx);
             M::state_from_measurement(meas, p, &mut x_out)?;
             vec![("x", x_out)]
+        }
+        "bounds" => {
+            let (mut lbu, mut ubu, mut lbh, mut ubh) = (zeros(nu), zeros(nu), zeros(nh), zeros(nh));
+            M::bounds(p, &mut lbu, &mut ubu, &mut lbh, &mut ubh)?;
+            vec![("lbu", lbu), ("ubu", ubu), ("lbh", lbh), ("ubh", ubh)]
         }
         _ => return Ok(None),
     };

@@ -91,12 +91,9 @@ pub trait Model: Send + Sync + 'static {
     const TERMINAL_RESIDUAL_NAMES: &'static [&'static str];
     /// Default terminal weights, one per terminal residual component.
     const TERMINAL_WEIGHTS: &'static [f64];
-    /// Default input bounds, one per input.
-    const INPUT_BOUNDS: &'static [Bound];
-    /// Default state bounds (index into the state, bound).
+    /// Default state bounds (index into the state, bound). Input and
+    /// path-constraint bounds depend on the parameters: [`Model::bounds`].
     const STATE_BOUNDS: &'static [(usize, Bound)];
-    /// Default bounds of the path constraints, one per row of `h`.
-    const CONSTRAINT_BOUNDS: &'static [Bound];
     /// Longest RK4 substep the model declares stable over its whole input range (s).
     const MAX_SUBSTEP: f64;
     /// Structural sparsity of [`Model::residual_jac`]'s `jx` (NY x NX): the
@@ -187,7 +184,7 @@ pub trait Model: Send + Sync + 'static {
     /// Writes only the structural nonzeros of the Jacobians: their buffers
     /// must be zero elsewhere (see the [module docs](self)).
     fn terminal_residual_jac(x: &[f64], p: &[f64], xref: &[f64], y: &mut [f64], jx: &mut [f64]) -> Result<(), DimensionError>;
-    /// Path constraints `h(x, u)` (NH), bounded by [`Model::CONSTRAINT_BOUNDS`].
+    /// Path constraints `h(x, u)` (NH), bounded by [`Model::bounds`]' `lbh`, `ubh`.
     fn constraints(x: &[f64], u: &[f64], p: &[f64], h: &mut [f64]) -> Result<(), DimensionError>;
     /// Path constraints and their Jacobians `jx` (NH x NX), `ju` (NH x NU).
     ///
@@ -211,6 +208,11 @@ pub trait Model: Send + Sync + 'static {
     fn reference(r: &[f64], p: &[f64], xref: &mut [f64], uref: &mut [f64]) -> Result<(), DimensionError>;
     /// Model state from a measurement vector (see [`NMEAS`]).
     fn state_from_measurement(meas: &[f64], p: &[f64], x: &mut [f64]) -> Result<(), DimensionError>;
+    /// Input bounds `lbu <= u <= ubu` (NU) and path-constraint bounds
+    /// `lbh <= h <= ubh` (NH) at the parameters `p`, infinite where unbounded:
+    /// expressions of the parameters (`f_max`, `f_min`, collective limits), so
+    /// they follow the parameters a controller is built with.
+    fn bounds(p: &[f64], lbu: &mut [f64], ubu: &mut [f64], lbh: &mut [f64], ubh: &mut [f64]) -> Result<(), DimensionError>;
 }
 
 include!(concat!(env!("OUT_DIR"), "/models.rs"));

@@ -65,10 +65,10 @@ pub fn fly<M: Model>(settings: &NmpcSettings, x0: &[f64], r: &[f64; NREF], secon
         for k in 0..n {
             let (xk, uk) = (&xs[k * M::NX..(k + 1) * M::NX], &us[k * M::NU..(k + 1) * M::NU]);
             M::constraints(xk, uk, &p, &mut h).unwrap();
-            for (v, b) in h.iter().zip(M::CONSTRAINT_BOUNDS) {
+            for (v, b) in h.iter().zip(&nmpc.config().constraint_bounds) {
                 flight.worst_path_violation = flight.worst_path_violation.max(b.lower - v).max(v - b.upper);
             }
-            for (v, b) in uk.iter().zip(M::INPUT_BOUNDS) {
+            for (v, b) in uk.iter().zip(&nmpc.config().input_bounds) {
                 flight.worst_input_violation = flight.worst_input_violation.max(b.lower - v).max(v - b.upper);
             }
         }

@@ -73,9 +73,7 @@ macro_rules! linear_model {
             const RESIDUAL_WEIGHTS: &'static [f64] = &[10.0, 1.0, 0.5, 0.3, 0.2];
             const TERMINAL_RESIDUAL_NAMES: &'static [&'static str] = &["e0", "e1", "e2"];
             const TERMINAL_WEIGHTS: &'static [f64] = &[40.0, 4.0, 2.0];
-            const INPUT_BOUNDS: &'static [Bound] = &$ib;
             const STATE_BOUNDS: &'static [(usize, Bound)] = &$sb;
-            const CONSTRAINT_BOUNDS: &'static [Bound] = &$cb;
             const MAX_SUBSTEP: f64 = $ms;
             // The residuals are `x - xr` and `u - ur`: identity rows.
             const RESIDUAL_JX_SPARSITY: Sparsity = Sparsity { rows: 5, cols: 3, colind: &[0, 1, 2, 3], row: &[0, 1, 2] };
@@ -191,6 +189,19 @@ macro_rules! linear_model {
             }
             fn state_from_measurement(meas: &[f64], _p: &[f64], x: &mut [f64]) -> Result<(), DimensionError> {
                 x.copy_from_slice(&meas[0..3]);
+                Ok(())
+            }
+            /// The macro's constant bounds (they depend on no parameter).
+            fn bounds(_p: &[f64], lbu: &mut [f64], ubu: &mut [f64], lbh: &mut [f64], ubh: &mut [f64]) -> Result<(), DimensionError> {
+                check("bounds", "lbu", lbu, 2)?;
+                check("bounds", "lbh", lbh, $nh)?;
+                let (inputs, rows): ([Bound; 2], [Bound; $nh]) = ($ib, $cb);
+                for (i, b) in inputs.iter().enumerate() {
+                    (lbu[i], ubu[i]) = (b.lower, b.upper);
+                }
+                for (i, b) in rows.iter().enumerate() {
+                    (lbh[i], ubh[i]) = (b.lower, b.upper);
+                }
                 Ok(())
             }
         }

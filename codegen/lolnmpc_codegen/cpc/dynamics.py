@@ -10,16 +10,18 @@ from .cases import VEHICLE
 def vehicle_dynamics():
     """CasADi Function ``xdot(x[13], f[4]) -> xdot[13]`` of the flown vehicle.
 
-    Every declared runtime parameter of the standard model must have a value
-    in ``VEHICLE``; a missing one raises naming it.
+    Every runtime parameter the standard model's dynamics depend on must have
+    a value in ``VEHICLE``; a missing one raises naming it. (The thrust
+    limits ``f_min``, ``f_max`` only bound the NMPC's inputs; the CPC cases
+    carry their own.)
     """
     model = standard_model()
-    names = [parameter.name for parameter in model.params.declared]
+    names = [p.name for p in model.params.declared if ca.depends_on(model.xdot, model.params[p.name])]
     missing = [name for name in names if name not in VEHICLE]
     if missing:
         raise ValueError(f"cpc.cases.VEHICLE has no value for standard-model parameter(s) {missing}")
-    values = ca.DM([VEHICLE[name] for name in names])
-    xdot = ca.substitute(model.xdot, model.params.symbol, values)
+    symbols = ca.vertcat(*[model.params[name] for name in names])
+    xdot = ca.substitute(model.xdot, symbols, ca.DM([VEHICLE[name] for name in names]))
     return ca.Function("xdot", [model.states.symbol, model.inputs.symbol], [xdot], ["x", "f"], ["xdot"])
 
 

@@ -36,10 +36,12 @@ RIGID_BODY_PARAMETERS = (
 )
 
 F_MAX = 17.0
-"""Model maximum thrust per rotor (N), the paper's NMPC configuration."""
+"""Default maximum thrust per rotor (N), the paper's NMPC configuration (parameter ``f_max``)."""
 
-F_MIN = 0.5
-"""Model minimum thrust per rotor (N)."""
+F_MIN_PARAMETER = Parameter("f_min", "N", 0.5, "minimum thrust per rotor (input or mixer bound: the rotors never stop)")
+"""The per-rotor thrust floor, a runtime parameter like ``f_max``: bounds are
+expressions of the parameters (``Model.input_bounds``), never numbers baked
+from them."""
 
 RATE_LIMITS = (6.0, 6.0, 3.0)
 """Body-rate bounds (rad/s) on x, y, z."""

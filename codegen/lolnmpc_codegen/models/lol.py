@@ -9,7 +9,7 @@ from ..model import Bound, Model, ResidualTerm
 from ..symbols import ROTORS, SCALAR, XYZ, Group, Layout, Parameter, Parameters
 from .common import (
     F_MAX,
-    F_MIN,
+    F_MIN_PARAMETER,
     MEASUREMENT,
     REFERENCE,
     RATE_LIMITS,
@@ -33,6 +33,9 @@ LOL_PARAMETERS = (
     Parameter("ki_z", "1/rad", 0.03, "model rate I gain, yaw"),
     Parameter("k_mot", "s", 0.05, "first-order rotor speed time constant"),
     Parameter("f_max", "N", F_MAX, "model thrust per rotor at normalised speed 1"),
+    F_MIN_PARAMETER,
+    Parameter("collective_min", "N", 2.0, "minimum collective thrust command (throttle bound)"),
+    Parameter("collective_max", "N", 53.4, "maximum collective thrust command (throttle bound)"),
 )
 
 INTEGRAL_WEIGHT = 0.02
@@ -57,7 +60,10 @@ def lol_model():
 
     The path constraints h = r_c = G [t_c; kp (w_c - w) + ki z] include the
     ki z term (what the low-level controller really computes; the paper's
-    C matrix omits it), bounded by [sqrt(f_min / f_max), 1].
+    C matrix omits it), bounded by [sqrt(f_min / f_max), 1]; the throttle
+    by the collective limits, [sqrt(collective_min / (4 f_max)),
+    sqrt(collective_max / (4 f_max))]. Every bound is an expression of the
+    parameters, so it follows f_max and the limits at run time.
     """
     states = Layout(
         "x",
@@ -111,7 +117,11 @@ def lol_model():
     # integral torque to |ki| (0.0044) and make the QP infeasible whenever the
     # measured integrator exceeds it; PX4 limits its integrator itself (INT_LIM).
     state_bounds = rate_bounds(states)
-    min_speed = (F_MIN / F_MAX) ** 0.5
+    min_speed = ca.sqrt(p["f_min"] / f_max)
+
+    def throttle_of(collective):
+        return ca.sqrt(collective / (4 * f_max))
+
     return Model(
         name="lol",
         description="LoL-NMPC: rigid body + PI rate controller + PX4 mixer + first-order rotor speed (20 states, 4 inputs)",
@@ -125,7 +135,8 @@ def lol_model():
         terminal_residual=state_terms,
         constraints=rotor_command,
         constraint_bounds=[Bound(min_speed, 1.0)] * 4,
-        input_bounds=[Bound(min_speed, (53.4 / (4 * F_MAX)) ** 0.5)] + [Bound(-l, l) for l in RATE_LIMITS],
+        input_bounds=[Bound(throttle_of(p["collective_min"]), throttle_of(p["collective_max"]))]
+        + [Bound(-l, l) for l in RATE_LIMITS],
         state_bounds=state_bounds,
         x1=x1,
         command=ca.vertcat(collective_of(t_c), w_c),

@@ -7,7 +7,7 @@ from ..model import Bound, Model
 from ..symbols import ROTORS, Group, Layout, Parameter, Parameters
 from .common import (
     F_MAX,
-    F_MIN,
+    F_MIN_PARAMETER,
     MEASUREMENT,
     REFERENCE,
     RIGID_BODY_GROUPS,
@@ -21,7 +21,11 @@ from .common import (
     vector_residual,
 )
 
-MOTOR_FORCE_PARAMETERS = (Parameter("k_mot_f", "s", 0.05, "first-order rotor thrust time constant"),)
+MOTOR_FORCE_PARAMETERS = (
+    Parameter("k_mot_f", "s", 0.05, "first-order rotor thrust time constant"),
+    F_MIN_PARAMETER,
+    Parameter("f_max", "N", F_MAX, "maximum commanded thrust per rotor (input bound)"),
+)
 
 MAX_SUBSTEP = 0.04
 """The motor pole (-1/k = -20/s) is stable under RK4 even at 0.08 s, but one
@@ -62,7 +66,7 @@ def motor_force_model():
         terminal_residual=state_terms,
         constraints=ca.SX(0, 1),
         constraint_bounds=[],
-        input_bounds=[Bound(F_MIN, F_MAX)] * inputs.size,
+        input_bounds=[Bound(p["f_min"], p["f_max"])] * inputs.size,
         state_bounds=rate_bounds(states),
         x1=x1,
         command=ca.vertcat(ca.sum1(u), states.of(x1, "w")),

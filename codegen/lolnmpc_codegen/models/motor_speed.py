@@ -7,7 +7,7 @@ from ..model import Bound, Model
 from ..symbols import ROTORS, Group, Layout, Parameter, Parameters
 from .common import (
     F_MAX,
-    F_MIN,
+    F_MIN_PARAMETER,
     MEASUREMENT,
     REFERENCE,
     RIGID_BODY_GROUPS,
@@ -24,6 +24,7 @@ from .common import (
 MOTOR_SPEED_PARAMETERS = (
     Parameter("k_mot", "s", 0.05, "first-order rotor speed time constant"),
     Parameter("f_max", "N", F_MAX, "thrust at normalised rotor speed 1 (c_f of f = c_f Omega^2)"),
+    F_MIN_PARAMETER,
 )
 
 MAX_SUBSTEP = 0.04
@@ -58,7 +59,7 @@ def motor_speed_model():
     state_terms = tracking + vector_residual("f", thrust(speed) - thrust(states.of(xref, "omega")), ROTOR_THRUST_WEIGHT)
     input_terms = vector_residual("f_c", thrust(u) - thrust(uref), ROTOR_THRUST_WEIGHT)
     reference_speeds = ca.sqrt(ca.fmax(REFERENCE.of(r, "f"), 0) / f_max)
-    min_speed = (F_MIN / F_MAX) ** 0.5
+    min_speed = ca.sqrt(p["f_min"] / f_max)
     return Model(
         name="motor_speed",
         description="first-order rotor speed model: rigid body + normalised rotor speeds (17 states, 4 inputs)",

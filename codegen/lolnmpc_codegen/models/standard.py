@@ -3,10 +3,10 @@
 import casadi as ca
 
 from ..model import Bound, Model
-from ..symbols import ROTORS, Group, Layout, Parameters
+from ..symbols import ROTORS, Group, Layout, Parameter, Parameters
 from .common import (
     F_MAX,
-    F_MIN,
+    F_MIN_PARAMETER,
     REFERENCE,
     MEASUREMENT,
     RIGID_BODY_GROUPS,
@@ -18,6 +18,11 @@ from .common import (
     rigid_body_reference,
     tracking_residual,
     vector_residual,
+)
+
+STANDARD_PARAMETERS = (
+    F_MIN_PARAMETER,
+    Parameter("f_max", "N", F_MAX, "maximum thrust per rotor (input bound)"),
 )
 
 MAX_SUBSTEP = 0.08
@@ -33,7 +38,7 @@ def standard_model():
     """
     states = Layout("x", RIGID_BODY_GROUPS)
     inputs = Layout("u", (Group("f", ROTORS, "N"),))
-    params = Parameters(RIGID_BODY_PARAMETERS)
+    params = Parameters(RIGID_BODY_PARAMETERS + STANDARD_PARAMETERS)
     x, u, p = states.symbol, inputs.symbol, params
     xref = ca.SX.sym("xref", states.size)
     uref = ca.SX.sym("uref", inputs.size)
@@ -55,7 +60,7 @@ def standard_model():
         terminal_residual=tracking,
         constraints=ca.SX(0, 1),
         constraint_bounds=[],
-        input_bounds=[Bound(F_MIN, F_MAX)] * inputs.size,
+        input_bounds=[Bound(p["f_min"], p["f_max"])] * inputs.size,
         state_bounds=rate_bounds(states),
         x1=x1,
         command=ca.vertcat(ca.sum1(u), states.of(x1, "w")),
