@@ -81,7 +81,7 @@ fn dims_inconsistent_with_the_name_lists_are_named() {
     let error = error_after(|ir| ir["dims"]["nx"] = json!(12));
     assert_message(&error, "dims.nx", &["the length of `states` (13)", "found 12"]);
     let error = error_after(|ir| drop(ir["params"].as_array_mut().unwrap().pop()));
-    assert_message(&error, "dims.np", &["the length of `params` (13)", "found 14"]);
+    assert_message(&error, "dims.np", &["the length of `params` (15)", "found 16"]);
     let error = error_after(|ir| ir["state_groups"][1]["len"] = json!(40));
     assert_message(&error, "state_groups[1]", &["inside the 13 states", "len 40"]);
     let error = error_after(|ir| ir["states"][1]["name"] = json!("p x"));
