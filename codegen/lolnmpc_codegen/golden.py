@@ -4,7 +4,7 @@ from identity, random), for the Rust golden tests.
 
 The points are the same bits on every machine: they are made with IEEE-754
 arithmetic and square roots only (correctly rounded everywhere), from
-numpy's uniform draws (pure arithmetic on the bit generator's integers). No
+numpy's uniform draws in [0, 1) (the bit generator's integers times 2^-53). No
 BLAS call (``np.linalg.norm`` goes through ``dot``, whose summation order
 depends on the OpenBLAS kernel), no libm function (``sin``, ``cos``, and
 ``exp``/``log`` inside ``Generator.normal``, differ in the last bit between
@@ -28,6 +28,14 @@ ARGUMENTS = ("x", "x1", "u", "p", "dt", "xref", "uref", "r", "meas")
 """Every value a point carries; each function reads the ones it names (x0 = x, u0 = u)."""
 
 
+def uniform(rng, low, high, size):
+    """Uniform draws in [low, high): ``rng.random`` (an integer times 2^-53,
+    exact) scaled and shifted by two separate numpy ops. ``Generator.uniform``
+    computes the same ``low + (high - low) * r`` in one C expression, which a
+    compiler may fuse into an FMA (clang does by default, as on arm64 macOS)."""
+    return low + (high - low) * rng.random(size)
+
+
 def normalised(vector):
     """``vector`` over its Euclidean norm (an exactly rounded sum of squares, one sqrt)."""
     vector = np.asarray(vector, dtype=float)
@@ -37,7 +45,7 @@ def normalised(vector):
 def random_quaternion(rng):
     """A unit quaternion from a uniform draw in [-1, 1]^4 (away from the origin)."""
     while True:
-        q = rng.uniform(-1.0, 1.0, 4)
+        q = uniform(rng, -1.0, 1.0, 4)
         if math.fsum(float(v) * float(v) for v in q) > 0.01:
             return normalised(q)
 
@@ -70,7 +78,7 @@ def axis_angle(axis, angle):
 def centred_uniform(rng, scale, size):
     """Uniform draws centred on 0 with standard deviation ``scale``: where
     normal draws would do, without their sampler's libm calls."""
-    return rng.uniform(-math.sqrt(3.0) * scale, math.sqrt(3.0) * scale, size)
+    return uniform(rng, -math.sqrt(3.0) * scale, math.sqrt(3.0) * scale, size)
 
 
 class PointFactory:
@@ -113,8 +121,8 @@ class PointFactory:
         """A plausible measurement: the rigid-body part of x, rotor thrusts, small integrator."""
         meas = np.zeros(MEASUREMENT.size)
         meas[:13] = x[:13]
-        meas[MEASUREMENT.start("f_esc") : MEASUREMENT.start("f_esc") + 4] = self.rng.uniform(0.5, 17.0, 4)
-        meas[MEASUREMENT.start("i_rate") : MEASUREMENT.start("i_rate") + 3] = self.rng.uniform(-0.2, 0.2, 3)
+        meas[MEASUREMENT.start("f_esc") : MEASUREMENT.start("f_esc") + 4] = uniform(self.rng, 0.5, 17.0, 4)
+        meas[MEASUREMENT.start("i_rate") : MEASUREMENT.start("i_rate") + 3] = uniform(self.rng, -0.2, 0.2, 3)
         return meas
 
     def with_attitude(self, q, base=None):
@@ -128,18 +136,18 @@ class PointFactory:
         return x
 
     def random_state(self):
-        x = self.x_hover * self.rng.uniform(0.5, 1.5, self.model.nx) + centred_uniform(self.rng, 2.0, self.model.nx)
+        x = self.x_hover * uniform(self.rng, 0.5, 1.5, self.model.nx) + centred_uniform(self.rng, 2.0, self.model.nx)
         x[self.q_start : self.q_start + 4] = random_quaternion(self.rng)
         return x
 
     def random_input(self):
         span = self.u_upper - self.u_lower
-        return self.u_lower - 0.1 * span + self.rng.uniform(0, 1.2, self.model.nu) * span
+        return self.u_lower - 0.1 * span + uniform(self.rng, 0, 1.2, self.model.nu) * span
 
     def random_reference(self):
         r = centred_uniform(self.rng, 3.0, REFERENCE.size)
         r[REFERENCE.start("q") : REFERENCE.start("q") + 4] = random_quaternion(self.rng)
-        r[REFERENCE.start("f") : REFERENCE.start("f") + 4] = self.rng.uniform(0.5, 17.0, 4)
+        r[REFERENCE.start("f") : REFERENCE.start("f") + 4] = uniform(self.rng, 0.5, 17.0, 4)
         return r
 
     def all_points(self):
@@ -161,8 +169,8 @@ class PointFactory:
             self.point("negative quaternion hemisphere", x=self.with_attitude(-axis_angle([0.2, 0.9, 0.1], 0.7))),
         ]
         for k in range(13):
-            p = self.p * self.rng.uniform(0.8, 1.2, self.model.np)
-            p[self.p == 0] = self.rng.uniform(-0.5, 0.5, np.count_nonzero(self.p == 0))
+            p = self.p * uniform(self.rng, 0.8, 1.2, self.model.np)
+            p[self.p == 0] = uniform(self.rng, -0.5, 0.5, np.count_nonzero(self.p == 0))
             points.append(
                 self.point(
                     f"random {k}",
