@@ -79,7 +79,10 @@ fn paper_vehicle_has_the_reference_numbers() {
         (c.px4.roll.int_lim, c.px4.pitch.int_lim, c.px4.yaw.int_lim),
         (0.3, 0.3, 0.3)
     );
-    assert!((c.px4.i_attenuation_rad_s - 400f64.to_radians()).abs() < 0.01);
+    assert_eq!((c.px4.gyro_cutoff_hz, c.px4.dgyro_cutoff_hz), (30.0, 30.0));
+    // SITL's PWM range (PWM_DEFAULT_MIN/MAX), no command latency.
+    assert_eq!((c.px4.pwm_min_us, c.px4.pwm_max_us), (1000, 2000));
+    assert_eq!(c.px4.command_latency_s, 0.0);
     assert_eq!(c.sensing.state_rate_hz, 100.0);
     assert_eq!(c.sensing.rpm_telemetry_rate_hz, 65.0);
 }

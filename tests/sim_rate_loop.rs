@@ -1,10 +1,11 @@
-//! PX4 rate loop: hand-computed PID terms, the Butterworth filters'
-//! frequency response, a closed-loop step response, and the anti-windup.
+//! PX4 rate loop: hand-computed PID terms, the filters' responses, landed,
+//! disarm, non-finite inputs, PWM steps, a closed-loop step response, and
+//! the anti-windup. (PX4's own outputs: tests/sim_px4_golden.rs.)
 #![cfg(feature = "sim")]
 
 use lolnmpc::sim::{
-    Airmode, Butterworth2, LowLevelController, RateController, Saturation, Simulator,
-    VehicleConfig, VehicleState,
+    AlphaFilter, Airmode, Butterworth2, LowLevelController, RateController, Saturation, Simulator,
+    VehicleConfig, VehicleState, I_ATTENUATION_RAD_S,
 };
 use nalgebra::Vector3;
 
@@ -21,57 +22,128 @@ fn hovering(airmode: Airmode) -> (VehicleConfig, Simulator) {
 fn first_iteration_is_the_proportional_term() {
     // At rest, gyro 0, setpoint (1, -2, 0.5) FRD: filtered gyro and derivative are 0.
     let config = VehicleConfig::paper();
-    let mut rate = RateController::new(&config.px4, Vector3::zeros());
-    let torque = rate.update(Vector3::zeros(), Vector3::new(1.0, -2.0, 0.5));
-    assert!(
-        (torque - Vector3::new(0.042, -0.084, 0.1)).norm() < 1e-15,
-        "{torque}"
-    );
-    // The integrator ran after the output: I = i_factor * I_gain * e * dt, dt = 4 ms.
-    let i_factor = |e: f64| 1.0 - (e / 6.98f64).powi(2);
-    let expected = Vector3::new(
+    let mut rate = RateController::new(&config.px4);
+    let torque = rate.update([0.0; 3], [1.0, -2.0, 0.5], [0.0; 3], 0.004, false);
+    assert_eq!(torque, [0.042, -0.084, 0.2 * 0.5]);
+    // The integrator ran after the output: I = i_factor * I_gain * e * dt, dt = 4 ms,
+    // with PX4's attenuation radians(400) = 6.9813 rad/s.
+    assert!((f64::from(I_ATTENUATION_RAD_S) - 400f64.to_radians()).abs() < 1e-6);
+    let i_factor = |e: f64| 1.0 - (e / 400f64.to_radians()).powi(2);
+    let expected = [
         i_factor(1.0) * 0.08 * 0.004,
         -i_factor(2.0) * 0.08 * 2.0 * 0.004,
         i_factor(0.5) * 0.1 * 0.5 * 0.004,
-    );
-    assert!(
-        (rate.integrator() - expected).norm() < 1e-15,
-        "{}",
-        rate.integrator()
-    );
+    ];
+    for (found, expected) in rate.integrator().iter().zip(expected) {
+        assert!((f64::from(*found) - expected).abs() < 1e-9, "{found} vs {expected}");
+    }
 }
 
 #[test]
 fn integrator_attenuation_vanishes_beyond_the_limit() {
-    // |e| >= 6.98 rad/s: i_factor = 0, the integrator does not move.
+    // |e| >= radians(400) rad/s: i_factor = 0, the integrator does not move.
     let config = VehicleConfig::paper();
-    let mut rate = RateController::new(&config.px4, Vector3::zeros());
-    rate.update(Vector3::zeros(), Vector3::new(7.5, -8.0, 10.0));
-    assert_eq!(rate.integrator(), Vector3::zeros());
+    let mut rate = RateController::new(&config.px4);
+    rate.update([0.0; 3], [7.5, -8.0, 10.0], [0.0; 3], 0.004, false);
+    assert_eq!(rate.integrator(), [0.0; 3]);
+}
+
+#[test]
+fn landed_holds_the_integrator_and_disarm_resets_it() {
+    let mut px4 = on_test_stand(Airmode::RollPitchYaw);
+    px4.update(0, Vector3::zeros(), Vector3::new(3.0, 0.0, 0.0), 0.5);
+    let held = px4.integrator_flu();
+    assert!(held.x > 0.0);
+    px4.set_landed(true);
+    for k in 1..10 {
+        px4.update(k * 4000, Vector3::zeros(), Vector3::new(3.0, 0.0, 0.0), 0.5);
+        assert_eq!(px4.integrator_flu(), held, "landed: the integrator holds");
+    }
+    px4.set_landed(false);
+    px4.set_armed(false);
+    let outputs = px4.update(40_000, Vector3::zeros(), Vector3::new(3.0, 0.0, 0.0), 0.5);
+    assert_eq!(px4.integrator_flu(), Vector3::zeros(), "disarmed: reset");
+    assert_eq!(outputs, [0.0; 4], "disarmed: no ESC input");
+}
+
+#[test]
+fn non_finite_inputs_are_handled_as_px4_does() {
+    // A NaN setpoint axis is replaced by the measured rate: no error, no torque on it.
+    let mut px4 = on_test_stand(Airmode::RollPitchYaw);
+    let cycle = *px4.update_frd(0, [0.0; 3], [f32::NAN, 1.0, 0.0], 0.5);
+    assert_eq!(cycle.torque[0], 0.0);
+    assert!(cycle.torque[1] > 0.0);
+    // A gyro jump to f32::MAX makes the D term overflow: the torque is zeroed.
+    let mut px4 = on_test_stand(Airmode::RollPitchYaw);
+    px4.update_frd(0, [0.0; 3], [0.0; 3], 0.5);
+    let cycle = *px4.update_frd(4000, [f32::MAX, 0.0, 0.0], [0.0; 3], 0.5);
+    assert_eq!(cycle.torque[0], 0.0);
+    assert!(cycle.esc.iter().all(|u| u.is_finite()), "{:?}", cycle.esc);
+    // A non-finite gyro sample is dropped: the previous cycle stands.
+    let before = *px4.cycle();
+    assert_eq!(*px4.update_frd(8000, [f32::NAN, 0.0, 0.0], [1.0; 3], 0.5), before);
+    // A non-finite thrust is 0: all motors at their lower limit.
+    let mut px4 = on_test_stand(Airmode::RollPitchYaw);
+    let cycle = *px4.update_frd(0, [0.0; 3], [0.0; 3], f32::NAN);
+    assert_eq!(cycle.pwm_us, [1000; 4]);
+}
+
+#[test]
+fn esc_inputs_come_in_whole_microseconds() {
+    // SITL's 1000-2000 us: the ESC input moves in steps of 0.001, truncated.
+    let mut px4 = on_test_stand(Airmode::RollPitchYaw);
+    let cycle = *px4.update_frd(0, [0.0; 3], [0.3, -0.2, 0.1], 0.4567);
+    for (m, (pwm, esc)) in cycle.mix.iter().zip(cycle.pwm_us.iter().zip(cycle.esc)) {
+        let exact = 1500.0 + 500.0 * f64::from(*m);
+        assert_eq!(u32::from(*pwm), exact.floor() as u32, "mix {m}");
+        assert_eq!(esc, (f32::from(*pwm) - 1000.0) / 1000.0);
+    }
+    // The hardware range 1075-1950 us: the mixer's -1 gives 1075 us, i.e. ESC input 0.075.
+    let mut config = VehicleConfig::paper();
+    (config.px4.pwm_min_us, config.px4.pwm_max_us) = (1075, 1950);
+    let mut px4 = LowLevelController::new(&config, Vector3::zeros());
+    let cycle = *px4.update_frd(0, [0.0; 3], [0.0; 3], 0.0);
+    assert_eq!(cycle.pwm_us, [1075; 4]);
+    assert_eq!(cycle.esc, [0.075; 4]);
 }
 
 #[test]
 fn butterworth_has_unit_dc_gain_and_half_power_at_cutoff() {
-    let (fs, fc) = (250.0, 30.0);
+    let (fs, fc) = (250.0f32, 30.0f32);
     let mut dc = Butterworth2::new(fs, fc);
     let mut last = 0.0;
     for _ in 0..500 {
         last = dc.apply(1.0);
     }
-    assert!((last - 1.0).abs() < 1e-12);
+    assert!((last - 1.0).abs() < 1e-6);
     // A sinusoid at the cutoff comes out at 1/sqrt(2) of its amplitude.
     let mut filter = Butterworth2::new(fs, fc);
-    let mut peak = 0.0f64;
+    let mut peak = 0.0f32;
     for n in 0..5000 {
-        let y = filter.apply((2.0 * std::f64::consts::PI * fc * n as f64 / fs).sin());
+        let y = filter.apply((2.0 * std::f32::consts::PI * fc * n as f32 / fs).sin());
         if n > 2500 {
             peak = peak.max(y.abs());
         }
     }
     assert!(
-        (peak - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.01,
+        (peak - std::f32::consts::FRAC_1_SQRT_2).abs() < 0.01,
         "gain at cutoff {peak}"
     );
+    // Reset to a constant: the steady state, and a cutoff of 0 passes the input through.
+    let mut steady = Butterworth2::new(fs, fc);
+    assert!((steady.reset(2.5) - 2.5).abs() < 1e-6);
+    assert!((steady.apply(2.5) - 2.5).abs() < 1e-6);
+    assert_eq!(Butterworth2::new(fs, 0.0).apply(0.123), 0.123);
+}
+
+#[test]
+fn alpha_filter_has_px4s_alpha() {
+    // alpha = dt / (tau + dt), dt = 1/250 s, tau = 1 / (2 pi 30 Hz): a unit step's first output.
+    let mut filter = AlphaFilter::new(250.0, 30.0);
+    let dt = 1.0 / 250.0;
+    let tau = 1.0 / (2.0 * std::f64::consts::PI * 30.0);
+    assert!((f64::from(filter.update(1.0)) - dt / (tau + dt)).abs() < 1e-7);
+    assert_eq!(AlphaFilter::new(250.0, 0.0).update(0.7), 0.7, "cutoff 0: no filtering");
 }
 
 #[test]
@@ -132,7 +204,7 @@ fn on_test_stand(airmode: Airmode) -> LowLevelController {
 
 /// Roll integrator increment of one 4 ms iteration at a 3 rad/s error.
 fn roll_increment() -> f64 {
-    0.08 * 3.0 * 0.004 * (1.0 - (3.0f64 / 6.98).powi(2))
+    0.08 * 3.0 * 0.004 * (1.0 - (3.0 / 400f64.to_radians()).powi(2))
 }
 
 #[test]
@@ -141,22 +213,22 @@ fn anti_windup_holds_the_integrator_while_saturated() {
     // the mixer flags roll-positive saturation and the roll integrator holds
     // at the value of the very first iteration (before any report).
     let mut px4 = on_test_stand(Airmode::Disabled);
-    for _ in 0..250 {
-        let outputs = px4.update(Vector3::zeros(), Vector3::new(3.0, 0.0, 0.0), 0.05);
+    for k in 0..250 {
+        let outputs = px4.update(k * 4000, Vector3::zeros(), Vector3::new(3.0, 0.0, 0.0), 0.05);
         assert!(
             outputs[0] < 0.005 && outputs[3] < 0.005,
             "m1, m4 clipped: {outputs:?}"
         );
         assert!(px4.saturation().positive[0]);
         assert!(
-            (px4.integrator_flu().x - roll_increment()).abs() < 1e-15,
+            (px4.integrator_flu().x - roll_increment()).abs() < 1e-9,
             "{}",
             px4.integrator_flu().x
         );
     }
     // A negative error still integrates (it leaves the saturation).
-    px4.update(Vector3::zeros(), Vector3::new(-1.0, 0.0, 0.0), 0.05);
-    assert!(px4.integrator_flu().x < roll_increment());
+    px4.update(250 * 4000, Vector3::zeros(), Vector3::new(-1.0, 0.0, 0.0), 0.05);
+    assert!(px4.integrator_flu().x < roll_increment() - 1e-6);
 }
 
 #[test]
@@ -166,16 +238,17 @@ fn without_saturation_reports_the_integrator_winds_up_to_its_limit() {
     // iteration and stops at INT_LIM = 0.3.
     let mut px4 = on_test_stand(Airmode::RollPitchYaw);
     for n in 1..=500 {
-        px4.update(Vector3::zeros(), Vector3::new(3.0, 0.0, 0.0), 0.05);
+        px4.update(n * 4000, Vector3::zeros(), Vector3::new(3.0, 0.0, 0.0), 0.05);
         assert_eq!(px4.saturation(), Saturation::default());
         let expected = (n as f64 * roll_increment()).min(0.3);
+        // f32 sums: up to half an ulp of 0.3 per iteration.
         assert!(
-            (px4.integrator_flu().x - expected).abs() < 1e-12,
+            (px4.integrator_flu().x - expected).abs() < 1e-5,
             "iteration {n}: {}",
             px4.integrator_flu().x
         );
     }
-    assert_eq!(px4.integrator_flu().x, 0.3);
+    assert_eq!(px4.integrator_flu().x, f64::from(0.3f32));
 }
 
 #[test]
@@ -183,11 +256,11 @@ fn flu_commands_reach_px4_in_frd() {
     // A FLU pitch-rate command of +1 is FRD -1: the FRD integrator goes negative,
     // which reads back positive in FLU.
     let mut px4 = on_test_stand(Airmode::RollPitchYaw);
-    px4.update(Vector3::zeros(), Vector3::new(0.0, 1.0, -1.0), 0.5);
+    px4.update(0, Vector3::zeros(), Vector3::new(0.0, 1.0, -1.0), 0.5);
     let i = px4.integrator_flu();
     assert!(i.y > 0.0 && i.z < 0.0, "{i}");
     // Positive FLU pitch (nose down) raises the rear motors m2, m4.
-    let outputs = px4.update(Vector3::zeros(), Vector3::new(0.0, 1.0, 0.0), 0.5);
+    let outputs = px4.update(4000, Vector3::zeros(), Vector3::new(0.0, 1.0, 0.0), 0.5);
     assert!(
         outputs[1] > outputs[2] && outputs[3] > outputs[0],
         "{outputs:?}"

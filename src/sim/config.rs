@@ -26,7 +26,7 @@ pub struct VehicleConfig {
     pub rotors: Vec<RotorConfig>,
     /// Thrust law, ESC map, motor lag, rotor drag.
     pub propulsion: PropulsionConfig,
-    /// The PX4 1.13 rate controller and mixer.
+    /// The PX4 v1.13.3 rate controller, mixer and output.
     pub px4: Px4Config,
     /// What the high-level controller measures.
     pub sensing: SensingConfig,
@@ -106,22 +106,29 @@ pub struct PropulsionConfig {
     pub motor_tau_down_s: f64,
 }
 
-/// The PX4 1.13 multicopter rate controller and mixer.
+/// The PX4 v1.13.3 multicopter rate controller, mixer and output.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Px4Config {
-    /// Rate controller and mixer rate (Hz, from 50 to the physics rate).
+    /// Gyro, rate controller and mixer rate (Hz, from 50 to the physics rate).
     pub rate_loop_hz: f64,
     /// MC_AIRMODE (0, 1 or 2).
     pub mc_airmode: Airmode,
     /// THR_MDL_FAC in [0, 1] (0: linear thrust curve).
     pub thr_mdl_fac: f64,
-    /// IMU_GYRO_CUTOFF: gyro low-pass cutoff (Hz).
+    /// IMU_GYRO_CUTOFF: 2nd-order low-pass of the gyro (Hz, below half the
+    /// rate loop; 0 turns the filter off, as in PX4).
     pub gyro_cutoff_hz: f64,
-    /// IMU_DGYRO_CUTOFF: rate-derivative low-pass cutoff (Hz).
+    /// IMU_DGYRO_CUTOFF: 1st-order low-pass of the derivative of the filtered
+    /// gyro, the D term's input (Hz, below half the rate loop; 0: the raw
+    /// difference quotient, as in PX4).
     pub dgyro_cutoff_hz: f64,
-    /// Rate error at which the integrator gain attenuation reaches zero (rad/s).
-    pub i_attenuation_rad_s: f64,
+    /// PWM_MAIN_MIN: pulse at mixer output -1 (us, 800 to 1400; SITL 1000).
+    pub pwm_min_us: u16,
+    /// PWM_MAIN_MAX: pulse at mixer output +1 (us, 1600 to 2200; SITL 2000).
+    pub pwm_max_us: u16,
+    /// Age of an offboard command when PX4 first uses it (s, in [0, 1]).
+    pub command_latency_s: f64,
     /// Roll-rate gains (MC_ROLLRATE_*).
     pub roll: AxisGains,
     /// Pitch-rate gains (MC_PITCHRATE_*).

@@ -20,9 +20,26 @@ const MAX_PHYSICS_RATE_HZ: f64 = 1e6;
 /// the 100 Hz NMPC rate it could not follow the commands.
 const MIN_RATE_LOOP_HZ: f64 = 50.0;
 
-/// The longest measurement latency (s): the sensing keeps one snapshot per
-/// physics step of it.
+/// The longest measurement and command latency (s): the sensing keeps one
+/// snapshot per physics step of it.
 const MAX_LATENCY_S: f64 = 1.0;
+
+/// PX4's ranges of PWM_MAIN_MIN and PWM_MAIN_MAX (us).
+const PWM_MIN_RANGE_US: (u16, u16) = (800, 1400);
+const PWM_MAX_RANGE_US: (u16, u16) = (1600, 2200);
+
+/// A filter cutoff: 0 (off) or in (0, nyquist).
+fn cutoff(key: &str, value: f64, nyquist: f64) -> Result<(), ConfigError> {
+    if value == 0.0 || (value > 0.0 && value < nyquist) {
+        Ok(())
+    } else {
+        Err(ConfigError::invalid(
+            key,
+            value,
+            &format!("0 (filter off) or a value in (0, {nyquist}) (below half px4.rate_loop_hz)"),
+        ))
+    }
+}
 
 /// Requires `value > 0` (and finite).
 fn positive(key: &str, value: f64) -> Result<(), ConfigError> {
@@ -43,7 +60,12 @@ fn non_negative(key: &str, value: f64) -> Result<(), ConfigError> {
 }
 
 /// Requires `lower <= value <= upper`.
-fn within(key: &str, value: f64, lower: f64, upper: f64) -> Result<(), ConfigError> {
+fn within<T: PartialOrd + std::fmt::Display>(
+    key: &str,
+    value: T,
+    lower: T,
+    upper: T,
+) -> Result<(), ConfigError> {
     if value >= lower && value <= upper {
         Ok(())
     } else {
@@ -165,11 +187,11 @@ impl VehicleConfig {
         )?;
         within("px4.thr_mdl_fac", px4.thr_mdl_fac, 0.0, 1.0)?;
         let nyquist = 0.5 * px4.rate_loop_hz;
-        positive("px4.gyro_cutoff_hz", px4.gyro_cutoff_hz)?;
-        within("px4.gyro_cutoff_hz", px4.gyro_cutoff_hz, 0.0, nyquist)?;
-        positive("px4.dgyro_cutoff_hz", px4.dgyro_cutoff_hz)?;
-        within("px4.dgyro_cutoff_hz", px4.dgyro_cutoff_hz, 0.0, nyquist)?;
-        positive("px4.i_attenuation_rad_s", px4.i_attenuation_rad_s)?;
+        cutoff("px4.gyro_cutoff_hz", px4.gyro_cutoff_hz, nyquist)?;
+        cutoff("px4.dgyro_cutoff_hz", px4.dgyro_cutoff_hz, nyquist)?;
+        within("px4.pwm_min_us", px4.pwm_min_us, PWM_MIN_RANGE_US.0, PWM_MIN_RANGE_US.1)?;
+        within("px4.pwm_max_us", px4.pwm_max_us, PWM_MAX_RANGE_US.0, PWM_MAX_RANGE_US.1)?;
+        within("px4.command_latency_s", px4.command_latency_s, 0.0, MAX_LATENCY_S)?;
         check_gains("roll", &px4.roll)?;
         check_gains("pitch", &px4.pitch)?;
         check_gains("yaw", &px4.yaw)?;

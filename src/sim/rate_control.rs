@@ -1,88 +1,87 @@
-//! PX4 1.13 multicopter rate controller (`RateControl` + the gyro filtering
-//! of `VehicleAngularVelocity`), per axis in PX4's FRD body frame:
+//! PX4 v1.13.3's multicopter rate controller (`RateControl.cpp` 58-115), per
+//! axis in PX4's FRD body frame and in f32 like PX4:
 //!
 //! ```text
-//! torque = K P e + I - K D dw_f/dt + FF w_sp,        e = w_sp - w_f
-//! I <- clamp(I + i_factor K Ii e dt, +-INT_LIM),    i_factor = max(0, 1 - (e / e_att)^2)
+//! torque = P e + I - D a + FF w_sp,            e = w_sp - w_f
+//! I <- clamp(I + i_factor Ii e dt, +-INT_LIM),  i_factor = max(0, 1 - (e / radians(400))^2)
 //! ```
 //!
-//! `w_f` is the gyro through a 2nd-order Butterworth (IMU_GYRO_CUTOFF);
-//! `dw_f/dt` is the difference quotient of the raw gyro through another one
-//! (IMU_DGYRO_CUTOFF). The integrator runs after the output is formed, and
-//! not in a direction the mixer reports saturated. PX4 holds `K Ii` in its
-//! integral gain, so `I` is the integral of `K Ii e` (normalised torque).
+//! with `P`, `Ii`, `D` already multiplied by the axis gain K
+//! (`MulticopterRateControl.cpp` 80-85; FF is not), `w_f` the low-passed gyro
+//! and `a` its filtered derivative ([`super::gyro_filter`]). The integrator
+//! runs after the output is formed, not while landed, and not in a direction
+//! the mixer reported saturated on the previous cycle.
 
-use nalgebra::Vector3;
-
-use super::butterworth::Butterworth2;
 use super::config::{AxisGains, Px4Config};
-use super::mixer::Saturation;
+
+/// The error at which the integrator gain attenuation reaches zero (rad/s):
+/// PX4 v1.13.3 hard-codes `math::radians(400.f)` (`RateControl.cpp` 93).
+pub const I_ATTENUATION_RAD_S: f32 = 400.0 * (std::f32::consts::PI / 180.0);
+
+/// The anti-windup flags the rate controller receives, per axis (FRD).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Saturation {
+    /// A positive change of this axis' torque would deepen a saturation.
+    pub positive: [bool; 3],
+    /// A negative change of this axis' torque would deepen a saturation.
+    pub negative: [bool; 3],
+}
 
 /// The rate controller state and gains.
 #[derive(Debug, Clone)]
 pub struct RateController {
-    gain_p: Vector3<f64>,
-    gain_i: Vector3<f64>,
-    gain_d: Vector3<f64>,
-    gain_ff: Vector3<f64>,
-    int_lim: Vector3<f64>,
-    i_attenuation: f64,
-    dt: f64,
-    gyro_filter: [Butterworth2; 3],
-    dgyro_filter: [Butterworth2; 3],
-    previous_raw: Vector3<f64>,
-    integrator: Vector3<f64>,
+    gain_p: [f32; 3],
+    gain_i: [f32; 3],
+    gain_d: [f32; 3],
+    gain_ff: [f32; 3],
+    int_lim: [f32; 3],
+    integrator: [f32; 3],
     saturation: Saturation,
 }
 
 impl RateController {
-    /// A controller at rest at the body rate `gyro` (FRD, rad/s), integrator zero.
-    pub fn new(config: &Px4Config, gyro: Vector3<f64>) -> Self {
+    /// The controller of `config` with its integrator at zero.
+    pub fn new(config: &Px4Config) -> Self {
         let axes: [&AxisGains; 3] = [&config.roll, &config.pitch, &config.yaw];
-        let gain = |pick: fn(&AxisGains) -> f64| Vector3::from_fn(|i, _| pick(axes[i]));
-        let rate = config.rate_loop_hz;
-        let mut controller = Self {
-            gain_p: gain(|g| g.k * g.p),
-            gain_i: gain(|g| g.k * g.i),
-            gain_d: gain(|g| g.k * g.d),
+        let gain = |pick: fn(&AxisGains) -> f64| axes.map(|g| pick(g) as f32);
+        let k = gain(|g| g.k);
+        let times = |x: [f32; 3]| [k[0] * x[0], k[1] * x[1], k[2] * x[2]];
+        Self {
+            gain_p: times(gain(|g| g.p)),
+            gain_i: times(gain(|g| g.i)),
+            gain_d: times(gain(|g| g.d)),
             gain_ff: gain(|g| g.ff),
             int_lim: gain(|g| g.int_lim),
-            i_attenuation: config.i_attenuation_rad_s,
-            dt: 1.0 / rate,
-            gyro_filter: [Butterworth2::new(rate, config.gyro_cutoff_hz); 3],
-            dgyro_filter: [Butterworth2::new(rate, config.dgyro_cutoff_hz); 3],
-            previous_raw: gyro,
-            integrator: Vector3::zeros(),
+            integrator: [0.0; 3],
             saturation: Saturation::default(),
-        };
-        for axis in 0..3 {
-            controller.gyro_filter[axis].reset(gyro[axis]);
-            controller.dgyro_filter[axis].reset(0.0);
         }
-        controller
     }
 
-    /// One loop iteration: filters the gyro sample, returns the normalised
-    /// torque (FRD) for the rate setpoint `setpoint` (FRD, rad/s), then
-    /// updates the integrator.
-    pub fn update(&mut self, gyro: Vector3<f64>, setpoint: Vector3<f64>) -> Vector3<f64> {
-        let mut rate = Vector3::zeros();
-        let mut acceleration = Vector3::zeros();
-        for axis in 0..3 {
-            rate[axis] = self.gyro_filter[axis].apply(gyro[axis]);
-            let derivative = (gyro[axis] - self.previous_raw[axis]) / self.dt;
-            acceleration[axis] = self.dgyro_filter[axis].apply(derivative);
+    /// One iteration: the normalised torque (FRD) for the filtered rate
+    /// `rate`, the setpoint `setpoint` and the filtered rate derivative
+    /// `angular_acceleration`; then, unless `landed`, the integrator update
+    /// over `dt` seconds.
+    pub fn update(
+        &mut self,
+        rate: [f32; 3],
+        setpoint: [f32; 3],
+        angular_acceleration: [f32; 3],
+        dt: f32,
+        landed: bool,
+    ) -> [f32; 3] {
+        let error = [0, 1, 2].map(|i| setpoint[i] - rate[i]);
+        let torque = [0, 1, 2].map(|i| {
+            self.gain_p[i] * error[i] + self.integrator[i]
+                - self.gain_d[i] * angular_acceleration[i]
+                + self.gain_ff[i] * setpoint[i]
+        });
+        if !landed {
+            self.update_integral(error, dt);
         }
-        self.previous_raw = gyro;
-        let error = setpoint - rate;
-        let torque = self.gain_p.component_mul(&error) + self.integrator
-            - self.gain_d.component_mul(&acceleration)
-            + self.gain_ff.component_mul(&setpoint);
-        self.update_integral(error);
         torque
     }
 
-    fn update_integral(&mut self, mut error: Vector3<f64>) {
+    fn update_integral(&mut self, mut error: [f32; 3], dt: f32) {
         for axis in 0..3 {
             if self.saturation.positive[axis] {
                 error[axis] = error[axis].min(0.0);
@@ -90,22 +89,27 @@ impl RateController {
             if self.saturation.negative[axis] {
                 error[axis] = error[axis].max(0.0);
             }
-            let ratio = error[axis] / self.i_attenuation;
+            let ratio = error[axis] / I_ATTENUATION_RAD_S;
             let i_factor = (1.0 - ratio * ratio).max(0.0);
-            let next = self.integrator[axis] + i_factor * self.gain_i[axis] * error[axis] * self.dt;
+            let next = self.integrator[axis] + i_factor * self.gain_i[axis] * error[axis] * dt;
             if next.is_finite() {
                 self.integrator[axis] = next.clamp(-self.int_lim[axis], self.int_lim[axis]);
             }
         }
     }
 
-    /// Takes the mixer's latest saturation report (used by the next integrator update).
+    /// Takes the anti-windup flags for the following integrator updates.
     pub fn set_saturation(&mut self, saturation: Saturation) {
         self.saturation = saturation;
     }
 
+    /// Sets the integrator to zero (PX4 does this on every cycle while disarmed).
+    pub fn reset_integral(&mut self) {
+        self.integrator = [0.0; 3];
+    }
+
     /// The rate integrator `I` (FRD, normalised torque).
-    pub fn integrator(&self) -> Vector3<f64> {
+    pub fn integrator(&self) -> [f32; 3] {
         self.integrator
     }
 }

@@ -1,6 +1,8 @@
 //! The closed-loop plant an experiment drives: vehicle physics and PX4's
 //! rate loop in lockstep, plus the sensors.
 
+use std::collections::VecDeque;
+
 use nalgebra::{Vector3, Vector4};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -19,11 +21,14 @@ use crate::models::NMEAS;
 
 /// Plant plus low-level controller plus sensors, advanced in fixed physics steps.
 ///
-/// Each physics step first runs PX4's rate loop when it is due (every
-/// `physics_rate / rate_loop` steps, starting at step 0) on the current true
-/// body rate, then integrates the vehicle one RK4 step with the resulting
-/// rotor-speed references held, then lets the sensors sample. The same
-/// configuration, seed, initial state and commands give the same flight, bit for bit.
+/// Each physics step first hands PX4 the offboard commands whose
+/// `px4.command_latency_s` has elapsed, then runs PX4's rate loop when it is
+/// due (every `physics_rate / rate_loop` steps, starting at step 0) on the
+/// current true body rate, stamped with the physics time in whole
+/// microseconds, then integrates the vehicle one RK4 step with the resulting
+/// rotor-speed references held, then lets the sensors sample. PX4 is armed
+/// and in flight throughout. The same configuration, seed, initial state and
+/// commands give the same flight, bit for bit.
 #[derive(Debug, Clone)]
 pub struct Simulator {
     vehicle: Vehicle,
@@ -35,6 +40,9 @@ pub struct Simulator {
     state: VehicleState,
     throttle: f64,
     rates_flu: Vector3<f64>,
+    sent: (f64, [f64; 3]),
+    in_transit: VecDeque<InTransit>,
+    command_latency_ns: u64,
     speed_reference: Vector4<f64>,
     steps: u64,
     steps_per_rate_loop: u64,
@@ -69,6 +77,9 @@ impl Simulator {
             state: initial,
             throttle: VehicleState::hover_throttle(config),
             rates_flu: Vector3::zeros(),
+            sent: (VehicleState::hover_throttle(config), [0.0; 3]),
+            in_transit: VecDeque::with_capacity(COMMANDS_IN_TRANSIT),
+            command_latency_ns: to_ns(config.px4.command_latency_s),
             speed_reference: initial.rotor_speed,
             steps: 0,
             steps_per_rate_loop,
@@ -80,8 +91,9 @@ impl Simulator {
         Ok(simulator)
     }
 
-    /// The offboard command PX4 receives: collective throttle in [0, 1] and
-    /// body rates (FLU, rad/s). It takes effect at the next rate-loop iteration.
+    /// The offboard command sent to PX4: collective throttle in [0, 1] and
+    /// body rates (FLU, rad/s). It takes effect at the first rate-loop
+    /// iteration after `px4.command_latency_s` has passed.
     pub fn set_command(&mut self, throttle: f64, body_rates: [f64; 3]) -> Result<(), SimError> {
         if !(throttle.is_finite() && (0.0..=1.0).contains(&throttle)) {
             return Err(SimError::Throttle(throttle));
@@ -89,8 +101,12 @@ impl Simulator {
         if let Some(axis) = body_rates.iter().position(|w| !w.is_finite()) {
             return Err(SimError::BodyRate(axis, body_rates[axis]));
         }
-        self.throttle = throttle;
-        self.rates_flu = Vector3::from(body_rates);
+        self.sent = (throttle, body_rates);
+        self.in_transit.push_back(InTransit {
+            arrives_ns: self.steps * self.physics_dt_ns + self.command_latency_ns,
+            throttle,
+            rates_flu: Vector3::from(body_rates),
+        });
         Ok(())
     }
 
@@ -109,12 +125,24 @@ impl Simulator {
     }
 
     fn physics_step(&mut self, physics_dt: f64) {
+        let now_ns = self.steps * self.physics_dt_ns;
+        while let Some(command) = self.in_transit.front().filter(|c| c.arrives_ns <= now_ns) {
+            self.throttle = command.throttle;
+            self.rates_flu = command.rates_flu;
+            self.in_transit.pop_front();
+        }
         if self.steps % self.steps_per_rate_loop == 0 {
-            let outputs =
-                self.low_level
-                    .update(self.state.body_rate, self.rates_flu, self.throttle);
-            self.speed_reference =
-                Vector4::from(outputs.map(|u| self.propulsion.speed_reference(u)));
+            let outputs = self.low_level.update(
+                now_ns / NS_PER_US,
+                self.state.body_rate,
+                self.rates_flu,
+                self.throttle,
+            );
+            self.speed_reference = if self.low_level.armed() {
+                Vector4::from(outputs.map(|u| self.propulsion.speed_reference(u)))
+            } else {
+                Vector4::zeros()
+            };
         }
         if let Some(gusts) = self.gusts.as_mut() {
             self.vehicle.set_wind(gusts.wind());
@@ -167,7 +195,8 @@ impl Simulator {
         self.vehicle.rotor_thrusts(&self.state.rotor_speed)
     }
 
-    /// The mixer's latest motor outputs in [0, 1] (PX4 motor order).
+    /// The latest ESC inputs in [0, 1] (PX4 motor order): the mixer outputs
+    /// after PX4's PWM stage.
     pub fn motor_outputs(&self) -> [f64; 4] {
         self.low_level.outputs()
     }
@@ -177,10 +206,24 @@ impl Simulator {
         self.low_level.integrator_flu()
     }
 
-    /// The command in force: collective throttle and body rates (FLU, rad/s).
+    /// The latest command sent: collective throttle and body rates (FLU, rad/s).
     pub fn command(&self) -> (f64, [f64; 3]) {
-        (self.throttle, self.rates_flu.into())
+        self.sent
     }
+}
+
+/// Nanoseconds per microsecond: PX4 stamps its samples in whole microseconds.
+const NS_PER_US: u64 = 1000;
+
+/// Room for the commands of 0.1 s at 100 Hz before the queue grows.
+const COMMANDS_IN_TRANSIT: usize = 16;
+
+/// An offboard command on its way to PX4.
+#[derive(Debug, Clone, Copy)]
+struct InTransit {
+    arrives_ns: u64,
+    throttle: f64,
+    rates_flu: Vector3<f64>,
 }
 
 /// Every component finite, rotor speeds in [0, 1].
