@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use lolnmpc::sim::{Airmode, Spin, ThrottleModel, VehicleConfig};
+use lolnmpc::sim::{Airmode, BodyRateSource, Spin, ThrottleModel, VehicleConfig};
 
 const PAPER: &str = include_str!("../config/vehicle/paper.toml");
 
@@ -257,4 +257,77 @@ fn every_shipped_vehicle_file_loads() {
         (0.15, 0.2, 0.003)
     );
     assert_eq!(defaults.body, VehicleConfig::paper().body);
+}
+
+#[test]
+fn filter_cutoffs_are_zero_or_below_nyquist() {
+    // 0 turns a filter off (PX4's semantics); at or above half the 250 Hz loop is an error.
+    for key in ["gyro_cutoff_hz", "dgyro_cutoff_hz"] {
+        let line = format!("{key} = 30.0");
+        let off = paper_with(&line, &format!("{key} = 0.0"));
+        VehicleConfig::from_toml_str(&off, "off.toml").unwrap_or_else(|e| panic!("{e}"));
+        let (message, file) = load_error("cutoff.toml", &paper_with(&line, &format!("{key} = 125.0")));
+        assert!(message.starts_with(&file), "{message}");
+        assert!(message.contains(&format!("px4.{key} = 125")) && message.contains("0 (filter off)"), "{message}");
+    }
+}
+
+#[test]
+fn pwm_range_latency_and_rate_source_are_checked() {
+    let (message, _) = load_error("pwm.toml", &paper_with("pwm_min_us = 1000", "pwm_min_us = 1500"));
+    assert!(message.contains("px4.pwm_min_us = 1500: expected a value in [800, 1400]"), "{message}");
+    let (message, _) = load_error("pwm.toml", &paper_with("pwm_max_us = 2000", "pwm_max_us = 2500"));
+    assert!(message.contains("px4.pwm_max_us = 2500"), "{message}");
+    let (message, _) = load_error(
+        "latency.toml",
+        &paper_with("command_latency_s = 0.0", "command_latency_s = -0.01"),
+    );
+    assert!(message.contains("px4.command_latency_s = -0.01"), "{message}");
+    let (message, _) = load_error(
+        "source.toml",
+        &paper_with("body_rate_source = \"true\"", "body_rate_source = \"gyro\""),
+    );
+    assert!(message.contains("body_rate_source") && message.contains("px4_filtered"), "{message}");
+}
+
+#[test]
+fn every_simplest_form_of_docs_plant_fidelity_is_a_valid_vehicle() {
+    // The table "Simplest form of each plant element" in docs/plant-fidelity.md.
+    let forms: [(&str, &[(&str, &str)]); 8] = [
+        ("D term off", &[("d = 0.0015", "d = 0.0"), ("d = 0.0015", "d = 0.0")]),
+        ("raw derivative", &[("dgyro_cutoff_hz = 30.0", "dgyro_cutoff_hz = 0.0")]),
+        ("gyro filter off", &[("gyro_cutoff_hz = 30.0", "gyro_cutoff_hz = 0.0")]),
+        ("symmetric motors", &[("motor_tau_down_s = 0.0545", "motor_tau_down_s = 0.0486")]),
+        ("no ESC offset", &[("esc_idle = 0.15", "esc_idle = 0.0"), ("esc_gain = 0.85", "esc_gain = 1.0")]),
+        ("no rotor drag", &[("rotor_drag_n_s_m = 0.1", "rotor_drag_n_s_m = 0.0")]),
+        ("no estimator lag", &[("rpm_telemetry_rate_hz = 65.0", "rpm_telemetry_rate_hz = 1000.0")]),
+        (
+            "model arm length and f_max",
+            &[
+                ("[0.095, -0.117, 0.0]", "[0.15, -0.15, 0.0]"),
+                ("[-0.095, 0.117, 0.0]", "[-0.15, 0.15, 0.0]"),
+                ("[0.095, 0.117, 0.0]", "[0.15, 0.15, 0.0]"),
+                ("[-0.095, -0.117, 0.0]", "[-0.15, -0.15, 0.0]"),
+                ("max_thrust_n = 20.21", "max_thrust_n = 17.0"),
+            ],
+        ),
+    ];
+    for (name, edits) in forms {
+        let mut text = PAPER.to_string();
+        for (old, new) in edits {
+            assert!(text.contains(old), "{name}: `{old}` not in paper.toml");
+            text = text.replacen(old, new, 1);
+        }
+        let config = VehicleConfig::from_toml_str(&text, name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_ne!(config, VehicleConfig::paper(), "{name}: changed nothing");
+    }
+    // The other simplest forms are the shipped file's own values.
+    let shipped = VehicleConfig::paper();
+    let s = &shipped.sensing;
+    assert_eq!(shipped.px4.command_latency_s, 0.0);
+    assert_eq!(s.body_rate_source, BodyRateSource::True);
+    assert_eq!(
+        [s.latency_s, s.position_noise_m, s.attitude_noise_rad, s.velocity_noise_m_s, s.rate_noise_rad_s, s.rotor_speed_noise],
+        [0.0; 6]
+    );
 }

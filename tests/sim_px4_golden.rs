@@ -118,11 +118,17 @@ fn configured(input: &Table) -> VehicleConfig {
 struct Deviation {
     worst: HashMap<&'static str, f64>,
     mismatches: Vec<String>,
+    /// Continuous values compared, and how many equal PX4's f32 bit for bit
+    /// (9 printed digits identify an f32).
+    compared: usize,
+    identical: usize,
 }
 
 impl Deviation {
     fn close(&mut self, step: usize, what: &'static str, found: f32, expected: f64, scale: f64) {
         let error = (f64::from(found) - expected).abs() / scale;
+        self.compared += 1;
+        self.identical += usize::from(found.to_bits() == (expected as f32).to_bits());
         let worst = self.worst.entry(what).or_default();
         *worst = worst.max(error);
         if error.is_nan() || error > TOL {
@@ -190,7 +196,13 @@ fn every_golden_sequence_matches_px4() {
         let deviation = replay(&dir, case);
         let mut worst: Vec<_> = deviation.worst.iter().map(|(what, v)| format!("{what} {v:.1e}")).collect();
         worst.sort();
-        println!("{case}: max deviation {}; {} exact mismatches", worst.join(", "), deviation.mismatches.len());
+        println!(
+            "{case}: max deviation {}; {} of {} values bit-identical to PX4's f32; {} mismatches",
+            worst.join(", "),
+            deviation.identical,
+            deviation.compared,
+            deviation.mismatches.len()
+        );
         if let Some(first) = deviation.mismatches.first() {
             failures.push(format!("{case}: {} mismatches, first {first}", deviation.mismatches.len()));
         }

@@ -51,18 +51,25 @@ fn integrator_attenuation_vanishes_beyond_the_limit() {
 #[test]
 fn landed_holds_the_integrator_and_disarm_resets_it() {
     let mut px4 = on_test_stand(Airmode::RollPitchYaw);
-    px4.update(0, Vector3::zeros(), Vector3::new(3.0, 0.0, 0.0), 0.5);
-    let held = px4.integrator_flu();
-    assert!(held.x > 0.0);
+    let roll = Vector3::new(3.0, 0.0, 0.0);
+    px4.update(0, Vector3::zeros(), roll, 0.5);
+    let one_cycle = px4.integrator_flu();
+    assert!(one_cycle.x > 0.0);
     px4.set_landed(true);
     for k in 1..10 {
-        px4.update(k * 4000, Vector3::zeros(), Vector3::new(3.0, 0.0, 0.0), 0.5);
-        assert_eq!(px4.integrator_flu(), held, "landed: the integrator holds");
+        px4.update(k * 4000, Vector3::zeros(), roll, 0.5);
+        assert_eq!(px4.integrator_flu(), one_cycle, "landed: the integrator holds");
     }
     px4.set_landed(false);
+    for k in 10..20 {
+        px4.update(k * 4000, Vector3::zeros(), roll, 0.5);
+    }
+    assert!(px4.integrator_flu().x > 5.0 * one_cycle.x, "flying: it integrates");
+    // Disarmed, PX4 resets the integrator before each update, which then
+    // integrates once: one cycle's worth from zero.
     px4.set_armed(false);
-    let outputs = px4.update(40_000, Vector3::zeros(), Vector3::new(3.0, 0.0, 0.0), 0.5);
-    assert_eq!(px4.integrator_flu(), Vector3::zeros(), "disarmed: reset");
+    let outputs = px4.update(80_000, Vector3::zeros(), roll, 0.5);
+    assert_eq!(px4.integrator_flu(), one_cycle, "disarmed: reset, then one update");
     assert_eq!(outputs, [0.0; 4], "disarmed: no ESC input");
 }
 

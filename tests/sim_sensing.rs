@@ -1,9 +1,9 @@
 //! Sensing: measurement layout (models::NMEAS), latency, RPM telemetry
-//! sample-and-hold, noise statistics.
+//! sample-and-hold, noise statistics, PX4-filtered body rates, command latency.
 #![cfg(feature = "sim")]
 
 use lolnmpc::models::NMEAS;
-use lolnmpc::sim::{Simulator, VehicleConfig, VehicleState};
+use lolnmpc::sim::{BodyRateSource, Simulator, VehicleConfig, VehicleState};
 use nalgebra::Vector3;
 
 /// A manoeuvring flight of the given configuration (roll and yaw rates, more throttle).
@@ -123,4 +123,49 @@ fn noise_has_the_configured_spread() {
         (std_v - 0.05).abs() < 0.1 * 0.05,
         "velocity noise std {std_v}"
     );
+}
+
+#[test]
+fn px4_filtered_body_rates_lag_the_true_rates() {
+    // PX4's 30 Hz low-pass (about 8 ms of group delay) in the samples: during
+    // the roll-up the measured rate trails the true one; in a steady turn they meet.
+    let mut config = VehicleConfig::paper();
+    config.sensing.body_rate_source = BodyRateSource::Px4Filtered;
+    let mut sim = manoeuvring(&config);
+    sim.advance(0.05).unwrap();
+    let (measured, truth) = (sim.measurement()[10], sim.true_state().body_rate.x);
+    assert!(truth > 0.1 && measured < truth - 0.01, "measured {measured}, true {truth}");
+    sim.set_command(VehicleState::hover_throttle(&config), [0.0; 3]).unwrap();
+    sim.advance(1.0).unwrap();
+    let (measured, truth) = (sim.measurement()[10], sim.true_state().body_rate.x);
+    assert!((measured - truth).abs() < 1e-3, "measured {measured}, true {truth}");
+}
+
+#[test]
+fn command_latency_delays_the_response_by_the_latency() {
+    // A roll step sent at 0.1 s with 20 ms of command latency: the roll rate
+    // is the undelayed one 20 ms later (the hover before it is the same but
+    // for its slow sink, PWM truncation leaving the hover throttle up to
+    // 1 us short, whose rotor drag couples in at ~1e-6 rad/s; a delay off
+    // by one 4 ms tick would differ by ~0.1 rad/s while the rate rises).
+    let rates = |latency: f64| {
+        let mut config = VehicleConfig::paper();
+        config.px4.command_latency_s = latency;
+        let initial = VehicleState::hover(&config, Vector3::new(0.0, 0.0, 5.0), 0.0);
+        let mut sim = Simulator::new(&config, 9, initial).unwrap();
+        sim.advance(0.1).unwrap();
+        sim.set_command(VehicleState::hover_throttle(&config), [2.0, 0.0, 0.0]).unwrap();
+        (0..40)
+            .map(|_| {
+                sim.advance(0.01).unwrap();
+                sim.true_state().body_rate.x
+            })
+            .collect::<Vec<f64>>()
+    };
+    let (prompt, delayed) = (rates(0.0), rates(0.02));
+    assert!(delayed[0].abs() < 1e-9 && delayed[1].abs() < 1e-9, "nothing before 20 ms: {delayed:?}");
+    for k in 0..38 {
+        assert!((delayed[k + 2] - prompt[k]).abs() < 1e-4, "{k}: {} vs {}", delayed[k + 2], prompt[k]);
+    }
+    assert!(prompt[10] > 1.0, "the step is flown: {}", prompt[10]);
 }

@@ -171,10 +171,23 @@ pub struct SensingConfig {
     pub velocity_noise_m_s: f64,
     /// Body-rate noise standard deviation, per component (rad/s).
     pub rate_noise_rad_s: f64,
+    /// Which body rate the samples carry.
+    pub body_rate_source: BodyRateSource,
     /// ESC RPM telemetry rate (Hz); values are held between samples.
     pub rpm_telemetry_rate_hz: f64,
     /// Noise standard deviation of the normalised rotor-speed telemetry.
     pub rotor_speed_noise: f64,
+}
+
+/// The body rate in the state samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyRateSource {
+    /// The plant's true body rate.
+    True,
+    /// PX4's low-passed gyro of the latest rate-loop cycle (what PX4 publishes
+    /// as the vehicle's angular velocity).
+    Px4Filtered,
 }
 
 impl VehicleConfig {

@@ -196,6 +196,12 @@ impl LowLevelController {
         flip_flu_frd(Vector3::new(x, y, z))
     }
 
+    /// PX4's low-passed gyro of the latest cycle, in FLU (rad/s).
+    pub fn filtered_rate_flu(&self) -> Vector3<f64> {
+        let [x, y, z] = self.cycle.rate.map(f64::from);
+        flip_flu_frd(Vector3::new(x, y, z))
+    }
+
     /// The latest ESC inputs in [0, 1] (PX4 motor order).
     pub fn outputs(&self) -> [f64; 4] {
         self.cycle.esc.map(f64::from)

@@ -32,7 +32,7 @@ mod wind;
 pub use alpha_filter::AlphaFilter;
 pub use butterworth::Butterworth2;
 pub use config::{
-    AxisGains, BodyConfig, PropulsionConfig, Px4Config, RotorConfig, SensingConfig,
+    AxisGains, BodyRateSource, BodyConfig, PropulsionConfig, Px4Config, RotorConfig, SensingConfig,
     SimulationConfig, Spin, VehicleConfig,
 };
 pub use error::{ConfigError, SimError};

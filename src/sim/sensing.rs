@@ -1,5 +1,6 @@
-//! What a high-level controller measures: state samples at a fixed rate,
-//! aged by a latency and perturbed by Gaussian noise, rotor thrusts from
+//! What a high-level controller measures: state samples at a fixed rate
+//! (body rates true or as PX4's low-passed gyro), aged by a latency and
+//! perturbed by Gaussian noise, rotor thrusts from
 //! sample-and-hold ESC RPM telemetry, and PX4's rate integrator. The result
 //! is the flat measurement vector of [`crate::models::NMEAS`]:
 //! `p(3), q(4, w first), v(3), w(3), f_esc(4) (N), i_rate(3) (FLU)`.
@@ -15,7 +16,7 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
-use super::config::{SensingConfig, VehicleConfig};
+use super::config::{BodyRateSource, SensingConfig, VehicleConfig};
 use super::faults::Faults;
 use super::propulsion::Propulsion;
 use super::schedule::{to_ns, Schedule, NS_PER_S};
@@ -26,6 +27,7 @@ use crate::models::NMEAS;
 #[derive(Debug, Clone, Copy)]
 struct Snapshot {
     state: VehicleState,
+    px4_rate_flu: Vector3<f64>,
     integrator_flu: Vector3<f64>,
 }
 
@@ -69,12 +71,14 @@ impl Sensing {
         }
     }
 
-    /// Records the true state after a physics step at `now_ns` and publishes
-    /// the samples that are due.
+    /// Records the true state after a physics step at `now_ns`, with PX4's
+    /// low-passed gyro and rate integrator (FLU), and publishes the samples
+    /// that are due.
     pub(crate) fn record(
         &mut self,
         now_ns: u64,
         state: &VehicleState,
+        px4_rate_flu: Vector3<f64>,
         integrator_flu: Vector3<f64>,
         rng: &mut ChaCha8Rng,
     ) {
@@ -83,6 +87,7 @@ impl Sensing {
         }
         self.history.push_back(Snapshot {
             state: *state,
+            px4_rate_flu,
             integrator_flu,
         });
         if self.rpm_schedule.due(now_ns) {
@@ -108,7 +113,10 @@ impl Sensing {
         let tilt = UnitQuaternion::from_scaled_axis(noise(c.attitude_noise_rad));
         let attitude = (state.attitude * tilt).into_inner();
         let velocity = state.velocity + noise(c.velocity_noise_m_s);
-        let rate = state.body_rate + noise(c.rate_noise_rad_s);
+        let rate = match c.body_rate_source {
+            BodyRateSource::True => state.body_rate,
+            BodyRateSource::Px4Filtered => snapshot.px4_rate_flu,
+        } + noise(c.rate_noise_rad_s);
         let thrust = self.held_speed.map(|w| self.propulsion.thrust(w));
         let m = &mut self.measurement;
         m[0..3].copy_from_slice(position.as_slice());

@@ -87,7 +87,7 @@ impl Simulator {
         };
         simulator
             .sensing
-            .record(0, &initial, Vector3::zeros(), &mut simulator.rng);
+            .record(0, &initial, initial.body_rate, Vector3::zeros(), &mut simulator.rng);
         Ok(simulator)
     }
 
@@ -155,6 +155,7 @@ impl Simulator {
         self.sensing.record(
             now_ns,
             &self.state,
+            self.low_level.filtered_rate_flu(),
             self.low_level.integrator_flu(),
             &mut self.rng,
         );
