@@ -1,10 +1,10 @@
 //! PX4's gyro pipeline (`VehicleAngularVelocity.cpp` at v1.13.3): each gyro
 //! sample is low-passed in place at IMU_GYRO_CUTOFF (`LowPassFilter2p`,
-//! 869-870 via `FilterAngularVelocity` 747-750), and that *filtered* rate is
+//! 869 via `FilterAngularVelocity` 746), and that *filtered* rate is
 //! differentiated against the previous filtered sample and passed through a
 //! first-order `AlphaFilter` at IMU_DGYRO_CUTOFF (`FilterAngularAcceleration`
 //! 752-763) to give the D term's input. The difference quotient uses the
-//! samples' own timestamps, `1 / clamp(dt, 20 us, 20 ms)` (861-862). In f32
+//! samples' own timestamps, `1 / clamp(dt, 20 us, 20 ms)` (855-856). In f32
 //! like PX4; no notch filters (PX4's defaults leave them off).
 
 use super::alpha_filter::AlphaFilter;
@@ -54,7 +54,7 @@ impl GyroFilter {
 
     /// Filters the gyro sample `gyro` (FRD, rad/s) taken at `timestamp_us`.
     /// The first sample, and one not later than its predecessor, is taken as
-    /// one nominal period after it (PX4: 852-854).
+    /// one nominal period after it (PX4: 851-853).
     pub(crate) fn apply(&mut self, timestamp_us: u64, gyro: [f32; 3]) -> FilteredGyro {
         let elapsed_us = match self.previous_timestamp_us {
             Some(previous) if previous < timestamp_us => timestamp_us - previous,

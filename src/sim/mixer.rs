@@ -43,7 +43,7 @@ impl TryFrom<i64> for Airmode {
 /// generated header PX4 compiles.
 const ROLL_PITCH_SCALE: f32 = 0.707107;
 
-/// Upper output limit while yaw gives way (`MultirotorMixer.cpp` 304).
+/// Upper output limit while yaw gives way (`MultirotorMixer.cpp` 306).
 const YAW_HEADROOM: f32 = 1.15;
 
 /// One mixer row: per unit roll, pitch, yaw (FRD) and thrust.
@@ -86,7 +86,7 @@ impl MixerStatus {
     /// What the rate controller receives on the next cycle: at most one
     /// direction per axis, positive first (`mixer_module.cpp` 1036-1061 turn
     /// the flags into a signed unallocated torque, `MulticopterRateControl.cpp`
-    /// 224-233 turn its sign back into flags).
+    /// 222-238 turn its sign back into flags).
     pub fn anti_windup(self) -> Saturation {
         let axes = self.axes();
         Saturation {
@@ -186,7 +186,7 @@ impl Mixer {
     }
 
     /// THR_MDL_FAC `a`: the PWM that gives a thrust `u` under
-    /// `(1 - a) pwm + a pwm^2`, in PX4's own form (`MultirotorMixer.cpp` 378-382).
+    /// `(1 - a) pwm + a pwm^2`, in PX4's own form (`MultirotorMixer.cpp` 353-357).
     fn thrust_curve(&self, u: f32) -> f32 {
         let a = self.thrust_factor;
         if a > 0.0 {

@@ -1,4 +1,4 @@
-//! PX4 v1.13.3's multicopter rate controller (`RateControl.cpp` 58-115), per
+//! PX4 v1.13.3's multicopter rate controller (`RateControl.cpp` 57-108), per
 //! axis in PX4's FRD body frame and in f32 like PX4:
 //!
 //! ```text
@@ -7,7 +7,7 @@
 //! ```
 //!
 //! with `P`, `Ii`, `D` already multiplied by the axis gain K
-//! (`MulticopterRateControl.cpp` 80-85; FF is not), `w_f` the low-passed gyro
+//! (`MulticopterRateControl.cpp` 82-85; FF is not), `w_f` the low-passed gyro
 //! and `a` its filtered derivative ([`super::gyro_filter`]). The integrator
 //! runs after the output is formed, not while landed, and not in a direction
 //! the mixer reported saturated on the previous cycle.
