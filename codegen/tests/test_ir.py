@@ -41,7 +41,7 @@ def test_dims_match_the_name_lists(documents):
 
 def test_the_paper_dimensions(documents):
     assert documents["standard"]["dims"] == {"nx": 13, "nu": 4, "np": 14, "ny": 16, "nye": 12, "nh": 0}
-    assert documents["lol"]["dims"] == {"nx": 20, "nu": 4, "np": 22, "ny": 23, "nye": 19, "nh": 4}
+    assert documents["lol"]["dims"] == {"nx": 20, "nu": 4, "np": 28, "ny": 23, "nye": 19, "nh": 4}
 
 
 def test_generation_is_deterministic(models):

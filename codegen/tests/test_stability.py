@@ -125,3 +125,34 @@ def test_lol_hover_speed_follows_the_thrust_law(lol, functions):
     x, u, _ = thrust_state(lol, functions["lol"], 20.0)
     np.testing.assert_allclose(x[lol.states.start("r") :], np.sqrt(5.0 / F_MAX), rtol=1e-14)
     np.testing.assert_allclose(u[0], np.sqrt(20.0 / (4 * F_MAX)), rtol=1e-14)
+
+
+LOL_KD_BOUND = 0.0012
+"""PX4's roll/pitch D (0.0015) expressed in the lol model's torque units
+(the plant's ESC gain and arms scale it by 0.6-0.75): the largest D the
+experiments give the model."""
+
+
+def with_kd(model, p, kd):
+    p = p.copy()
+    names = [pr.name for pr in model.params.declared]
+    p[names.index("kd_x")] = p[names.index("kd_y")] = kd
+    return p
+
+
+@pytest.mark.parametrize("dt", PAPER_INTERVALS)
+def test_lol_substeps_stay_stable_and_accurate_with_the_d_term(dt):
+    # The D term feeds the rotor speeds' own torque back into their command
+    # (a faster rotor mode): the declared substeps must still hold.
+    model = next(declare() for declare in ALL_MODELS if declare.__name__ == "lol_model")
+    functions = model_functions(model)
+    substeps = math.ceil(dt / model.max_substep - 1e-12)
+    for collective in COLLECTIVE_RANGE:
+        x, u, p = thrust_state(model, functions, collective)
+        _, a = chained_step(functions, x, u, with_kd(model, p, LOL_KD_BOUND), dt, substeps)
+        radius = max(abs(np.linalg.eigvals(a)))
+        assert radius <= 1.0 + 1e-9, f"kd {LOL_KD_BOUND}, dt {dt}, {collective:.1f} N: spectral radius {radius}"
+    for collective in (2.0, 24.5, 53.4):
+        x, u, p = manoeuvre(model, functions, collective)
+        worst = relative_step_error(model, functions, x, u, with_kd(model, p, LOL_KD_BOUND), dt, substeps)
+        assert worst < 0.02, f"kd {LOL_KD_BOUND}, {collective} N dt {dt}: relative step error {worst}"

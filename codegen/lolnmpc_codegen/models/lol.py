@@ -1,4 +1,4 @@
-"""The LoL-NMPC model: rigid body + state-space PI rate controller + PX4 mixer +
+"""The LoL-NMPC model: rigid body + state-space PI(D) rate controller + PX4 mixer +
 first-order normalised rotor speed (the paper's section "Proposed LoL-NMPC
 Methodology")."""
 
@@ -31,6 +31,12 @@ LOL_PARAMETERS = (
     Parameter("ki_x", "1/rad", 0.0044, "model rate I gain, roll"),
     Parameter("ki_y", "1/rad", 0.0044, "model rate I gain, pitch"),
     Parameter("ki_z", "1/rad", 0.03, "model rate I gain, yaw"),
+    Parameter("kd_x", "1/(rad/s^2)", 0.0, "model rate D gain on the body-rate derivative, roll (0: the paper's PI)"),
+    Parameter("kd_y", "1/(rad/s^2)", 0.0, "model rate D gain on the body-rate derivative, pitch (0: the paper's PI)"),
+    Parameter("kd_z", "1/(rad/s^2)", 0.0, "model rate D gain on the body-rate derivative, yaw (0: the paper's PI)"),
+    Parameter("torque_gain_x", "1", 1.0, "plant rotor-speed change per unit of PX4 roll torque, in model units (1: the paper's model)"),
+    Parameter("torque_gain_y", "1", 1.0, "plant rotor-speed change per unit of PX4 pitch torque, in model units (1: the paper's model)"),
+    Parameter("torque_gain_z", "1", 1.0, "plant rotor-speed change per unit of PX4 yaw torque, in model units (1: the paper's model)"),
     Parameter("k_mot", "s", 0.05, "first-order rotor speed time constant"),
     Parameter("f_max", "N", F_MAX, "model thrust per rotor at normalised speed 1"),
 )
@@ -49,15 +55,31 @@ over 2 - 53.4 N (codegen/tests/test_stability.py)."""
 def lol_model():
     """State p, q, v, w, z (3), r (4) = 20; input [t_c, w_c(3)].
 
-    The PI rate controller works on e = w_c - w with z_dot = e and normalised
-    torque tau_c = kp e + ki z; PX4's mixer G maps [t_c, tau_c] to the rotor
-    speed commands r_c (normalised speed == throttle, no clipping in the
-    model: the mixer rows are constrained instead); r_dot = (r_c - r) / k_mot
-    and f = f_max r (.) r.
+    The rate controller works on e = w_c - w with z_dot = e and normalised
+    torque tau_c = kp e + ki z - kd w_dot; PX4's mixer G maps [t_c, tau_c]
+    to the rotor speed commands r_c (normalised speed == throttle, no
+    clipping in the model: the mixer rows are constrained instead);
+    r_dot = (r_c - r) / k_mot and f = f_max r (.) r.
 
-    The path constraints h = r_c = G [t_c; kp (w_c - w) + ki z] include the
-    ki z term (what the low-level controller really computes; the paper's
-    C matrix omits it), bounded by [sqrt(f_min / f_max), 1].
+    The torque gains g scale PX4's normalised torque into the model's rotor
+    speeds, r_c = G [t_c; g (.) tau_c]: one unit of PX4 torque moves the
+    plant's rotors by its ESC gain, and the model's rotors (another f_max,
+    other arms) must turn the model's rigid body as the plant's turn the
+    plant (`src/ident/px4_gains.rs` derives g from a vehicle file). With
+    that g the gains are PX4's own and z = I / ki is PX4's integral exactly;
+    with g = 1 (the paper's model) the gains absorb the scale, and the
+    integrator estimate I / ki is off by it.
+
+    The D term is PX4's: it acts on the derivative of the measured rate, not
+    on the error. With rotor speeds as states, w_dot = J^-1 (tau(r) + tau_ext
+    - w x J w) is a function of the state (the rigid body's own w_dot), so it
+    closes no algebraic loop. kd = 0 (the default) is the paper's PI model
+    exactly.
+
+    The path constraints h = r_c = G [t_c; g (.) (kp (w_c - w) + ki z - kd w_dot)]
+    include the ki z and kd terms (what the low-level controller really
+    computes; the paper's C matrix omits the integral), bounded by
+    [sqrt(f_min / f_max), 1].
     """
     states = Layout(
         "x",
@@ -75,14 +97,17 @@ def lol_model():
     f_max = p["f_max"]
     kp = p.vector("kp_x", "kp_y", "kp_z")
     ki = p.vector("ki_x", "ki_y", "ki_z")
+    kd = p.vector("kd_x", "kd_y", "kd_z")
     t_c, w_c = inputs["t_c"], inputs["w_c"]
-    rate_error = w_c - states["w"]
-    torque_command = kp * rate_error + ki * states["z"]
-    rotor_command = px4_mixer() @ ca.vertcat(t_c, torque_command)
     speed = states["r"]
     thrusts = f_max * speed * speed
+    rigid_body = rigid_body_derivative(states, p, thrusts)
+    rate_error = w_c - states["w"]
+    torque_command = kp * rate_error + ki * states["z"] - kd * states.of(rigid_body, "w")
+    torque_gain = p.vector("torque_gain_x", "torque_gain_y", "torque_gain_z")
+    rotor_command = px4_mixer() @ ca.vertcat(t_c, torque_gain * torque_command)
     xdot = ca.vertcat(
-        rigid_body_derivative(states, p, thrusts),
+        rigid_body,
         rate_error,
         (rotor_command - speed) / p["k_mot"],
     )
