@@ -220,7 +220,7 @@ fn step_response_is_single_panel_and_checks_lengths() {
     };
     let series = StepSeries {
         plant: first_order(0.05),
-        lol: first_order(0.04),
+        lol: vec![("paper".to_string(), first_order(0.04)), ("identified".to_string(), first_order(0.06))],
         standard: command.clone(),
         command,
         t,
@@ -229,7 +229,7 @@ fn step_response_is_single_panel_and_checks_lengths() {
     plot_step_response(&path, "roll step", "roll", &series).unwrap();
     assert_eq!(png_size(&path), SINGLE);
     let mut bad = series.clone();
-    bad.lol.pop();
+    bad.lol[1].1.pop();
     let err = plot_step_response(&out("bad_step.png"), "x", "roll", &bad).unwrap_err();
     assert!(err.to_string().contains("110 samples"), "{err}");
 }

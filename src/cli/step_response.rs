@@ -1,17 +1,19 @@
 //! `lolnmpc step-response`: from hover, a body-rate step commanded to the
 //! simulated plant (PX4 rate loop included), next to what the NMPC models
-//! predict for the same command.
+//! predict for the same command, with the lol model under each of its
+//! parameter sets ([`param_sets`]): the paper's, the identified one the
+//! experiments fly, and PX4's own rate loop mapped into the model (with and
+//! without its D term).
 //!
 //! The CSV has one row per 10 ms: `t`, the commanded rates `w{x,y,z}_cmd`,
 //! the plant's true rates `w{x,y,z}`, the standard model's prediction
 //! `w{x,y,z}_standard` (it assumes the rates follow the command instantly,
-//! so these equal the command) and the lol model's prediction `w{x,y,z}_lol`
-//! (its `Model::step` integrated open loop with `u = [t_c, w_c]` from the
-//! measured state at the start of the step, with the parameters the
-//! experiments fly: `Tuning::paper("lol")`, i.e. the identified
-//! `config/tuning/lol.toml`). All rates FLU, rad/s. The
-//! motor_speed and motor_force models take rotor commands, not rate
-//! commands, so they predict nothing here.
+//! so these equal the command) and, per lol parameter set, its prediction
+//! `w{x,y,z}_lol_<set>` (its `Model::step` integrated open loop with
+//! `u = [t_c, w_c]` from the measured state at the start of the step). All
+//! rates FLU, rad/s. The motor_speed and motor_force models take rotor
+//! commands, not rate commands, so they predict nothing here. A PNG of the
+//! stepped axis goes next to the CSV.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -23,9 +25,9 @@ pub(crate) mod metrics;
 use metrics::StepMetrics;
 
 use super::CliError;
-use crate::experiment::plots::StepSeries;
+use crate::experiment::plots::{plot_step_response, StepSeries};
 use crate::experiment::Tuning;
-use crate::ident::{lol_param_index, LolPrediction};
+use crate::ident::{lol_param_index, px4_mapped_overrides, LolPrediction};
 use crate::models::{lol::Lol, Model};
 use crate::sim::{Simulator, ThrottleModel, VehicleConfig, VehicleState};
 
@@ -67,9 +69,42 @@ pub struct StepResponseArgs {
     /// Seed of the sensing noise.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Output CSV.
+    /// Output CSV; the figure goes next to it with the extension `.png`.
     #[arg(long, default_value = "step_response.csv")]
     output: PathBuf,
+}
+
+/// One lol parameter set the step is predicted with.
+pub(crate) struct ParamSet {
+    /// Short label (CSV column suffix, figure legend).
+    pub(crate) label: &'static str,
+    /// Where the values come from.
+    pub(crate) source: &'static str,
+    /// The full lol parameter vector.
+    pub(crate) params: Vec<f64>,
+}
+
+
+/// The lol parameter sets compared on `config`'s plant: the paper's NMPC
+/// values (the codegen defaults), the identified ones the experiments fly,
+/// and PX4's rate loop of `config` mapped into the model
+/// ([`px4_mapped_overrides`]) with and without its D term.
+pub(crate) fn param_sets(config: &VehicleConfig) -> Result<Vec<ParamSet>, CliError> {
+    let paper = Lol::PARAM_DEFAULTS.to_vec();
+    let mut px4 = paper.clone();
+    for (name, value) in px4_mapped_overrides(config, &paper)? {
+        px4[lol_param_index(name)?] = value;
+    }
+    let mut px4_no_d = px4.clone();
+    for name in ["kd_x", "kd_y", "kd_z"] {
+        px4_no_d[lol_param_index(name)?] = 0.0;
+    }
+    Ok(vec![
+        ParamSet { label: "paper", source: "the paper's NMPC: codegen defaults (PI, no D, torque gains 1)", params: paper },
+        ParamSet { label: "identified", source: "the experiments' tuning: config/tuning/lol.toml (`lolnmpc identify`)", params: flown_lol_params()? },
+        ParamSet { label: "px4", source: "PX4's P, I, D of the vehicle file, torque gains from its ESC, thrust law and arms", params: px4 },
+        ParamSet { label: "px4_no_d", source: "as px4 with kd = 0", params: px4_no_d },
+    ])
 }
 
 /// Whole number of samples in `seconds`, or an error naming the option.
@@ -81,13 +116,14 @@ fn samples(option: &str, seconds: f64) -> Result<usize, CliError> {
 }
 
 /// One CSV row: time, command in force over the coming interval, and the
-/// rates now of the plant, the standard model and the lol model.
+/// rates now of the plant, the standard model and the lol model under each
+/// parameter set.
 struct Row {
     t: f64,
     command: [f64; 3],
     plant: [f64; 3],
     standard: [f64; 3],
-    lol: [f64; 3],
+    lol: Vec<[f64; 3]>,
 }
 
 /// The lol model parameters as the experiments fly them: the codegen
@@ -104,7 +140,7 @@ fn flown_lol_params() -> Result<Vec<f64>, CliError> {
 /// Flies the step: `lead` samples of hover, `hold` of `step`, `tail` of zero rates.
 fn fly(
     config: &VehicleConfig,
-    lol_params: &[f64],
+    sets: &[ParamSet],
     seed: u64,
     step: [f64; 3],
     (lead, hold, tail): (usize, usize, usize),
@@ -113,7 +149,7 @@ fn fly(
     let thrust = ThrottleModel::new(config).thrust(throttle);
     let initial = VehicleState::hover(config, [0.0, 0.0, 10.0].into(), 0.0);
     let mut sim = Simulator::new(config, seed, initial)?;
-    let mut lol: Option<LolPrediction> = None;
+    let mut lol: Vec<LolPrediction> = Vec::new();
     let mut previous = [0.0; 3];
     let mut rows = Vec::with_capacity(lead + hold + tail + 1);
     for k in 0..=lead + hold + tail {
@@ -123,7 +159,10 @@ fn fly(
             [0.0; 3]
         };
         if k == lead {
-            lol = Some(LolPrediction::new(sim.measurement(), thrust, lol_params)?);
+            lol = sets
+                .iter()
+                .map(|set| LolPrediction::new(sim.measurement(), thrust, &set.params))
+                .collect::<Result<_, _>>()?;
         }
         let plant: [f64; 3] = sim.true_state().body_rate.into();
         rows.push(Row {
@@ -132,12 +171,12 @@ fn fly(
             plant,
             // The standard model's rates follow the command instantly.
             standard: previous,
-            // Before the step the prediction has not started: it equals the plant.
-            lol: lol.as_ref().map_or(plant, LolPrediction::rates),
+            // Before the step the predictions have not started: they equal the plant.
+            lol: if lol.is_empty() { vec![plant; sets.len()] } else { lol.iter().map(LolPrediction::rates).collect() },
         });
         sim.set_command(throttle, command)?;
         sim.advance(SAMPLE_DT)?;
-        if let Some(model) = lol.as_mut() {
+        for model in &mut lol {
             model.step(command, SAMPLE_DT)?;
         }
         previous = command;
@@ -145,16 +184,17 @@ fn fly(
     Ok(rows)
 }
 
-fn write_csv(path: &std::path::Path, rows: &[Row]) -> Result<(), CliError> {
+fn write_csv(path: &std::path::Path, sets: &[ParamSet], rows: &[Row]) -> Result<(), CliError> {
     let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut csv = std::io::BufWriter::new(file);
-    writeln!(
-        csv,
-        "t,wx_cmd,wy_cmd,wz_cmd,wx,wy,wz,wx_standard,wy_standard,wz_standard,wx_lol,wy_lol,wz_lol"
-    )?;
+    write!(csv, "t,wx_cmd,wy_cmd,wz_cmd,wx,wy,wz,wx_standard,wy_standard,wz_standard")?;
+    for set in sets {
+        write!(csv, ",wx_lol_{0},wy_lol_{0},wz_lol_{0}", set.label)?;
+    }
+    writeln!(csv)?;
     for row in rows {
         write!(csv, "{:.2}", row.t)?;
-        for v in [row.command, row.plant, row.standard, row.lol].concat() {
+        for v in [row.command, row.plant, row.standard].into_iter().chain(row.lol.iter().copied()).flatten() {
             write!(csv, ",{v:.6}")?;
         }
         writeln!(csv)?;
@@ -176,15 +216,25 @@ pub(crate) fn step_series(
     let mut step = [0.0; 3];
     step[axis as usize] = magnitude;
     let counts = (samples("lead", lead)?, samples("duration", hold)?, samples("tail", tail)?);
-    let rows = fly(config, &flown_lol_params()?, seed, step, counts)?;
-    let pick = |f: fn(&Row) -> [f64; 3]| rows.iter().map(|r| f(r)[axis as usize]).collect();
-    Ok(StepSeries {
+    let sets = param_sets(config)?;
+    let rows = fly(config, &sets, seed, step, counts)?;
+    Ok(series_of(&sets, &rows, axis as usize))
+}
+
+/// The stepped axis of `rows` as figure series.
+fn series_of(sets: &[ParamSet], rows: &[Row], axis: usize) -> StepSeries {
+    let pick = |f: fn(&Row) -> [f64; 3]| rows.iter().map(|r| f(r)[axis]).collect();
+    StepSeries {
         t: rows.iter().map(|r| r.t).collect(),
         command: pick(|r| r.command),
         plant: pick(|r| r.plant),
-        lol: pick(|r| r.lol),
+        lol: sets
+            .iter()
+            .enumerate()
+            .map(|(i, set)| (set.label.to_string(), rows.iter().map(|r| r.lol[i][axis]).collect()))
+            .collect(),
         standard: pick(|r| r.standard),
-    })
+    }
 }
 
 /// Runs the subcommand.
@@ -212,15 +262,10 @@ pub fn run(args: StepResponseArgs) -> Result<(), CliError> {
     let axis = args.axis as usize;
     let mut step = [0.0; 3];
     step[axis] = args.magnitude;
-    let rows = fly(&config, &flown_lol_params()?, args.seed, step, (lead, hold, tail))?;
-    write_csv(&args.output, &rows)?;
+    let sets = param_sets(&config)?;
+    let rows = fly(&config, &sets, args.seed, step, (lead, hold, tail))?;
+    write_csv(&args.output, &sets, &rows)?;
 
-    // While the step is held, from the first sample after its onset.
-    let held = &rows[lead + 1..=lead + hold];
-    let onset = rows[lead].t;
-    let series = |pick: fn(&Row) -> [f64; 3]| -> Vec<(f64, f64)> {
-        held.iter().map(|r| (r.t - onset, pick(r)[axis])).collect()
-    };
     let names = ["roll", "pitch", "yaw"];
     let throttle = VehicleState::hover_throttle(&config);
     println!(
@@ -229,11 +274,34 @@ pub fn run(args: StepResponseArgs) -> Result<(), CliError> {
         args.magnitude,
         hold as f64 * SAMPLE_DT
     );
-    let plant = StepMetrics::of(&series(|r| r.plant), args.magnitude);
-    let lol = StepMetrics::of(&series(|r| r.lol), args.magnitude);
-    println!("  plant    {}: {}", names[axis], plant.describe());
-    println!("  lol      {}: {} (identified parameters, config/tuning/lol.toml)", names[axis], lol.describe());
-    println!("  standard {}: follows the command instantly", names[axis]);
+    // Step figures while the step is held, from the first sample after its
+    // onset; prediction error from the onset to the end of the tail.
+    let held = &rows[lead + 1..=lead + hold];
+    let after = &rows[lead + 1..];
+    let onset = rows[lead].t;
+    let metrics = |pick: &dyn Fn(&Row) -> f64| {
+        let samples: Vec<(f64, f64)> = held.iter().map(|r| (r.t - onset, pick(r))).collect();
+        StepMetrics::of(&samples, args.magnitude)
+    };
+    let rmse = |pick: &dyn Fn(&Row) -> f64| {
+        (after.iter().map(|r| (pick(r) - r.plant[axis]).powi(2)).sum::<f64>() / after.len() as f64).sqrt()
+    };
+    let cell = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.3}"));
+    println!();
+    println!("| response | rise 10-90 % (s) | overshoot (%) | settling +-{:.0} % (s) | rate prediction RMSE vs plant (rad/s) |", 100.0 * metrics::SETTLING_BAND);
+    println!("|---|---|---|---|---|");
+    let plant = metrics(&|r| r.plant[axis]);
+    println!("| plant (PX4 rate loop) | {} | {:.1} | {} | - |", cell(plant.rise_s), plant.overshoot_pct, cell(plant.settling_s));
+    for (i, set) in sets.iter().enumerate() {
+        let pick = |r: &Row| r.lol[i][axis];
+        let m = metrics(&pick);
+        println!("| lol, {} | {} | {:.1} | {} | {:.3} |", set.label, cell(m.rise_s), m.overshoot_pct, cell(m.settling_s), rmse(&pick));
+    }
+    println!("| standard (rates = command) | 0 | 0.0 | 0 | {:.3} |", rmse(&|r: &Row| r.standard[axis]));
+    println!();
+    for set in &sets {
+        println!("  lol, {}: {}", set.label, set.source);
+    }
     for other in (0..3).filter(|&i| i != axis) {
         let peak = held
             .iter()
@@ -244,6 +312,9 @@ pub fn run(args: StepResponseArgs) -> Result<(), CliError> {
             names[other]
         );
     }
-    println!("wrote {} ({} rows)", args.output.display(), rows.len());
+    let figure = args.output.with_extension("png");
+    let title = format!("{} step of {} rad/s from hover: plant vs model predictions", names[axis], args.magnitude);
+    plot_step_response(&figure, &title, names[axis], &series_of(&sets, &rows, axis))?;
+    println!("wrote {} ({} rows), {}", args.output.display(), rows.len(), figure.display());
     Ok(())
 }

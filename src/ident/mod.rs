@@ -10,6 +10,7 @@ mod fit;
 mod identify;
 mod nelder_mead;
 mod prediction;
+mod px4_gains;
 mod tuning_file;
 
 pub use excitation::{record, Excitation, Recording, Shape, SAMPLE_DT, SETTLE_S, WINDOW_S};
@@ -17,4 +18,5 @@ pub use fit::{fit_error, predict, LowLevelParams, FITTED_NAMES};
 pub use identify::{identify, Identification};
 pub use nelder_mead::{minimise, Minimum};
 pub use prediction::{lol_param_index, LolPrediction};
+pub use px4_gains::px4_mapped_overrides;
 pub use tuning_file::{parse_tuning_file, render_tuning_file};

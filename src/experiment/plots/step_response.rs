@@ -17,13 +17,13 @@ pub struct StepSeries {
     pub command: Vec<f64>,
     /// The plant's true rate.
     pub plant: Vec<f64>,
-    /// The lol model's open-loop prediction.
-    pub lol: Vec<f64>,
+    /// The lol model's open-loop predictions, one per parameter set: (label, rates).
+    pub lol: Vec<(String, Vec<f64>)>,
     /// The standard model's prediction.
     pub standard: Vec<f64>,
 }
 
-/// Draws the four curves into the PNG `out` (1000 x 620); `axis` names the
+/// Draws the curves into the PNG `out` (1000 x 620); `axis` names the
 /// body axis (e.g. "roll"). Returns whether text was drawn.
 pub fn plot_step_response(
     out: &Path,
@@ -32,8 +32,9 @@ pub fn plot_step_response(
     s: &StepSeries,
 ) -> Result<bool, PlotError> {
     let n = s.t.len();
-    if [&s.command, &s.plant, &s.lol, &s.standard]
-        .iter()
+    if [&s.command, &s.plant, &s.standard]
+        .into_iter()
+        .chain(s.lol.iter().map(|(_, v)| v))
         .any(|v| v.len() != n)
     {
         return Err(
@@ -50,8 +51,9 @@ pub fn plot_step_response(
     };
     let xr = padded(s.t.iter().copied(), 0.0, 0.01);
     let yr = padded(
-        [&s.command, &s.plant, &s.lol, &s.standard]
+        [&s.command, &s.plant, &s.standard]
             .into_iter()
+            .chain(s.lol.iter().map(|(_, v)| v))
             .flatten()
             .copied(),
         0.08,
@@ -73,12 +75,15 @@ pub fn plot_step_response(
         mesh.x_labels(0).y_labels(0);
     }
     mesh.draw()?;
-    let lines: [(&str, &[f64], RGBColor, u32); 4] = [
+    let lol_labels: Vec<String> = s.lol.iter().map(|(label, _)| format!("lol model prediction, {label}")).collect();
+    let mut lines: Vec<(&str, &[f64], RGBColor, u32)> = vec![
         ("command", &s.command, RGBColor(120, 120, 120), 2),
         ("plant (PX4 rate loop)", &s.plant, BLACK, 3),
-        ("lol model prediction", &s.lol, series_color(1), 2),
         ("standard model prediction", &s.standard, series_color(0), 2),
     ];
+    for (i, ((_, values), label)) in s.lol.iter().zip(&lol_labels).enumerate() {
+        lines.push((label, values, series_color(i + 1), 2));
+    }
     for (label, values, color, width) in lines {
         chart
             .draw_series(LineSeries::new(
