@@ -28,6 +28,8 @@ enum Command {
     Identify(cli::identify::IdentifyArgs),
     /// Fly one controller on one trajectory in the simulator.
     Fly(cli::fly::FlyArgs),
+    /// Standard vs lol on one trajectory: RMSE, prediction error over the horizon, where the error arises.
+    Diagnose(cli::diagnose::DiagnoseArgs),
     /// The paper's simulation study: 18 cases, standard vs lol, seeds; Table I.
     Paper(cli::paper::PaperArgs),
     /// Every controller under every fault scenario on a subset of the cases; the robustness table.
@@ -42,6 +44,7 @@ fn main() -> ExitCode {
         Command::BenchTick(args) => cli::bench_tick::run(args),
         Command::Identify(args) => cli::identify::run(args),
         Command::Fly(args) => cli::fly::run(args),
+        Command::Diagnose(args) => cli::diagnose::run(args),
         Command::Paper(args) => cli::paper::run(args),
         Command::Robustness(args) => cli::robustness::run(args),
     };

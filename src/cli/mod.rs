@@ -1,6 +1,7 @@
 //! The subcommands of the `lolnmpc` binary, one file each.
 
 pub mod bench_tick;
+pub mod diagnose;
 pub mod fly;
 pub mod identify;
 pub mod model;

@@ -136,6 +136,7 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
         settle_ticks: settle_ticks as u64,
         node_times: node_times.clone(),
         predicted_thrusts: Vec::with_capacity(ticks * nodes * NROTORS),
+        predicted_rates: Vec::with_capacity(ticks * nodes * 3),
         crash: None,
         stats: Default::default(),
         throttle_clipped: 0,
@@ -148,6 +149,11 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
     let mut x = vec![0.0; M::NX];
     let mut reference = vec![0.0; nodes * NREF];
     let mut thrusts = [0.0; NROTORS];
+    let rates_at = M::STATE_GROUPS
+        .iter()
+        .find(|g| g.name == "w" && g.len == 3)
+        .ok_or_else(|| format!("{}: no body-rate state group `w`", M::NAME))?
+        .start;
     for i in 0..settle_ticks + ticks {
         let t = (i as f64 - settle_ticks as f64) * CONTROL_DT;
         estimator.estimate(sim.measurement(), &params, &mut x).map_err(|e| e.to_string())?;
@@ -185,6 +191,7 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
                 M::rotor_thrusts(&xs[k * M::NX..(k + 1) * M::NX], u, nmpc.config().stage_params(k), &mut thrusts)
                     .map_err(|e| e.to_string())?;
                 log.predicted_thrusts.extend_from_slice(&thrusts);
+                log.predicted_rates.extend_from_slice(&xs[k * M::NX + rates_at..][..3]);
             }
             log.ticks.push(TickRecord {
                 t,

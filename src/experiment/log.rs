@@ -61,6 +61,8 @@ pub struct FlightLog {
     pub node_times: Vec<f64>,
     /// Predicted rotor thrusts per tick and node: `ticks x (N + 1) x 4` (N).
     pub predicted_thrusts: Vec<f64>,
+    /// Predicted body rates per tick and node: `ticks x (N + 1) x 3` (FLU, rad/s).
+    pub predicted_rates: Vec<f64>,
     /// Why the flight ended early, if it did.
     pub crash: Option<Crash>,
     /// The controller's tick counters (settle ticks included, as in every
@@ -94,6 +96,12 @@ impl FlightLog {
     pub fn prediction(&self, i: usize, k: usize) -> &[f64] {
         let start = (i * self.node_times.len() + k) * NROTORS;
         &self.predicted_thrusts[start..start + NROTORS]
+    }
+
+    /// Predicted body rates of tick `i` at node `k`.
+    pub fn rate_prediction(&self, i: usize, k: usize) -> &[f64] {
+        let start = (i * self.node_times.len() + k) * 3;
+        &self.predicted_rates[start..start + 3]
     }
 
     /// The log as CSV text with the columns of [`LOG_COLUMNS`]; the predicted

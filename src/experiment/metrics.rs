@@ -3,7 +3,7 @@
 
 use std::time::Duration;
 
-use super::log::FlightLog;
+use super::log::{FlightLog, TickRecord};
 
 /// Median, 99th percentile and maximum of a set of durations (microseconds).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -115,9 +115,27 @@ impl FlightSummary {
 /// at tick i for time t_i + tau_k and the plant's thrust then (linearly
 /// interpolated between ticks; pairs beyond the flight are left out).
 pub fn thrust_prediction_rmse(log: &FlightLog) -> Vec<f64> {
+    prediction_rmse(log, |l, i, k| l.prediction(i, k), |t| t.rotor_thrusts.as_slice().to_vec())
+}
+
+/// Per horizon node k: RMSE over ticks and axes between the body rates
+/// predicted at tick i for time t_i + tau_k and the plant's true rates then
+/// (as [`thrust_prediction_rmse`]).
+pub fn rate_prediction_rmse(log: &FlightLog) -> Vec<f64> {
+    prediction_rmse(log, |l, i, k| l.rate_prediction(i, k), |t| t.body_rate.as_slice().to_vec())
+}
+
+/// Per node: RMSE between `predicted(log, tick, node)` and `actual(tick)`
+/// interpolated at the node's time.
+fn prediction_rmse(
+    log: &FlightLog,
+    predicted: impl Fn(&FlightLog, usize, usize) -> &[f64],
+    actual: impl Fn(&TickRecord) -> Vec<f64>,
+) -> Vec<f64> {
     let ticks = &log.ticks;
     let Some(last) = ticks.last() else { return vec![0.0; log.node_times.len()] };
     let dt = if ticks.len() > 1 { ticks[1].t - ticks[0].t } else { 1.0 };
+    let actuals: Vec<Vec<f64>> = ticks.iter().map(actual).collect();
     log.node_times
         .iter()
         .enumerate()
@@ -131,10 +149,9 @@ pub fn thrust_prediction_rmse(log: &FlightLog) -> Vec<f64> {
                 let position = (when - ticks[0].t) / dt;
                 let j = (position.floor() as usize).min(ticks.len() - 1);
                 let frac = position - j as f64;
-                let next = &ticks[(j + 1).min(ticks.len() - 1)];
-                let actual = ticks[j].rotor_thrusts * (1.0 - frac) + next.rotor_thrusts * frac;
-                for (r, predicted) in log.prediction(i, k).iter().enumerate() {
-                    sum += (predicted - actual[r]).powi(2);
+                let (now, next) = (&actuals[j], &actuals[(j + 1).min(ticks.len() - 1)]);
+                for (r, p) in predicted(log, i, k).iter().enumerate() {
+                    sum += (p - (now[r] * (1.0 - frac) + next[r] * frac)).powi(2);
                     count += 1;
                 }
             }

@@ -24,7 +24,7 @@ pub use case::{Case, Method, SHAPES, THRUST_LIMITS};
 pub use crash::{Crash, CrashLimits};
 pub use flight::{fly, FlightProtocol, FlightSpec, Perturbation, CONTROL_DT, DEFAULT_SETTLE_S};
 pub use log::{status_label, FlightLog, TickRecord, LOG_COLUMNS};
-pub use metrics::{percentile, thrust_prediction_rmse, FlightSummary, TimeStats, SATURATION_MARGIN};
+pub use metrics::{percentile, rate_prediction_rmse, thrust_prediction_rmse, FlightSummary, TimeStats, SATURATION_MARGIN};
 pub use run::fly_model;
 pub use scenario::Scenario;
 pub use robustness::{robustness_json, robustness_table, RobustnessRow};
