@@ -137,26 +137,32 @@ fn vehicle_source(path: &Option<PathBuf>) -> String {
     path.as_ref().map_or("config/vehicle/paper.toml (shipped)".to_string(), |p| p.display().to_string())
 }
 
-/// `p.<name>=<value>` overrides that put lol on the parameter set `choice`.
+/// `p.<name>=<value>` overrides that put lol's low-level parameters on the set `choice`.
 fn lol_param_overrides(choice: LolParams, vehicle: &VehicleConfig) -> Result<Vec<String>, CliError> {
-    let flown = Tuning::paper(Lol::NAME).params;
-    let as_set = |pairs: Vec<(String, f64)>| pairs.into_iter().map(|(n, v)| format!("p.{n}={v:e}")).collect();
+    let as_set = |pairs: Vec<(&str, f64)>| pairs.into_iter().map(|(n, v)| format!("p.{n}={v:e}")).collect();
     Ok(match choice {
         LolParams::Identified => Vec::new(),
         LolParams::Paper => as_set(
-            flown
+            Lol::PARAM_NAMES
                 .iter()
-                .map(|(name, _)| Ok((name.clone(), Lol::PARAM_DEFAULTS[lol_param_index(name)?])))
-                .collect::<Result<_, String>>()?,
+                .zip(Lol::PARAM_DEFAULTS)
+                .filter(|(name, _)| is_low_level(name))
+                .map(|(name, value)| (*name, *value))
+                .collect(),
         ),
         LolParams::Px4 => {
             let mut params = Lol::PARAM_DEFAULTS.to_vec();
-            for (name, value) in &flown {
+            for (name, value) in &Tuning::paper(Lol::NAME).params {
                 params[lol_param_index(name)?] = *value;
             }
-            as_set(px4_mapped_overrides(vehicle, &params)?.into_iter().map(|(n, v)| (n.to_string(), v)).collect())
+            as_set(px4_mapped_overrides(vehicle, &params)?)
         }
     })
+}
+
+/// Whether `name` is one of lol's low-level parameters (rate loop, mixer, motors).
+fn is_low_level(name: &str) -> bool {
+    ["kp_", "ki_", "kd_", "torque_gain_"].iter().any(|p| name.starts_with(p)) || matches!(name, "k_mot" | "f_max")
 }
 
 fn position_rmse(log: &FlightLog) -> f64 {

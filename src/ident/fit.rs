@@ -108,10 +108,14 @@ pub fn predict(
 /// its mean rotor thrust, every component weighted equally. Infinite when the
 /// prediction is not finite (an unstable parameter set).
 pub fn fit_error(recordings: &[Recording], params: &LowLevelParams) -> Result<f64, String> {
-    let model_params = params.model_params()?;
+    prediction_error(recordings, &params.model_params()?)
+}
+
+/// [`fit_error`] of a full lol parameter vector (`Lol::PARAM_NAMES` order).
+pub fn prediction_error(recordings: &[Recording], model_params: &[f64]) -> Result<f64, String> {
     let (mut sum, mut count) = (0.0, 0usize);
     for recording in recordings {
-        let (rates, thrusts) = predict(recording, &model_params)?;
+        let (rates, thrusts) = predict(recording, model_params)?;
         let rate_scale = recording.excitation.magnitude.abs();
         let thrust_scale = recording.excitation.thrust_n / 4.0;
         for k in 0..rates.len() {

@@ -14,7 +14,7 @@ mod px4_gains;
 mod tuning_file;
 
 pub use excitation::{record, Excitation, Recording, Shape, SAMPLE_DT, SETTLE_S, WINDOW_S};
-pub use fit::{fit_error, predict, LowLevelParams, FITTED_NAMES};
+pub use fit::{fit_error, predict, prediction_error, LowLevelParams, FITTED_NAMES};
 pub use identify::{identify, Identification};
 pub use nelder_mead::{minimise, Minimum};
 pub use prediction::{lol_param_index, LolPrediction};
