@@ -1,7 +1,7 @@
 //! The flight-protocol flags `fly`, `paper` and `robustness` share.
 
 use super::CliError;
-use crate::experiment::{FlightProtocol, DEFAULT_SETTLE_S};
+use crate::experiment::{FlightProtocol, DEFAULT_REFERENCE_MAX_TILT_DEG, DEFAULT_SETTLE_S};
 
 /// How every flight is flown, the same for every controller.
 #[derive(clap::Args, Debug, Clone)]
@@ -17,6 +17,11 @@ pub struct ProtocolArgs {
     /// controller's model (latency and dropout compensation): `on` or `off`.
     #[arg(long, default_value = "on")]
     pub state_prediction: String,
+    /// Largest tilt (deg, in (0, 90]) of the reference's thrust vector: a
+    /// reference asking for more (a downward acceleration beyond gravity) is
+    /// projected onto it; `off` leaves it free.
+    #[arg(long, default_value_t = DEFAULT_REFERENCE_MAX_TILT_DEG.to_string())]
+    pub reference_max_tilt: String,
 }
 
 impl ProtocolArgs {
@@ -37,6 +42,13 @@ impl ProtocolArgs {
             "off" => false,
             other => return Err(format!("--state-prediction: found `{other}`, expected `on` or `off`").into()),
         };
-        Ok(FlightProtocol { settle_s: self.settle, torque_observer_s, state_prediction })
+        let reference_max_tilt_rad = match self.reference_max_tilt.as_str() {
+            "off" => None,
+            text => match text.parse::<f64>() {
+                Ok(deg) if deg > 0.0 && deg <= 90.0 => Some(deg.to_radians()),
+                _ => return Err(format!("--reference-max-tilt: found `{text}`, expected degrees in (0, 90] or `off`").into()),
+            },
+        };
+        Ok(FlightProtocol { settle_s: self.settle, torque_observer_s, state_prediction, reference_max_tilt_rad })
     }
 }

@@ -10,10 +10,11 @@ use rand_distr::{Distribution, Normal};
 use crate::controller::{Nmpc, NmpcSettings, TorqueObserver, DEFAULT_TORQUE_TIME_CONSTANT_S};
 use crate::models::{Model, NREF, NROTORS};
 use crate::sim::{Faults, Simulator, ThrottleModel, VehicleConfig, VehicleState};
-use crate::traj::{full_state_reference, FlatnessParams, Trajectory};
+use crate::traj::{FlatnessParams, Trajectory};
 
 use super::crash::CrashLimits;
 use super::estimator::Estimator;
+use super::feasible_reference::FeasibleReference;
 use super::invariants::check_command;
 use super::log::{FlightLog, TickRecord};
 
@@ -74,6 +75,13 @@ pub struct FlightProtocol {
     /// to now through the controller's model ([`Estimator::predict`]: latency
     /// and dropout compensation; default on).
     pub state_prediction: bool,
+    /// Largest tilt (rad) of the reference's thrust vector: the flat
+    /// reference of a sample that asks for more (a downward acceleration
+    /// beyond gravity, as PMM references do) is projected onto it
+    /// ([`FlatnessParams::with_max_tilt`]) and the window's positions and
+    /// velocities follow the projected thrust ([`FeasibleReference`]); `None`
+    /// leaves the reference as it is (default [`DEFAULT_REFERENCE_MAX_TILT_DEG`]).
+    pub reference_max_tilt_rad: Option<f64>,
 }
 
 /// The default hover before the trajectory (s): as on a real vehicle, which
@@ -81,9 +89,21 @@ pub struct FlightProtocol {
 /// integrators (and every estimate) settle on the vehicle's trim first.
 pub const DEFAULT_SETTLE_S: f64 = 2.0;
 
+/// The default tilt limit of the reference's thrust vector (deg): above every
+/// tilt a feasible reference of the study asks for (86 deg: the paper's Poly
+/// slanted figure-8 at 3.5 g needs 85.6 deg with the plant's drag), so
+/// only infeasible stretches are projected, and below the 90 deg past which
+/// an upright quadrotor cannot hold its height at any thrust.
+pub const DEFAULT_REFERENCE_MAX_TILT_DEG: f64 = 86.0;
+
 impl Default for FlightProtocol {
     fn default() -> Self {
-        Self { settle_s: DEFAULT_SETTLE_S, torque_observer_s: Some(DEFAULT_TORQUE_TIME_CONSTANT_S), state_prediction: true }
+        Self {
+            settle_s: DEFAULT_SETTLE_S,
+            torque_observer_s: Some(DEFAULT_TORQUE_TIME_CONSTANT_S),
+            state_prediction: true,
+            reference_max_tilt_rad: Some(DEFAULT_REFERENCE_MAX_TILT_DEG.to_radians()),
+        }
     }
 }
 
@@ -98,6 +118,14 @@ impl std::fmt::Display for FlightProtocol {
             write!(f, "; each state sample carried to now through the controller's model (latency and dropout compensation)")
         } else {
             write!(f, "; state samples used as they arrive")
+        }?;
+        match self.reference_max_tilt_rad {
+            Some(tilt) => write!(
+                f,
+                "; reference thrust direction projected onto tilts up to {:.0} deg, the window's positions and velocities following it",
+                tilt.to_degrees()
+            ),
+            None => write!(f, "; reference used as it is, feasible or not"),
         }
     }
 }
@@ -115,7 +143,12 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
     let nodes = node_times.len();
     let flatness = FlatnessParams::new(spec.vehicle.body.mass_kg)
         .and_then(|f| f.with_drag(Vector3::from(spec.vehicle.body.drag_n_s_m)))
+        .and_then(|f| match spec.protocol.reference_max_tilt_rad {
+            Some(tilt) => f.with_max_tilt(tilt),
+            None => Ok(f),
+        })
         .map_err(|e| format!("flatness parameters: {e}"))?;
+    let windows = FeasibleReference::new(spec.trajectory, flatness);
     let throttle_model = ThrottleModel::new(spec.vehicle);
     let mut sim =
         Simulator::with_faults(spec.vehicle, &spec.faults.delayed(settle_s), spec.seed, initial_state(spec)?).map_err(|e| e.to_string())?;
@@ -158,9 +191,7 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
             let torque = observer.update(sim.measurement(), sim.measurement_time()).map_err(|e| e.to_string())?;
             nmpc.set_external_torque(torque).map_err(|e| e.to_string())?;
         }
-        for (k, tk) in node_times.iter().enumerate() {
-            reference[k * NREF..(k + 1) * NREF].copy_from_slice(&full_state_reference(spec.trajectory, t0 + t + tk, &flatness));
-        }
+        windows.window(t0 + t, &node_times, &mut reference);
         let out = nmpc.tick(&x, &reference, if i == 0 { 0.0 } else { CONTROL_DT }).map_err(|e| e.to_string())?;
         let [thrust, wx, wy, wz] = out.command;
         let raw_throttle = throttle_model.throttle(thrust.max(0.0));

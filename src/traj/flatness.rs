@@ -15,11 +15,22 @@
 //! the heading rate alone. In free fall (`c = 0`) the body z axis is taken
 //! vertical. Rotor thrusts are the hover-like equal split
 //! `T / 4` (no torque feed-forward).
+//!
+//! With a tilt limit ([`FlatnessParams::with_max_tilt`]) the thrust vector
+//! `c` (and `dc/dt`) is first projected onto the cone of tilts the vehicle can
+//! fly (`thrust_cone`): a reference asking for more downward acceleration than
+//! gravity and drag give (PMM references do) yields the closest upright
+//! attitude and thrust instead of an upside-down one, while references inside
+//! the cone are unchanged. The acceleration the projected thrust cannot give
+//! is reported ([`FullState::infeasible_acceleration`]) so that a reference
+//! window can make its positions and velocities agree
+//! (`experiment::FeasibleReference`).
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3, Vector4};
 
 use super::sample::Sample;
 use super::stats::gravity;
+use super::thrust_cone::project_thrust;
 use super::{TrajError, Trajectory};
 use crate::models::NREF;
 
@@ -35,6 +46,9 @@ pub struct FlatnessParams {
     pub mass: f64,
     /// Linear body drag diagonal `D` (N s/m), `F_B = -D v_B`; default zero.
     pub body_drag: Vector3<f64>,
+    /// Largest tilt (rad) of the thrust vector from world up; a reference
+    /// asking for more is projected onto it. Default `None`: no projection.
+    pub max_tilt: Option<f64>,
 }
 
 impl FlatnessParams {
@@ -49,6 +63,22 @@ impl FlatnessParams {
         Ok(FlatnessParams {
             mass,
             body_drag: Vector3::zeros(),
+            max_tilt: None,
+        })
+    }
+
+    /// The same with the thrust vector projected onto tilts up to `max_tilt`
+    /// (rad, in (0, pi/2]; see the module documentation).
+    pub fn with_max_tilt(self, max_tilt: f64) -> Result<Self, TrajError> {
+        if !(max_tilt > 0.0 && max_tilt <= std::f64::consts::FRAC_PI_2) {
+            return Err(TrajError::invalid(
+                "max_tilt",
+                format!("{max_tilt} rad, expected a tilt in (0, pi/2]"),
+            ));
+        }
+        Ok(FlatnessParams {
+            max_tilt: Some(max_tilt),
+            ..self
         })
     }
 
@@ -79,6 +109,10 @@ pub struct FullState {
     pub thrust: f64,
     /// Rotor thrusts (N).
     pub f: Vector4<f64>,
+    /// The part of the sample's acceleration the (tilt-limited) thrust cannot
+    /// give, world (m/s^2): `(c_projected - c) / m`; zero inside the cone and
+    /// without a tilt limit.
+    pub infeasible_acceleration: Vector3<f64>,
 }
 
 impl FullState {
@@ -129,6 +163,7 @@ pub fn flat_state(s: &Sample, params: &FlatnessParams) -> FullState {
             w,
             thrust: f.sum(),
             f,
+            infeasible_acceleration: Vector3::zeros(),
         };
     }
     let m = params.mass;
@@ -143,6 +178,10 @@ pub fn flat_state(s: &Sample, params: &FlatnessParams) -> FullState {
         MAX_DRAG_PASSES
     };
     let (mut c, mut dc) = (base, jerk * m);
+    let project = |c: &Vector3<f64>, dc: &Vector3<f64>| match params.max_tilt {
+        Some(max_tilt) => project_thrust(c, dc, max_tilt),
+        None => (*c, *dc),
+    };
     for pass in 0..=passes {
         if pass > 0 {
             let dr: Matrix3<f64> = rot * omega_hat;
@@ -159,10 +198,11 @@ pub fn flat_state(s: &Sample, params: &FlatnessParams) -> FullState {
                 break;
             }
         }
+        let (cp, dcp) = project(&c, &dc);
         // Free fall (no thrust) leaves the thrust direction free: keep it vertical.
-        let (z, dz) = if c.norm() > MIN_THRUST {
-            let z = c / c.norm();
-            (z, (dc - z * z.dot(&dc)) / c.norm())
+        let (z, dz) = if cp.norm() > MIN_THRUST {
+            let z = cp / cp.norm();
+            (z, (dcp - z * z.dot(&dcp)) / cp.norm())
         } else {
             (Vector3::z(), Vector3::zeros())
         };
@@ -174,7 +214,8 @@ pub fn flat_state(s: &Sample, params: &FlatnessParams) -> FullState {
     let uq = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rot));
     let sign = if uq.w < 0.0 { -1.0 } else { 1.0 };
     let q = Vector4::new(uq.w, uq.i, uq.j, uq.k) * sign;
-    let thrust = c.norm();
+    let projected = project(&c, &dc).0;
+    let thrust = projected.norm();
     FullState {
         p: s.p,
         q,
@@ -182,6 +223,7 @@ pub fn flat_state(s: &Sample, params: &FlatnessParams) -> FullState {
         w,
         thrust,
         f: Vector4::repeat(thrust / 4.0),
+        infeasible_acceleration: (projected - c) / m,
     }
 }
 

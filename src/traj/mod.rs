@@ -18,6 +18,7 @@ mod poly_spline;
 mod sample;
 mod shapes;
 mod stats;
+mod thrust_cone;
 mod trajectory;
 
 pub use csv_native::{parse_native_csv, read_native_csv, to_native_csv, write_native_csv};
