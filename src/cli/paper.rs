@@ -1,7 +1,8 @@
 //! `lolnmpc paper`: the paper's simulation study (18 cases x controllers x
-//! seeds) with a report laid out like its Table I.
+//! seeds) with a report laid out like its Table I, on our trajectories and,
+//! beside them, on the paper's own trajectory files where they are present.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -13,8 +14,8 @@ use crate::experiment::plots::{
     MeanStd, PredictionCurve, TickTimes,
 };
 use crate::experiment::{
-    cell, check_invariants, compute_table, markdown_table, run_study, summary_json, Case, FlightResult, Scenario, StudySpec,
-    TrajectorySource, Tuning,
+    cell, check_invariants, compute_table, markdown_table, paper_files_beside_repo, run_study, summary_json, table_summary,
+    Case, FlightResult, Scenario, StudySpec, TrajectorySource, Tuning, PAPER_FILES_BESIDE_REPO,
 };
 use crate::sim::VehicleConfig;
 
@@ -30,9 +31,13 @@ pub struct PaperArgs {
     /// Only these cases (comma-separated names such as `cpc_fig8_3.5g`); default all 18.
     #[arg(long, value_delimiter = ',')]
     pub cases: Vec<String>,
-    /// Fly the paper's own trajectory files from this folder instead of ours.
-    #[arg(long)]
+    /// Also fly the paper's own trajectory files from this folder (default:
+    /// `../shared/reference/trajectories` beside the repository, where it exists).
+    #[arg(long, conflicts_with = "no_paper_trajectories")]
     pub paper_trajectories: Option<PathBuf>,
+    /// Fly our trajectories only, leaving the paper's files out.
+    #[arg(long)]
+    pub no_paper_trajectories: bool,
     /// Vehicle file (default: the paper's vehicle).
     #[arg(long)]
     pub vehicle: Option<PathBuf>,
@@ -62,70 +67,146 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
     if args.all_models {
         models.extend(["motor_speed".to_string(), "motor_force".to_string()]);
     }
-    let source = match &args.paper_trajectories {
-        Some(dir) => TrajectorySource::PaperFiles { dir: dir.clone() },
-        None => TrajectorySource::generated(),
-    };
     let scenario = Scenario::from_name(&args.scenario).map_err(|e| format!("--scenario: {e}"))?;
-    let spec = StudySpec {
+    let ours = StudySpec {
         scenario,
         cases: cases.clone(),
         controllers: models.iter().map(|m| Tuning::paper(m)).collect(),
         seeds: args.seeds,
-        source,
+        source: TrajectorySource::generated(),
         vehicle,
         log_dir: Some(args.out.join("flights")),
         protocol: args.protocol.protocol()?,
     };
-    let bar = ProgressBar::new((cases.len() * models.len()) as u64 * args.seeds);
+    let paper = paper_files_study(&args, &ours)?;
+    let flights = |spec: &StudySpec| spec.cases.len() * spec.controllers.len() * spec.seeds as usize;
+    let ours_flights = flights(&ours);
+    let bar = ProgressBar::new((ours_flights + paper.as_ref().map_or(0, |p| flights(&p.spec))) as u64);
     bar.set_style(
         ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} flights ({eta} left)")
             .map_err(|e| e.to_string())?,
     );
-    let results = run_study(&spec, &|done, _| bar.set_position(done as u64))?;
+    let results = run_study(&ours, &|done, _| bar.set_position(done as u64))?;
+    let paper_results = match &paper {
+        Some(p) => run_study(&p.spec, &|done, _| bar.set_position((ours_flights + done) as u64))?,
+        None => Vec::new(),
+    };
     bar.finish_and_clear();
 
     let mut report = String::new();
     report.push_str(&format!(
-        "# lolnmpc paper study\n\nTrajectories: {}. Seeds per case: {}. Plant: the paper's vehicle under the PX4 1.13-style low-level controller (src/sim). Scenario: {scenario} ({}). Protocol: {}.\n\n",
-        spec.source.label(),
+        "# lolnmpc paper study\n\nTrajectories: ours, {}; the paper's own files: {}. Seeds per case: {}. Plant: the paper's vehicle under the PX4 1.13-style low-level controller (src/sim). Scenario: {scenario} ({}). Protocol: {}.\n\n",
+        ours.source.label(),
+        paper.as_ref().map_or_else(|| paper_files_absent(&args), |p| p.description()),
         args.seeds,
         scenario.description(),
-        spec.protocol
+        ours.protocol
     ));
-    report.push_str("## RMSE of position (m), mean ± std over seeds\n\n");
+    report.push_str("## RMSE of position (m), mean ± std over seeds: our trajectories\n\n");
     report.push_str(&markdown_table(&results, &cases, "standard", &models[1..]));
-    report.push_str("\n## Compute time per tick and robustness\n\n");
-    report.push_str(&compute_table(&results, &models));
+    if let Some(p) = &paper {
+        report.push_str("\n## RMSE of position (m), mean ± std over seeds: the paper's own trajectory files\n\n");
+        report.push_str(
+            "Each file `<type>_<shape>_<drag|nodrag>_<n>g.csv` flies as the Table I case it was planned for; the paper columns are its Table I.\n\n",
+        );
+        report.push_str(&markdown_table(&paper_results, &p.spec.cases, "standard", &models[1..]));
+    }
+    let all: Vec<FlightResult> = results.iter().chain(&paper_results).cloned().collect();
+    report.push_str("\n## Compute time per tick and robustness (every flight)\n\n");
+    report.push_str(&compute_table(&all, &models));
     report.push_str("\n## Tuning\n\n");
-    for tuning in &spec.controllers {
+    for tuning in &ours.controllers {
         report.push_str(&format!("- {}\n", tuning.describe()));
     }
     report.push_str(MISMATCHES);
     print!("{report}");
     std::fs::create_dir_all(&args.out)?;
     std::fs::write(args.out.join("report.md"), &report)?;
-    std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&summary_json(&results))?)?;
+    let mut summary = summary_json(&results);
+    summary["table"] = table_json(&results, &cases, &models);
+    if let Some(p) = &paper {
+        let mut files = summary_json(&paper_results);
+        files["dir"] = p.dir.display().to_string().into();
+        files["missing_cases"] = p.missing.iter().map(Case::name).collect::<Vec<_>>().into();
+        files["table"] = table_json(&paper_results, &p.spec.cases, &models);
+        summary["paper_files"] = files;
+    }
+    std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&summary)?)?;
     let started = std::time::Instant::now();
-    write_plots(&args.out.join("plots"), &results, &cases, &models, &spec.vehicle)?;
+    let plots = args.out.join("plots");
+    write_case_plots(&plots, &results, &cases, &models)?;
+    if let Some(p) = &paper {
+        write_case_plots(&plots.join("paper_files"), &paper_results, &p.spec.cases, &models)?;
+    }
+    write_study_plots(&plots, &results, &models, &ours.vehicle)?;
     eprintln!(
         "wrote {}/report.md, summary.json, flights/ and plots/ (plots took {:.2} s)",
         args.out.display(),
         started.elapsed().as_secs_f64()
     );
-    check_invariants(&results).map_err(Into::into)
+    check_invariants(&all).map_err(Into::into)
 }
 
-/// The study's figures into `dir`: a path per case, the RMSE bars, the
-/// compute-time violins, the thrust prediction RMSE (Fig. 6) and the roll
-/// step response (Fig. 7).
-fn write_plots(
-    dir: &std::path::Path,
-    results: &[FlightResult],
-    cases: &[Case],
-    models: &[String],
-    vehicle: &VehicleConfig,
-) -> Result<(), CliError> {
+/// The study on the paper's own files: the requested cases whose file the folder holds.
+struct PaperFilesStudy {
+    spec: StudySpec,
+    /// The folder of the files.
+    dir: PathBuf,
+    /// Requested cases without a file there.
+    missing: Vec<Case>,
+}
+
+impl PaperFilesStudy {
+
+    fn description(&self) -> String {
+        let missing: Vec<String> = self.missing.iter().map(Case::name).collect();
+        let missing = if missing.is_empty() { String::new() } else { format!("; no file for {}", missing.join(", ")) };
+        format!("{} ({} cases{missing}; `--no-paper-trajectories` leaves them out)", self.spec.source.label(), self.spec.cases.len())
+    }
+}
+
+/// The paper-files study `args` ask for: `--paper-trajectories DIR`, else the
+/// folder beside the repository where it exists, none with `--no-paper-trajectories`.
+fn paper_files_study(args: &PaperArgs, ours: &StudySpec) -> Result<Option<PaperFilesStudy>, CliError> {
+    if args.no_paper_trajectories {
+        return Ok(None);
+    }
+    let dir = match &args.paper_trajectories {
+        Some(dir) if !dir.is_dir() => {
+            return Err(format!("--paper-trajectories: {}: no such folder, expected the paper's trajectory files", dir.display()).into())
+        }
+        Some(dir) => dir.clone(),
+        None => match paper_files_beside_repo() {
+            Some(dir) => dir,
+            None => return Ok(None),
+        },
+    };
+    let source = TrajectorySource::PaperFiles { dir: dir.clone() };
+    let (cases, missing): (Vec<Case>, Vec<Case>) = ours.cases.iter().partition(|case| source.has(case));
+    if cases.is_empty() {
+        let names: Vec<String> = missing.iter().map(Case::paper_file_name).collect();
+        return Err(format!("--paper-trajectories: {}: none of {} found", dir.display(), names.join(", ")).into());
+    }
+    let spec = StudySpec { cases, source, log_dir: Some(args.out.join("flights").join("paper_files")), ..ours.clone() };
+    Ok(Some(PaperFilesStudy { spec, dir, missing }))
+}
+
+/// Why the paper's files were not flown.
+fn paper_files_absent(args: &PaperArgs) -> String {
+    if args.no_paper_trajectories {
+        "left out (`--no-paper-trajectories`)".into()
+    } else {
+        format!("not flown (no folder {PAPER_FILES_BESIDE_REPO} beside the repository; `--paper-trajectories DIR` names one)")
+    }
+}
+
+/// Each other controller against standard over `cases`, as JSON.
+fn table_json(results: &[FlightResult], cases: &[Case], models: &[String]) -> serde_json::Value {
+    models[1..].iter().filter_map(|m| table_summary(results, cases, "standard", m)).map(|t| t.to_json()).collect()
+}
+
+/// A table's figures into `dir`: a path per case and the RMSE bars.
+fn write_case_plots(dir: &Path, results: &[FlightResult], cases: &[Case], models: &[String]) -> Result<(), CliError> {
     std::fs::create_dir_all(dir)?;
     for case in cases {
         let first: Vec<&FlightResult> =
@@ -141,6 +222,12 @@ fn write_plots(
         .map(|case| models.iter().map(|m| cell(results, case, m).map(|c| (c.mean, c.std))).collect())
         .collect();
     plot_rmse_bars(&dir.join("rmse_bars.png"), "Position RMSE per case", &names, models, &cells)?;
+    Ok(())
+}
+
+/// The study's other figures into `dir`: the compute-time violins, the
+/// thrust prediction RMSE (Fig. 6) and the roll step response (Fig. 7).
+fn write_study_plots(dir: &Path, results: &[FlightResult], models: &[String], vehicle: &VehicleConfig) -> Result<(), CliError> {
     let times: Vec<Vec<f64>> = models
         .iter()
         .map(|m| results.iter().filter(|r| &r.controller == m).flat_map(|r| r.tick_times_us.iter().copied()).collect())

@@ -33,11 +33,15 @@ pub use feasible_reference::FeasibleReference;
 pub use estimator::{Estimator, INTEGRATOR_GROUPS, ROTOR_GROUPS};
 pub use input_history::{InputHistory, MAX_PREDICTION_S};
 pub use invariants::{check_command, RATE_COMMAND_LIMITS};
-pub use trajectories::{case_trajectory, pmm_speed_cap, TrajectorySource, REFERENCE_DT};
+pub use trajectories::{
+    case_trajectory, paper_files_beside_repo, pmm_speed_cap, TrajectorySource, PAPER_FILES_BESIDE_REPO, REFERENCE_DT,
+};
 pub use tuning::{
     tuned_stage_weights, Tuning, BODY_RATE_WEIGHT, LOL_COLLECTIVE_WEIGHT, LOL_INTEGRAL_RELAXATION_NODE,
     LOL_RATE_COMMAND_WEIGHT, MODEL_DRAG_Z, ROTOR_THRUST_WEIGHT,
 };
 pub use batch::{flight_seed, run_study, FlightResult, StudySpec};
 pub use paper_table::{paper_row, PaperRow, PAPER_AVERAGE_GAIN, PAPER_MAX_GAIN, PAPER_TABLE};
-pub use report::{cell, check_invariants, compute_table, gain_percent, markdown_table, summary_json, CellStats};
+pub use report::{
+    cell, check_invariants, compute_table, gain_percent, markdown_table, summary_json, table_summary, CellStats, TableSummary,
+};

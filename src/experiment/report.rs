@@ -49,6 +49,66 @@ pub fn cell(results: &[FlightResult], case: &Case, controller: &str) -> Option<C
     })
 }
 
+/// One controller against the baseline over the cases of a table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableSummary {
+    /// The controller.
+    pub controller: String,
+    /// The baseline it is compared with.
+    pub baseline: String,
+    /// Cases both flew.
+    pub cases: usize,
+    /// Cases where the controller's mean RMSE is below the baseline's.
+    pub better: usize,
+    /// Mean of the per-case gains (%).
+    pub mean_gain: f64,
+    /// Largest per-case gain (%).
+    pub max_gain: f64,
+    /// The controller's crashed flights and flights.
+    pub crashed: (usize, usize),
+    /// The baseline's crashed flights and flights, on the same cases.
+    pub baseline_crashed: (usize, usize),
+}
+
+/// `controller` against `baseline` over the `cases` both flew; `None` when they share none.
+pub fn table_summary(results: &[FlightResult], cases: &[Case], baseline: &str, controller: &str) -> Option<TableSummary> {
+    let pairs: Vec<(CellStats, CellStats)> =
+        cases.iter().filter_map(|case| Some((cell(results, case, baseline)?, cell(results, case, controller)?))).collect();
+    if pairs.is_empty() {
+        return None;
+    }
+    let gains: Vec<f64> = pairs.iter().map(|(b, c)| gain_percent(b.mean, c.mean)).collect();
+    let count = |cells: Vec<&CellStats>| (cells.iter().map(|c| c.crashes).sum(), cells.iter().map(|c| c.flights).sum());
+    Some(TableSummary {
+        controller: controller.to_string(),
+        baseline: baseline.to_string(),
+        cases: pairs.len(),
+        better: pairs.iter().filter(|(b, c)| c.mean < b.mean).count(),
+        mean_gain: gains.iter().sum::<f64>() / gains.len() as f64,
+        max_gain: gains.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        crashed: count(pairs.iter().map(|p| &p.1).collect()),
+        baseline_crashed: count(pairs.iter().map(|p| &p.0).collect()),
+    })
+}
+
+impl TableSummary {
+    /// The summary as JSON.
+    pub fn to_json(&self) -> Value {
+        json!({
+            "controller": self.controller,
+            "baseline": self.baseline,
+            "cases": self.cases,
+            "better": self.better,
+            "mean_gain_percent": self.mean_gain,
+            "max_gain_percent": self.max_gain,
+            "crashed_flights": self.crashed.0,
+            "flights": self.crashed.1,
+            "baseline_crashed_flights": self.baseline_crashed.0,
+            "baseline_flights": self.baseline_crashed.1,
+        })
+    }
+}
+
 /// Gain of `ours` over `baseline` (%): positive when ours tracks better.
 pub fn gain_percent(baseline: f64, ours: f64) -> f64 {
     100.0 * (baseline - ours) / baseline
@@ -89,7 +149,6 @@ pub fn markdown_table(results: &[FlightResult], cases: &[Case], baseline: &str, 
     header.push_str(" max v (m/s) | paper standard (m) | paper ours (m) | paper gain (%) |");
     rule.push_str("---:|---:|---:|---:|");
     let _ = writeln!(out, "{header}\n{rule}");
-    let mut gains: Vec<Vec<f64>> = vec![Vec::new(); others.len()];
     for case in cases {
         let Some(base) = cell(results, case, baseline) else { continue };
         let mut line = format!(
@@ -100,11 +159,10 @@ pub fn markdown_table(results: &[FlightResult], cases: &[Case], baseline: &str, 
             cell_text(&base)
         );
         let mut max_speed = base.max_speed;
-        for (i, other) in others.iter().enumerate() {
+        for other in others {
             match cell(results, case, other) {
                 Some(stats) => {
                     let gain = gain_percent(base.mean, stats.mean);
-                    gains[i].push(gain);
                     max_speed = max_speed.max(stats.max_speed);
                     let _ = write!(line, " {} | {gain:.2} |", cell_text(&stats));
                 }
@@ -125,16 +183,12 @@ pub fn markdown_table(results: &[FlightResult], cases: &[Case], baseline: &str, 
         let _ = writeln!(out, "{line}");
     }
     let _ = writeln!(out);
-    for (other, gains) in others.iter().zip(&gains) {
-        if gains.is_empty() {
-            continue;
-        }
-        let average = gains.iter().sum::<f64>() / gains.len() as f64;
-        let max = gains.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    for other in others {
+        let Some(t) = table_summary(results, cases, baseline, other) else { continue };
         let _ = writeln!(
             out,
-            "{other} vs {baseline}: average gain {average:.2} %, max {max:.2} % over {} cases (paper, lol vs standard: average {PAPER_AVERAGE_GAIN} %, max {PAPER_MAX_GAIN} %)",
-            gains.len()
+            "{other} vs {baseline}: better in {} of {} cases, average gain {:.2} %, max {:.2} %; crashed flights: {baseline} {} of {}, {other} {} of {} (paper, lol vs standard: better in 18 of 18, average {PAPER_AVERAGE_GAIN} %, max {PAPER_MAX_GAIN} %)",
+            t.better, t.cases, t.mean_gain, t.max_gain, t.baseline_crashed.0, t.baseline_crashed.1, t.crashed.0, t.crashed.1
         );
     }
     out

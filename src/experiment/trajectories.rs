@@ -50,6 +50,28 @@ impl TrajectorySource {
     }
 }
 
+/// Where the paper's own trajectory files are looked for, relative to the
+/// repository root (the way the tests find the shared reference data).
+pub const PAPER_FILES_BESIDE_REPO: &str = "../shared/reference/trajectories";
+
+/// The folder of the paper's own trajectory files beside the repository
+/// ([`PAPER_FILES_BESIDE_REPO`]), if it exists.
+pub fn paper_files_beside_repo() -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(PAPER_FILES_BESIDE_REPO);
+    dir.is_dir().then_some(dir)
+}
+
+impl TrajectorySource {
+    /// Whether `case` has a trajectory here: always for our generators, where
+    /// its file exists for the paper's files (the paper published 17 of its 18).
+    pub fn has(&self, case: &Case) -> bool {
+        match self {
+            TrajectorySource::Generated { .. } => true,
+            TrajectorySource::PaperFiles { dir } => dir.join(case.paper_file_name()).is_file(),
+        }
+    }
+}
+
 /// The PMM speed cap (m/s) of each case: the round maxima the paper's PMM
 /// files show (TRAJECTORIES.md); the 3.5 g figure-8s use 20 m/s.
 pub fn pmm_speed_cap(shape: Shape, thrust_g: f64) -> f64 {
