@@ -118,7 +118,9 @@ class PointFactory:
         ]
         for k in range(13):
             p = self.p * self.rng.uniform(0.8, 1.2, self.model.np)
-            p[self.p == 0] = self.rng.uniform(-0.5, 0.5, np.count_nonzero(self.p == 0))
+            scales = np.array([parameter.scale for parameter in self.model.params.declared])
+            zero = self.p == 0
+            p[zero] = self.rng.uniform(-0.5, 0.5, np.count_nonzero(zero)) * scales[zero]
             points.append(
                 self.point(
                     f"random {k}",

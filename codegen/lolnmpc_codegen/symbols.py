@@ -74,12 +74,15 @@ SCALAR = ("",)
 
 @dataclass(frozen=True)
 class Parameter:
-    """A runtime parameter: name, unit, default value, one-line description."""
+    """A runtime parameter: name, unit, default value, one-line description,
+    and for a zero default the magnitude of a typical value (the golden
+    points' random draws of it stay within +-scale / 2)."""
 
     name: str
     unit: str
     default: float
     description: str
+    scale: float = 1.0
 
 
 class Parameters:
