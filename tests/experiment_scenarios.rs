@@ -41,7 +41,7 @@ fn fly(model: &str, scenario: Scenario, trajectory: &Trajectory) -> FlightLog {
         protocol: FlightProtocol::default(),
         crash: CrashLimits::default(),
     };
-    fly_model(model, &spec, &Tuning::paper(model).settings().unwrap()).unwrap()
+    fly_model(model, &spec, &Tuning::load("tuned", model).unwrap().settings().unwrap()).unwrap()
 }
 
 #[test]
@@ -233,7 +233,7 @@ fn a_settle_time_out_of_range_is_an_error_naming_it() {
             protocol: FlightProtocol { settle_s: bad, ..FlightProtocol::default() },
             crash: CrashLimits::default(),
         };
-        let err = fly_model("lol", &spec, &Tuning::paper("lol").settings().unwrap()).unwrap_err();
+        let err = fly_model("lol", &spec, &Tuning::load("tuned", "lol").unwrap().settings().unwrap()).unwrap_err();
         assert_eq!(err, format!("settle_s: found {bad}, expected a time in [0, 60] s"));
     }
 }

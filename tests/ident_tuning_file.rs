@@ -1,7 +1,7 @@
 //! Tuning files: bad keys and values are errors naming file and key; the
-//! shipped files parse, name real parameters and are applied by `Tuning::paper`.
+//! shipped file parses, names real parameters, and the `tuned` configuration flies them.
 
-use lolnmpc::experiment::{Tuning, MODEL_DRAG_Z};
+use lolnmpc::experiment::Tuning;
 use lolnmpc::ident::parse_tuning_file;
 use lolnmpc::models::{lol::Lol, Model};
 
@@ -46,7 +46,7 @@ fn good_file_parses_integers_and_floats() {
 }
 
 #[test]
-fn shipped_lol_file_names_lol_parameters_and_is_applied() {
+fn shipped_lol_file_names_lol_parameters_and_the_tuned_configuration_flies_them() {
     let path = "config/tuning/lol.toml";
     let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
         .unwrap();
@@ -57,15 +57,11 @@ fn shipped_lol_file_names_lol_parameters_and_is_applied() {
             "{path}: {name} is not a lol parameter"
         );
     }
-    let tuning = Tuning::paper("lol");
-    // The file's parameters first, then the body-z drag every controller flies.
-    let drag = [("drag_z".to_string(), MODEL_DRAG_Z)];
-    assert_eq!(tuning.params, [params.as_slice(), &drag].concat());
-    assert!(
-        tuning.describe().contains("identified"),
-        "{}",
-        tuning.describe()
-    );
-    assert!(tuning.settings().is_ok());
-    assert_eq!(Tuning::paper("standard").params, drag);
+    // The tuning protocol keeps lol's identified low-level parameters (docs/tuning.md).
+    let tuned = Tuning::load("tuned", "lol").unwrap();
+    for (name, value) in &params {
+        let flown = tuned.params.iter().rev().find(|(n, _)| n == name).map(|(_, v)| *v);
+        assert_eq!(flown, Some(*value), "config/tuning/tuned/lol.toml: {name} is not the identified value");
+    }
+    assert!(tuned.settings().is_ok());
 }

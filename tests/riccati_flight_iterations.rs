@@ -32,7 +32,7 @@ fn no_tick_spends_the_iteration_limit_on_a_stalled_warm_start() {
         protocol: FlightProtocol::default(),
         crash: CrashLimits::default(),
     };
-    let log = fly_model("standard", &spec, &Tuning::paper("standard").settings().unwrap()).unwrap();
+    let log = fly_model("standard", &spec, &Tuning::load("tuned", "standard").unwrap().settings().unwrap()).unwrap();
     assert!(log.crash.is_none(), "{:?}", log.crash);
     assert!(log.ticks.len() >= 2000, "{} ticks", log.ticks.len());
     let worst = log.ticks.iter().max_by_key(|t| t.iterations).unwrap();

@@ -45,7 +45,8 @@ fn fly_case<M: Model>(case: &str, tally: &mut Tally) {
     let vehicle = VehicleConfig::paper();
     let trajectory = case_trajectory(&Case::parse(case).unwrap(), &TrajectorySource::generated(), &vehicle).unwrap();
     let flatness = FlatnessParams::new(vehicle.body.mass_kg).unwrap();
-    let settings = Tuning::paper(M::NAME)
+    let settings = Tuning::load("tuned", M::NAME)
+        .unwrap()
         .builder()
         .formulation(QpFormulation::PartialCondensing { block_size: 5 })
         .solver(reference_solver())

@@ -77,13 +77,13 @@ pub fn vehicle_toml(data: &[u8]) -> Result<(), String> {
     sim.advance(1.0 / config.px4.rate_loop_hz).map_err(|e| e.to_string())
 }
 
-/// The controller tuning TOML loader (`lolnmpc::ident::parse_tuning_file`,
-/// how `Tuning::paper` reads `config/tuning/*.toml`); the parameters replace
-/// the shipped lol file's, the controller is built and ticks once at hover,
+/// The parameter file loader (`lolnmpc::ident::parse_tuning_file`, how
+/// `lolnmpc tune --params` reads `config/tuning/lol.toml`); the parameters
+/// replace those of the shipped `paper` configuration of lol, the controller is built and ticks once at hover,
 /// and its command must be finite.
 pub fn tuning_toml(data: &[u8]) -> Result<(), String> {
     let params = lolnmpc::ident::parse_tuning_file(LABEL, text(data)?)?;
-    let tuning = Tuning { params, params_file: None, ..Tuning::paper("lol") };
+    let tuning = Tuning { params, ..Tuning::load("paper", "lol")? };
     let settings = tuning.settings()?;
     let mut nmpc = Nmpc::<Lol>::new(&settings).map_err(|e| e.to_string())?;
     let thrust = 1.21 * 9.8066 / 4.0;

@@ -32,6 +32,10 @@ enum Command {
     Paper(cli::paper::PaperArgs),
     /// Every controller under every fault scenario on a subset of the cases; the robustness table.
     Robustness(cli::robustness::RobustnessArgs),
+    /// The fair tuning protocol for one controller; writes config/tuning/tuned/<model>.toml.
+    Tune(cli::tune::TuneArgs),
+    /// The study's mean gain with each plant and pipeline element in its simplest form.
+    Ablation(cli::ablation::AblationArgs),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +48,8 @@ fn main() -> ExitCode {
         Command::Fly(args) => cli::fly::run(args),
         Command::Paper(args) => cli::paper::run(args),
         Command::Robustness(args) => cli::robustness::run(args),
+        Command::Tune(args) => cli::tune::run(args),
+        Command::Ablation(args) => cli::ablation::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

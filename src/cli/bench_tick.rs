@@ -11,7 +11,7 @@
 //!   default controller settings;
 //! - a case name (`cpc_fig8_3.5g`, ...): the case flown in the simulator
 //!   (the paper's vehicle, nominal, seed 0, the default flight protocol) with
-//!   the experiments' tuning ([`Tuning::paper`]), every tick of the
+//!   the `tuned` configuration ([`Tuning::load`]), every tick of the
 //!   trajectory timed (the settle hover before it is not).
 
 use std::time::Duration;
@@ -196,7 +196,7 @@ fn fly_case<M: Model>(args: &BenchTickArgs, formulation: QpFormulation, case: &C
         protocol: FlightProtocol::default(),
         crash: CrashLimits::default(),
     };
-    let settings = Tuning::paper(M::NAME)
+    let settings = Tuning::load("tuned", M::NAME)?
         .builder()
         .intervals(grid_for(args.horizon))
         .formulation(formulation)

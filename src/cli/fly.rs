@@ -28,7 +28,11 @@ pub struct FlyArgs {
     /// Vehicle file (default: the paper's vehicle, config/vehicle/paper.toml).
     #[arg(long)]
     pub vehicle: Option<PathBuf>,
-    /// Tuning overrides: `w.<residual>=<weight>`, `we.<residual>=<weight>`, `p.<param>=<value>`, `relax=<node|off>`.
+    /// Controller configuration: `paper`, `tuned` (`config/tuning/<config>/<model>.toml`)
+    /// or a folder of configuration files.
+    #[arg(long, default_value = "tuned")]
+    pub config: String,
+    /// Overrides on top of the configuration: `w.<residual>=<weight>`, `we.<residual>=<weight>`, `p.<param>=<value>`, `relax=<node|off>`.
     #[arg(long = "set")]
     pub overrides: Vec<String>,
     /// Fault scenario (`lolnmpc robustness --list` describes them): nominal,
@@ -60,7 +64,7 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
             .map_err(|e| format!("--trajectory: no file `{}` and not a case name: {e}", args.trajectory))?;
         (case_trajectory(&case, &TrajectorySource::generated(), &vehicle)?, case.name())
     };
-    let tuning = Tuning::paper(&args.model).with_overrides(&args.overrides)?;
+    let tuning = Tuning::load(&args.config, &args.model)?.with_overrides(&args.overrides)?;
     let scenario = Scenario::from_name(&args.scenario).map_err(|e| format!("--scenario: {e}"))?;
     let (plant, faults) = scenario.plant(&vehicle, args.seed);
     let protocol = args.protocol.protocol()?;

@@ -3,7 +3,7 @@
 //! rotor-thrust responses to steps and doublets from hover (see
 //! [`crate::ident`]), prints the fit and the step-response figures before and
 //! after, and writes the parameters as a tuning file (`config/tuning/lol.toml`
-//! by default, which `Tuning::paper("lol")` then applies).
+//! by default, which `lolnmpc tune` copies into the `tuned` configuration).
 
 use std::path::PathBuf;
 
@@ -166,7 +166,7 @@ pub fn run(args: IdentifyArgs) -> Result<(), CliError> {
             "All of kp, ki and k_mot fitted."
         }
         .to_string(),
-        "Applied by Tuning::paper(\"lol\") (src/experiment/tuning.rs); regenerate with the command above.".to_string(),
+        "`lolnmpc tune --model lol --params config/tuning/lol.toml` copies these into config/tuning/tuned/lol.toml; regenerate with the command above.".to_string(),
     ];
     if let Some(dir) = args.output.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;

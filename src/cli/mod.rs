@@ -1,6 +1,8 @@
 //! The subcommands of the `lolnmpc` binary, one file each.
 
+pub mod ablation;
 pub mod bench_tick;
+pub mod config_arg;
 pub mod fly;
 pub mod identify;
 pub mod model;
@@ -9,6 +11,7 @@ pub mod protocol_args;
 pub mod robustness;
 pub mod step_response;
 pub mod traj;
+pub mod tune;
 
 /// An error a subcommand reports to the user (printed as one line, exit code 2).
 pub type CliError = Box<dyn std::error::Error + Send + Sync>;

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use super::config_arg::config_names;
 use super::step_response::{step_series, Axis};
 use super::protocol_args::ProtocolArgs;
 use super::CliError;
@@ -39,7 +40,14 @@ pub struct PaperArgs {
     /// Fault scenario every flight suffers (see `lolnmpc robustness --list`).
     #[arg(long, default_value = "nominal")]
     pub scenario: String,
-    /// Output folder: flight logs, summary.json, report.md, plots/.
+    /// Controller configuration (`config/tuning/<config>/<model>.toml`):
+    /// `paper`, `tuned`, `both` (one table each, side by side in the report)
+    /// or a folder of configuration files.
+    #[arg(long, default_value = "both")]
+    pub config: String,
+    /// Output folder: flight logs, summary.json, report.md, plots/ (one
+    /// `<config>/` subfolder of flights/ and plots/ per configuration when
+    /// there are several).
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
     /// The hover before the trajectory and the torque observer.
@@ -67,53 +75,86 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
         None => TrajectorySource::generated(),
     };
     let scenario = Scenario::from_name(&args.scenario).map_err(|e| format!("--scenario: {e}"))?;
-    let spec = StudySpec {
-        scenario,
-        cases: cases.clone(),
-        controllers: models.iter().map(|m| Tuning::paper(m)).collect(),
-        seeds: args.seeds,
-        source,
-        vehicle,
-        log_dir: Some(args.out.join("flights")),
-        protocol: args.protocol.protocol()?,
-    };
-    let bar = ProgressBar::new((cases.len() * models.len()) as u64 * args.seeds);
+    let configs = config_names(&args.config);
+    let several = configs.len() > 1;
+    let sub = |dir: &str, config: &str| if several { args.out.join(dir).join(config) } else { args.out.join(dir) };
+    let protocol = args.protocol.protocol()?;
+    let mut specs = Vec::new();
+    for config in &configs {
+        specs.push(StudySpec {
+            scenario,
+            cases: cases.clone(),
+            controllers: models.iter().map(|m| Tuning::load(config, m)).collect::<Result<_, _>>()?,
+            seeds: args.seeds,
+            source: source.clone(),
+            vehicle: vehicle.clone(),
+            log_dir: Some(sub("flights", config)),
+            protocol,
+        });
+    }
+    let per_config = (cases.len() * models.len()) as u64 * args.seeds;
+    let bar = ProgressBar::new(per_config * configs.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} flights ({eta} left)")
             .map_err(|e| e.to_string())?,
     );
-    let results = run_study(&spec, &|done, _| bar.set_position(done as u64))?;
+    let mut studies = Vec::new();
+    for (i, spec) in specs.iter().enumerate() {
+        let offset = i as u64 * per_config;
+        studies.push(run_study(spec, &|done, _| bar.set_position(offset + done as u64))?);
+    }
     bar.finish_and_clear();
 
     let mut report = String::new();
     report.push_str(&format!(
-        "# lolnmpc paper study\n\nTrajectories: {}. Seeds per case: {}. Plant: the paper's vehicle under the PX4 1.13-style low-level controller (src/sim). Scenario: {scenario} ({}). Protocol: {}.\n\n",
-        spec.source.label(),
+        "# lolnmpc paper study\n\nTrajectories: {}. Seeds per case: {}. Plant: the paper's vehicle under the PX4 1.13-style low-level controller (src/sim). Scenario: {scenario} ({}). Protocol: {protocol}. Configurations: {}.\n\n",
+        source.label(),
         args.seeds,
         scenario.description(),
-        spec.protocol
+        configs.join(", ")
     ));
-    report.push_str("## RMSE of position (m), mean ± std over seeds\n\n");
-    report.push_str(&markdown_table(&results, &cases, "standard", &models[1..]));
-    report.push_str("\n## Compute time per tick and robustness\n\n");
-    report.push_str(&compute_table(&results, &models));
-    report.push_str("\n## Tuning\n\n");
-    for tuning in &spec.controllers {
-        report.push_str(&format!("- {}\n", tuning.describe()));
+    for (config, (spec, results)) in configs.iter().zip(specs.iter().zip(&studies)) {
+        let title = if several { format!(", configuration `{config}`") } else { String::new() };
+        report.push_str(&format!("## RMSE of position (m), mean ± std over seeds{title}\n\n"));
+        report.push_str(&markdown_table(results, &cases, "standard", &models[1..]));
+        report.push_str(&format!("\n## Compute time per tick and robustness{title}\n\n"));
+        report.push_str(&compute_table(results, &models));
+        report.push_str(&format!("\n## Tuning{title}\n\n"));
+        for tuning in &spec.controllers {
+            report.push_str(&format!("- {}\n", tuning.describe()));
+        }
+        report.push('\n');
     }
     report.push_str(MISMATCHES);
     print!("{report}");
     std::fs::create_dir_all(&args.out)?;
     std::fs::write(args.out.join("report.md"), &report)?;
-    std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&summary_json(&results))?)?;
+    let summary = if several {
+        serde_json::Value::Object(configs.iter().zip(&studies).map(|(c, r)| (c.clone(), summary_json(r))).collect())
+    } else {
+        summary_json(&studies[0])
+    };
+    std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&summary)?)?;
     let started = std::time::Instant::now();
-    write_plots(&args.out.join("plots"), &results, &cases, &models, &spec.vehicle)?;
+    for (config, results) in configs.iter().zip(&studies) {
+        write_plots(&sub("plots", config), results, &cases, &models, &vehicle)?;
+    }
     eprintln!(
-        "wrote {}/report.md, summary.json, flights/ and plots/ (plots took {:.2} s)",
+        "wrote {}/report.md, summary.json{}, flights/ and plots/ (plots took {:.2} s)",
         args.out.display(),
+        if several { " (one object per configuration)" } else { "" },
         started.elapsed().as_secs_f64()
     );
-    check_invariants(&results).map_err(Into::into)
+    let broken: Vec<String> = configs
+        .iter()
+        .zip(&studies)
+        .filter_map(|(c, r)| check_invariants(r).err().map(|e| format!("{c}: {e}")))
+        .collect();
+    if broken.is_empty() {
+        Ok(())
+    } else {
+        Err(broken.join("\n").into())
+    }
 }
 
 /// The study's figures into `dir`: a path per case, the RMSE bars, the

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use super::config_arg::config_names;
 use super::protocol_args::ProtocolArgs;
 use super::CliError;
 use crate::experiment::{
@@ -36,6 +37,11 @@ pub struct RobustnessArgs {
     /// Controllers (comma-separated model names).
     #[arg(long, value_delimiter = ',', default_value = "standard,lol")]
     pub models: Vec<String>,
+    /// Controller configuration (`config/tuning/<config>/<model>.toml`):
+    /// `tuned`, `paper`, `both` (every controller once per configuration,
+    /// its rows labelled `<model> (<config>)`) or a folder.
+    #[arg(long, default_value = "tuned")]
+    pub config: String,
     /// Vehicle file (default: the paper's vehicle).
     #[arg(long)]
     pub vehicle: Option<PathBuf>,
@@ -69,9 +75,16 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
     } else {
         args.scenarios.iter().map(|name| Scenario::from_name(name)).collect::<Result<_, _>>()?
     };
-    let controllers: Vec<Tuning> = args.models.iter().map(|m| Tuning::paper(m)).collect();
+    let configs = config_names(&args.config);
+    let several = configs.len() > 1;
+    let mut tunings: Vec<(String, Vec<Tuning>)> = Vec::new();
+    for config in &configs {
+        let controllers = args.models.iter().map(|m| Tuning::load(config, m)).collect::<Result<_, _>>()?;
+        tunings.push((config.clone(), controllers));
+    }
     let protocol = args.protocol.protocol()?;
-    let per_scenario = cases.len() * controllers.len() * args.seeds as usize;
+    let per_study = cases.len() * args.models.len() * args.seeds as usize;
+    let per_scenario = per_study * configs.len();
     let bar = ProgressBar::new((per_scenario * scenarios.len()) as u64);
     bar.set_style(
         ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} flights ({eta} left) {msg}")
@@ -81,20 +94,29 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
     let mut broken = Vec::new();
     for (i, scenario) in scenarios.iter().enumerate() {
         bar.set_message(scenario.name());
-        let spec = StudySpec {
-            cases: cases.clone(),
-            controllers: controllers.clone(),
-            seeds: args.seeds,
-            source: TrajectorySource::generated(),
-            vehicle: vehicle.clone(),
-            scenario: *scenario,
-            log_dir: Some(args.out.join("flights")),
-            protocol,
-        };
-        let results = run_study(&spec, &|done, _| bar.set_position((i * per_scenario + done) as u64))?;
-        rows.extend(args.models.iter().map(|m| RobustnessRow::of(*scenario, m, &results)));
-        if let Err(message) = check_invariants(&results) {
-            broken.push(format!("{scenario}: {message}"));
+        for (j, (config, controllers)) in tunings.iter().enumerate() {
+            let spec = StudySpec {
+                cases: cases.clone(),
+                controllers: controllers.clone(),
+                seeds: args.seeds,
+                source: TrajectorySource::generated(),
+                vehicle: vehicle.clone(),
+                scenario: *scenario,
+                log_dir: Some(if several { args.out.join("flights").join(config) } else { args.out.join("flights") }),
+                protocol,
+            };
+            let offset = i * per_scenario + j * per_study;
+            let results = run_study(&spec, &|done, _| bar.set_position((offset + done) as u64))?;
+            for m in &args.models {
+                let mut row = RobustnessRow::of(*scenario, m, &results);
+                if several {
+                    row.controller = format!("{m} ({config})");
+                }
+                rows.push(row);
+            }
+            if let Err(message) = check_invariants(&results) {
+                broken.push(format!("{scenario} ({config}): {message}"));
+            }
         }
     }
     bar.finish_and_clear();
@@ -115,7 +137,7 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
         rows.iter().flat_map(|r| r.crashes.iter().map(move |c| format!("- {} {}: {c}\n", r.scenario, r.controller))).collect();
     report.push_str(&if crashes.is_empty() { "none\n".to_string() } else { crashes.concat() });
     report.push_str("\n## Tuning\n\n");
-    for tuning in &controllers {
+    for tuning in tunings.iter().flat_map(|(_, controllers)| controllers) {
         report.push_str(&format!("- {}\n", tuning.describe()));
     }
     print!("{report}");

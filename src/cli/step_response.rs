@@ -8,8 +8,8 @@
 //! so these equal the command) and the lol model's prediction `w{x,y,z}_lol`
 //! (its `Model::step` integrated open loop with `u = [t_c, w_c]` from the
 //! measured state at the start of the step, with the parameters the
-//! experiments fly: `Tuning::paper("lol")`, i.e. the identified
-//! `config/tuning/lol.toml`). All rates FLU, rad/s. The
+//! experiments fly: `Tuning::load("tuned", "lol")`, i.e. the identified
+//! parameters of `config/tuning/tuned/lol.toml`). All rates FLU, rad/s. The
 //! motor_speed and motor_force models take rotor commands, not rate
 //! commands, so they predict nothing here.
 
@@ -91,11 +91,11 @@ struct Row {
 }
 
 /// The lol model parameters as the experiments fly them: the codegen
-/// defaults with the overrides of [`Tuning::paper`] (the identified
-/// `config/tuning/lol.toml`).
+/// defaults with the overrides of the `tuned` configuration (the identified
+/// parameters, `config/tuning/tuned/lol.toml`).
 fn flown_lol_params() -> Result<Vec<f64>, CliError> {
     let mut params = Lol::PARAM_DEFAULTS.to_vec();
-    for (name, value) in Tuning::paper(Lol::NAME).params {
+    for (name, value) in Tuning::load("tuned", Lol::NAME)?.params {
         params[lol_param_index(&name)?] = value;
     }
     Ok(params)

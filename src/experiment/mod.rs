@@ -3,7 +3,9 @@
 //! cases, controllers and seeds, and the reports.
 
 mod batch;
+mod ablation;
 mod case;
+mod config_file;
 mod crash;
 mod estimator;
 mod flight;
@@ -18,6 +20,8 @@ mod robustness;
 mod run;
 mod scenario;
 mod trajectories;
+mod training;
+mod tune;
 mod tuning;
 
 pub use case::{Case, Method, SHAPES, THRUST_LIMITS};
@@ -32,10 +36,11 @@ pub use estimator::{Estimator, INTEGRATOR_GROUPS, ROTOR_GROUPS};
 pub use input_history::{InputHistory, MAX_PREDICTION_S};
 pub use invariants::{check_command, RATE_COMMAND_LIMITS};
 pub use trajectories::{case_trajectory, pmm_speed_cap, TrajectorySource, REFERENCE_DT};
-pub use tuning::{
-    tuned_stage_weights, Tuning, BODY_RATE_WEIGHT, LOL_COLLECTIVE_WEIGHT, LOL_INTEGRAL_RELAXATION_NODE,
-    LOL_RATE_COMMAND_WEIGHT, MODEL_DRAG_Z, ROTOR_THRUST_WEIGHT,
-};
+pub use tuning::{config_dir, Tuning, SHIPPED_CONFIGS};
+pub use config_file::{parse_config_file, render_config_file, ConfigFile, ModelNames};
+pub use training::{training_set, TrainingTrajectory};
+pub use tune::{search_groups, tune, Evaluation, SearchGroup, TuneOutcome, TuneSpec, INELIGIBLE_RMSE_M, LOG10_RANGE, LOG10_STEP, TRACKED_GROUPS};
+pub use ablation::{ablation_table, ablation_variants, AblationRow, Variant};
 pub use batch::{flight_seed, run_study, FlightResult, StudySpec};
 pub use paper_table::{paper_row, PaperRow, PAPER_AVERAGE_GAIN, PAPER_MAX_GAIN, PAPER_TABLE};
 pub use report::{cell, check_invariants, compute_table, gain_percent, markdown_table, summary_json, CellStats};

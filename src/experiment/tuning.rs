@@ -1,85 +1,47 @@
-//! How each controller is tuned for the experiments, stated once so reports
-//! can print it.
+//! What each controller flies in the experiments: a configuration file per
+//! controller (`config/tuning/<config>/<model>.toml`, [`super::config_file`]),
+//! loaded into a [`Tuning`] that builds the controller settings and states
+//! itself in reports.
+//!
+//! The shipped configurations: `paper` (both controllers as the paper's code
+//! configures them) and `tuned` (written by `lolnmpc tune`, docs/tuning.md).
+
+use std::path::{Path, PathBuf};
 
 use crate::controller::{NmpcSettings, NmpcSettingsBuilder};
-use crate::ident::parse_tuning_file;
 
-/// Parameter override files shipped in the repository, compiled in:
-/// `(model, path relative to the repository, text)`. `lolnmpc identify`
-/// writes `config/tuning/lol.toml`; add a row here for another model's file.
-pub const TUNING_FILES: &[(&str, &str, &str)] =
-    &[("lol", "config/tuning/lol.toml", include_str!("../../config/tuning/lol.toml"))];
+use super::config_file::{parse_config_file, ConfigFile, ModelNames};
 
-/// The parameter overrides of `model`'s shipped tuning file, with the file's
-/// path; `None` when it has none; an error naming the file and key when the
-/// file is bad.
-pub fn shipped_params(model: &str) -> Result<Option<(&'static str, Vec<(String, f64)>)>, String> {
-    TUNING_FILES
-        .iter()
-        .find(|(name, _, _)| *name == model)
-        .map(|(_, path, text)| parse_tuning_file(path, text).map(|params| (*path, params)))
-        .transpose()
+/// The shipped configurations, in the order reports print them.
+pub const SHIPPED_CONFIGS: [&str; 2] = ["paper", "tuned"];
+
+/// The folder of configuration `config`: `config/tuning/<config>` of this
+/// repository for a plain name (`paper`, `tuned`), else `config` as a path.
+pub fn config_dir(config: &str) -> PathBuf {
+    if config.contains(['/', '\\']) || config.starts_with('.') {
+        PathBuf::from(config)
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("config/tuning").join(config)
+    }
 }
 
-/// The paper code's integral relaxation node for lol (ki = 0 and z bounds
-/// opened from this shooting node on; PARAMETERS.md section 3).
-pub const LOL_INTEGRAL_RELAXATION_NODE: usize = 3;
-
-/// lol's stage weight on the collective-thrust residual (N^-2) in the
-/// experiments, instead of the declared 0.2: lol's rotor-thrust residuals
-/// already weigh a collective change, and the extra 0.2 dT^2 made lol five
-/// times stiffer in thrust than standard, which showed as a one-sided height
-/// error. Measured with `lolnmpc fly --model lol --set w.collective=W`,
-/// seed 0: poly_fig8_2.5g 0.197 / 0.119 / 0.102 m and pmm_fig8_3.5g
-/// 0.413 / 0.374 / 0.363 m for W = 0.2 / 0.02 / 0.002.
-pub const LOL_COLLECTIVE_WEIGHT: f64 = 0.002;
-
-/// Stage weights of the rotor-thrust residuals `f_1..f_4` (N^-2) for every
-/// controller that has them, instead of the declared 0.2.
-pub const ROTOR_THRUST_WEIGHT: f64 = 0.005;
-/// Stage weights of the body-rate residuals `w_x, w_y, w_z` ((rad/s)^-2),
-/// instead of the declared 2.
-pub const BODY_RATE_WEIGHT: f64 = 0.2;
-/// lol's stage weights of the rate-command residuals `w_c_x, w_c_y, w_c_z`
-/// ((rad/s)^-2), instead of the paper's 12.
-pub const LOL_RATE_COMMAND_WEIGHT: f64 = 0.1;
-
-/// The experiments' stage weight overrides of `model`, chosen per controller
-/// by the same sweep (`scripts/tuning-sweep`, docs/tuning.md): lol's rate
-/// command over {12, 3, 1, 0.3, 0.1, 0.03}, then the same 12 (rotor thrust,
-/// body rate) points for both controllers, on cpc_fig8_3.5g,
-/// pmm_fig8_slanted_3.5g and poly_fig8_3.5g (seed 0), keeping the lowest
-/// mean RMSE with no crash. Position, attitude and velocity weights and
-/// every terminal weight stay the paper's.
-pub fn tuned_stage_weights(model: &str) -> Vec<(String, f64)> {
-    let mut weights = Vec::new();
-    let mut set = |names: &[&str], weight: f64| weights.extend(names.iter().map(|n| (n.to_string(), weight)));
-    if matches!(model, "standard" | "lol") {
-        set(&["f_1", "f_2", "f_3", "f_4"], ROTOR_THRUST_WEIGHT);
-        set(&["w_x", "w_y", "w_z"], BODY_RATE_WEIGHT);
-    }
-    if model == "lol" {
-        set(&["collective"], LOL_COLLECTIVE_WEIGHT);
-        set(&["w_c_x", "w_c_y", "w_c_z"], LOL_RATE_COMMAND_WEIGHT);
-    }
-    weights
+/// `path` relative to the repository when it lies inside it, for messages.
+fn shown(path: &Path) -> String {
+    path.strip_prefix(env!("CARGO_MANIFEST_DIR")).unwrap_or(path).display().to_string()
 }
-
-/// The body-z drag coefficient (N s/m) every controller's model flies with,
-/// instead of the paper NMPC's 1.5: the plant's own body drag along z
-/// (PARAMETERS.md section 1: 0.70; rotor drag has no z component). The
-/// paper's x and y coefficients (0.38, 0.47) are kept: they lie within the
-/// plant's body plus rotor drag (0.43-0.57, 0.50-0.64 N s/m between hover
-/// and 3.5 g). Measured on the tuning cases (`scripts/tuning-sweep <model> -
-/// p.drag_z=0.7`, docs/tuning.md): mean RMSE standard 0.1110 -> 0.0931 m,
-/// lol 0.1394 -> 0.0642 m.
-pub const MODEL_DRAG_Z: f64 = 0.70;
 
 /// A controller as the experiments fly it: a model and its settings overrides.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tuning {
     /// The model's name.
     pub model: String,
+    /// The configuration it came from (`paper`, `tuned` or a folder).
+    pub config: String,
+    /// The configuration file read (relative to the repository when inside
+    /// it), or why there was none.
+    pub source: String,
+    /// The file's header comments (its provenance).
+    pub header: Vec<String>,
     /// Integral relaxation node, if used.
     pub integral_relaxation: Option<usize>,
     /// Stage weight overrides (residual name, weight).
@@ -88,37 +50,85 @@ pub struct Tuning {
     pub terminal_weights: Vec<(String, f64)>,
     /// Parameter overrides (name, value).
     pub params: Vec<(String, f64)>,
-    /// The tuning file the first parameter overrides came from, if any.
-    pub params_file: Option<&'static str>,
+    /// Input bound overrides (name, lower, upper).
+    pub input_bounds: Vec<(String, f64, f64)>,
+    /// State bound overrides (name, lower, upper).
+    pub state_bounds: Vec<(String, f64, f64)>,
 }
 
 impl Tuning {
-    /// The documented default tuning of `model`: the paper's horizon (10 x
-    /// 0.02 s, 5 x 0.04 s, 5 x 0.08 s), the paper's bounds and NMPC model
-    /// parameters but for the body-z drag ([`MODEL_DRAG_Z`]), the paper's
-    /// weights but for [`tuned_stage_weights`]; lol additionally uses the
-    /// paper code's integral relaxation. The parameters of the model's
-    /// shipped tuning file ([`TUNING_FILES`], e.g. the identified
-    /// `config/tuning/lol.toml`) override the defaults.
-    ///
-    /// # Panics
-    /// If a shipped tuning file is bad (the message names the file and key);
-    /// `tests/ident_tuning_file.rs` checks that every shipped file parses.
-    pub fn paper(model: &str) -> Self {
-        let (params_file, mut params) = match shipped_params(model) {
-            Ok(Some((file, params))) => (Some(file), params),
-            Ok(None) => (None, Vec::new()),
-            Err(message) => panic!("{message}"),
+    /// `model` as configuration `config` has it: the file
+    /// `<config_dir(config)>/<model>.toml`, parsed and checked against the
+    /// model's names. A configuration folder without a file for `model`
+    /// gives the model's declared defaults (and says so in [`Self::describe`]);
+    /// a missing folder or a bad file is an error naming it.
+    pub fn load(config: &str, model: &str) -> Result<Self, String> {
+        let names = ModelNames::of(model)?;
+        let dir = config_dir(config);
+        if !dir.is_dir() {
+            return Err(format!(
+                "configuration `{config}`: no folder {} (expected {} or a folder of <model>.toml files)",
+                shown(&dir),
+                SHIPPED_CONFIGS.join(", ")
+            ));
+        }
+        let path = dir.join(format!("{model}.toml"));
+        let file = shown(&path);
+        let parsed = if path.exists() {
+            let text = std::fs::read_to_string(&path).map_err(|e| format!("{file}: {e}"))?;
+            parse_config_file(&file, &text, &names)?
+        } else {
+            ConfigFile { header: vec![format!("no {file}: the model's declared (codegen) defaults")], ..Default::default() }
         };
-        params.push(("drag_z".to_string(), MODEL_DRAG_Z));
+        Ok(Self::from_file(config, model, file, parsed))
+    }
+
+    /// A tuning from a parsed configuration file.
+    pub fn from_file(config: &str, model: &str, source: String, file: ConfigFile) -> Self {
         Self {
             model: model.to_string(),
-            integral_relaxation: (model == "lol").then_some(LOL_INTEGRAL_RELAXATION_NODE),
-            stage_weights: tuned_stage_weights(model),
-            terminal_weights: Vec::new(),
-            params,
-            params_file,
+            config: config.to_string(),
+            source,
+            header: file.header,
+            integral_relaxation: file.integral_relaxation,
+            stage_weights: file.stage_weights,
+            terminal_weights: file.terminal_weights,
+            params: file.params,
+            input_bounds: file.input_bounds,
+            state_bounds: file.state_bounds,
         }
+    }
+
+    /// This tuning as a configuration file (with the given header).
+    pub fn to_file(&self, header: Vec<String>) -> ConfigFile {
+        ConfigFile {
+            header,
+            integral_relaxation: self.integral_relaxation,
+            stage_weights: self.stage_weights.clone(),
+            terminal_weights: self.terminal_weights.clone(),
+            params: self.params.clone(),
+            input_bounds: self.input_bounds.clone(),
+            state_bounds: self.state_bounds.clone(),
+        }
+    }
+
+    /// Sets stage weight `name` (replacing an earlier value).
+    pub fn set_stage_weight(&mut self, name: &str, weight: f64) {
+        set(&mut self.stage_weights, name, weight);
+    }
+
+    /// The stage weight of `name` this tuning flies: its own, else the model's declared one.
+    pub fn stage_weight(&self, name: &str) -> Result<f64, String> {
+        if let Some((_, w)) = self.stage_weights.iter().rev().find(|(n, _)| n == name) {
+            return Ok(*w);
+        }
+        let names = ModelNames::of(&self.model)?;
+        names
+            .residuals
+            .iter()
+            .position(|r| *r == name)
+            .map(|i| names.residual_weights[i])
+            .ok_or_else(|| format!("{}: no residual `{name}`", self.model))
     }
 
     /// Parses `name=value` overrides: `w.<residual>=<weight>` for a stage
@@ -139,9 +149,9 @@ impl Tuning {
             }
             let number: f64 = value.parse().map_err(|_| format!("--set `{item}`: `{value}` is not a number"))?;
             match key.split_once('.') {
-                Some(("w", name)) => self.stage_weights.push((name.to_string(), number)),
-                Some(("we", name)) => self.terminal_weights.push((name.to_string(), number)),
-                Some(("p", name)) => self.params.push((name.to_string(), number)),
+                Some(("w", name)) => set(&mut self.stage_weights, name, number),
+                Some(("we", name)) => set(&mut self.terminal_weights, name, number),
+                Some(("p", name)) => set(&mut self.params, name, number),
                 _ => return Err(format!("--set `{item}`: key must start with `w.`, `we.` or `p.`, or be `relax`")),
             }
         }
@@ -151,7 +161,7 @@ impl Tuning {
     /// The controller settings of this tuning (names are checked against the
     /// model when the controller is built).
     pub fn settings(&self) -> Result<NmpcSettings, String> {
-        self.builder().build().map_err(|e| format!("{}: {e}", self.model))
+        self.builder().build().map_err(|e| format!("{} ({}): {e}", self.model, self.source))
     }
 
     /// A settings builder holding this tuning, for callers that change more
@@ -170,29 +180,58 @@ impl Tuning {
         for (name, value) in &self.params {
             builder = builder.param(name, *value);
         }
+        for (name, lower, upper) in &self.input_bounds {
+            builder = builder.input_bound(name, *lower, *upper);
+        }
+        for (name, lower, upper) in &self.state_bounds {
+            builder = builder.state_bound(name, *lower, *upper);
+        }
         builder
     }
 
-    /// One line stating the tuning, for reports.
+    /// One line stating the tuning, for reports: the configuration, its file
+    /// and provenance, and every value that differs from the model's
+    /// declared (codegen) defaults.
     pub fn describe(&self) -> String {
-        let mut parts = vec![match self.params_file {
-            Some(file) => format!(
-                "paper horizon, weights (but the stage weights below, from scripts/tuning-sweep) and bounds (codegen defaults); low-level model parameters identified against the plant ({file}, `lolnmpc identify`); body-z drag set to the plant's"
-            ),
-            None => "paper horizon, weights (but the stage weights below, from scripts/tuning-sweep), bounds and model parameters (codegen defaults; body-z drag set to the plant's)".to_string(),
-        }];
-        if let Some(node) = self.integral_relaxation {
-            parts.push(format!("integral relaxation from node {node}"));
+        let mut parts = vec![format!("configuration `{}` ({})", self.config, self.source)];
+        if let Some(first) = self.header.first() {
+            parts.push(first.clone());
         }
+        parts.push(match self.integral_relaxation {
+            Some(node) => format!("integral relaxation from node {node}"),
+            None => "no integral relaxation".to_string(),
+        });
+        let names = ModelNames::of(&self.model).ok();
+        let declared = |list: &[&str], values: &[f64], name: &str| list.iter().position(|n| *n == name).map(|i| values[i]);
+        let mut changed = Vec::new();
         for (name, weight) in &self.stage_weights {
-            parts.push(format!("stage weight {name} = {weight}"));
+            if names.and_then(|n| declared(n.residuals, n.residual_weights, name)) != Some(*weight) {
+                changed.push(format!("stage weight {name} = {weight}"));
+            }
         }
         for (name, weight) in &self.terminal_weights {
-            parts.push(format!("terminal weight {name} = {weight}"));
+            if names.and_then(|n| declared(n.terminal, n.terminal_weights, name)) != Some(*weight) {
+                changed.push(format!("terminal weight {name} = {weight}"));
+            }
         }
         for (name, value) in &self.params {
-            parts.push(format!("param {name} = {value}"));
+            if names.and_then(|n| n.param_default(name)) != Some(*value) {
+                changed.push(format!("param {name} = {value}"));
+            }
+        }
+        if changed.is_empty() {
+            parts.push("weights and parameters as declared in codegen".to_string());
+        } else {
+            parts.push(format!("differs from codegen's declared values in: {}", changed.join(", ")));
         }
         format!("{}: {}", self.model, parts.join("; "))
+    }
+}
+
+/// Sets `name` to `value` in `list`, replacing an earlier entry.
+fn set(list: &mut Vec<(String, f64)>, name: &str, value: f64) {
+    match list.iter_mut().find(|(n, _)| n == name) {
+        Some(entry) => entry.1 = value,
+        None => list.push((name.to_string(), value)),
     }
 }

@@ -1,0 +1,169 @@
+//! `lolnmpc tune`: the fair tuning protocol for one controller (docs/tuning.md):
+//! searches the controller's effort weights on a seeded training set disjoint
+//! from the study and writes `config/tuning/tuned/<model>.toml` with a
+//! provenance header, and the search trace beside the report.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use super::protocol_args::ProtocolArgs;
+use super::CliError;
+use crate::experiment::{
+    config_dir, render_config_file, training_set, tune, Evaluation, Tuning, TuneSpec, LOG10_RANGE, LOG10_STEP,
+    INELIGIBLE_RMSE_M,
+};
+use crate::ident::parse_tuning_file;
+use crate::sim::VehicleConfig;
+
+/// Arguments of `lolnmpc tune`.
+#[derive(clap::Args, Debug)]
+pub struct TuneArgs {
+    /// Controller: any generated model.
+    #[arg(long)]
+    pub model: String,
+    /// Evaluations of the search (each one flight per training trajectory).
+    #[arg(long, default_value_t = 36)]
+    pub budget: usize,
+    /// Seed of the training set and of every training flight.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Training trajectories (alternately Poly and PMM).
+    #[arg(long, default_value_t = 8)]
+    pub trajectories: usize,
+    /// The configuration the search starts from.
+    #[arg(long, default_value = "paper")]
+    pub base: String,
+    /// A parameter file (`[params]`, e.g. `config/tuning/lol.toml` from `lolnmpc identify`) applied to the base.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// Overrides applied to the base (`w.<residual>=`, `we.<residual>=`, `p.<param>=`, `relax=`).
+    #[arg(long = "set")]
+    pub overrides: Vec<String>,
+    /// Vehicle file (default: the paper's vehicle).
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// The configuration file to write (default `config/tuning/tuned/<model>.toml`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// The search trace (Markdown) to write.
+    #[arg(long, default_value = "results/tune")]
+    pub trace_dir: PathBuf,
+    /// The hover before the trajectory and the torque observer.
+    #[command(flatten)]
+    pub protocol: ProtocolArgs,
+}
+
+/// Runs `lolnmpc tune`.
+pub fn run(args: TuneArgs) -> Result<(), CliError> {
+    let started = Instant::now();
+    let vehicle = match &args.vehicle {
+        Some(path) => VehicleConfig::from_file(path)?,
+        None => VehicleConfig::paper(),
+    };
+    let mut base = Tuning::load(&args.base, &args.model)?;
+    if let Some(path) = &args.params {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let overrides: Vec<String> =
+            parse_tuning_file(&path.display().to_string(), &text)?.iter().map(|(n, v)| format!("p.{n}={v}")).collect();
+        base = base.with_overrides(&overrides)?;
+    }
+    base = base.with_overrides(&args.overrides)?;
+    base.settings()?;
+    let training = training_set(args.seed, args.trajectories, &vehicle)?;
+    let protocol = args.protocol.protocol()?;
+    let spec = TuneSpec { base, training: &training, seed: args.seed, budget: args.budget, vehicle: &vehicle, protocol };
+    let outcome = tune(&spec, &|e: &Evaluation, n| {
+        eprintln!("{n:>3}: log10 {:?} -> objective {:.4} m ({} ineligible)", rounded(&e.log10), e.objective, e.ineligible)
+    })?;
+    let minutes = started.elapsed().as_secs_f64() / 60.0;
+    let flights = outcome.trace.len() * training.len();
+    let groups: Vec<String> =
+        outcome.groups.iter().map(|g| format!("{} ({})", g.name, g.residuals.join(", "))).collect();
+
+    let mut trace = format!(
+        "# lolnmpc tune --model {}\n\nGroups: {}. Start: the base configuration `{}` (log10 0); steps {LOG10_STEP}; range [{}, {}]; budget {} evaluations ({} distinct flown, {flights} flights, {minutes:.1} min).\n\nTraining set (seed {}):\n\n",
+        args.model,
+        groups.join("; "),
+        args.base,
+        LOG10_RANGE.0,
+        LOG10_RANGE.1,
+        args.budget,
+        outcome.trace.len(),
+        args.seed
+    );
+    for t in &training {
+        trace.push_str(&format!("- {} ({:.1} s, {} waypoints)\n", t.name, t.trajectory.duration(), t.waypoints.len()));
+    }
+    trace.push_str(&format!(
+        "\n| # | {} | mean RMSE eligible (m) | ineligible | objective (m) |\n|---:|{}---:|---:|---:|\n",
+        outcome.groups.iter().map(|g| format!("log10 {}", g.name)).collect::<Vec<_>>().join(" | "),
+        "---:|".repeat(outcome.groups.len())
+    ));
+    for (i, e) in outcome.trace.iter().enumerate() {
+        let mark = if Some(i) == outcome.best { " **best**" } else { "" };
+        trace.push_str(&format!(
+            "| {}{mark} | {} | {:.4} | {} | {:.4} |\n",
+            i + 1,
+            e.log10.iter().map(|l| format!("{l:.3}")).collect::<Vec<_>>().join(" | "),
+            e.mean_rmse_m,
+            e.ineligible,
+            e.objective
+        ));
+    }
+    let first = &outcome.trace[0];
+    let summary = match outcome.best {
+        Some(i) => {
+            let best = &outcome.trace[i];
+            format!(
+                "best: evaluation {} of {}, log10 multipliers {:?} (groups {}), objective {:.4} m; the base scored {:.4} m ({} ineligible)",
+                i + 1,
+                outcome.trace.len(),
+                rounded(&best.log10),
+                outcome.groups.iter().map(|g| g.name.as_str()).collect::<Vec<_>>().join(", "),
+                best.objective,
+                first.objective,
+                first.ineligible
+            )
+        }
+        None => format!("no eligible candidate (every one had a crashed or unsolved flight, counted {INELIGIBLE_RMSE_M} m): the base is written unchanged"),
+    };
+    trace.push_str(&format!("\n{summary}\n"));
+
+    let command = std::iter::once("lolnmpc".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ");
+    let header = vec![
+        format!("{} as the fair tuning protocol leaves it (docs/tuning.md), written by `lolnmpc tune`.", args.model),
+        format!("Command: {command}"),
+        format!(
+            "Base: configuration `{}`{}{}; searched: the log10 multipliers of the effort groups {}.",
+            args.base,
+            args.params.as_ref().map_or(String::new(), |p| format!(" with the parameters of {}", p.display())),
+            if args.overrides.is_empty() { String::new() } else { format!(" and {}", args.overrides.join(" ")) },
+            groups.join("; ")
+        ),
+        format!(
+            "Training set: {} trajectories from seed {} ({}), flight seed {}; {} evaluations, {flights} flights, {minutes:.1} min.",
+            training.len(),
+            args.seed,
+            training.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(", "),
+            args.seed,
+            outcome.trace.len()
+        ),
+        format!("Result: {summary}."),
+    ];
+    let file = outcome.tuned.to_file(header.clone());
+    let out = args.out.clone().unwrap_or_else(|| config_dir("tuned").join(format!("{}.toml", args.model)));
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    std::fs::write(&out, render_config_file(&header, &args.model, &file))?;
+    std::fs::create_dir_all(&args.trace_dir)?;
+    let trace_path = args.trace_dir.join(format!("{}_trace.md", args.model));
+    std::fs::write(&trace_path, &trace)?;
+    print!("{trace}");
+    eprintln!("wrote {} and {}", out.display(), trace_path.display());
+    Ok(())
+}
+
+fn rounded(values: &[f64]) -> Vec<f64> {
+    values.iter().map(|v| (v * 1000.0).round() / 1000.0).collect()
+}
