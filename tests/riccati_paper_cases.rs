@@ -1,5 +1,6 @@
 //! Equivalence on the paper's three trajectory types: lol and standard, with
-//! the experiments' tuning, track 2 s of the CPC, PMM and Poly figure 8 at
+//! the paper's configuration (`config/tuning/paper`, a fixture that does not
+//! move when the controllers are re-tuned), track 2 s of the CPC, PMM and Poly figure 8 at
 //! 3.5 g (from 30 % of the trajectory on, started on the reference; the
 //! generated model is its own plant, Clarabel at tight tolerances in the
 //! loop). At every tick the same linearisation goes stage-wise to the
@@ -45,7 +46,7 @@ fn fly_case<M: Model>(case: &str, tally: &mut Tally) {
     let vehicle = VehicleConfig::paper();
     let trajectory = case_trajectory(&Case::parse(case).unwrap(), &TrajectorySource::generated(), &vehicle).unwrap();
     let flatness = FlatnessParams::new(vehicle.body.mass_kg).unwrap();
-    let settings = Tuning::load("tuned", M::NAME)
+    let settings = Tuning::load("paper", M::NAME)
         .unwrap()
         .builder()
         .formulation(QpFormulation::PartialCondensing { block_size: 5 })
