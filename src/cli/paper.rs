@@ -222,7 +222,7 @@ const MISMATCHES: &str = "
 - Thrust: plant f = 20.21 w|w| behind an ESC map w_ref = 0.15 + 0.85 u and asymmetric motor lag (48.6 / 54.5 ms);
   models f_max = 17 N (lol, motor_speed), no ESC offset, symmetric first-order lag 50 ms (lol, motor models), none (standard).
 - Drag: plant body drag (0.28, 0.35, 0.70) N s/m plus rotor drag 0.1 |w| per rotor (x, y only); models linear body
-  drag (0.38, 0.47, 0.70): the paper's x, y and the plant's z (the paper NMPC's z, 1.5, made lol's error 2-3x on CPC).
+  drag as their configuration sets it (`paper`: the paper NMPC's (0.38, 0.47, 1.5); `tuned`: the plant's z, 0.70).
 - Low-level controller: plant PX4 rate PID with D term, filters, integrator limits and airmode-2 mixer;
   lol models a PI loop without D or filters; the other models assume the body rates follow the command.
 - Sensing: noise as configured in the vehicle file, rotor speeds from 65 Hz RPM telemetry.
