@@ -75,7 +75,7 @@ pub struct TuneSpec<'a> {
     pub training: &'a [TrainingTrajectory],
     /// Flight seed of each training flight (the same for every candidate and controller).
     pub seed: u64,
-    /// Evaluations (each one flight per training trajectory).
+    /// Candidates flown at most (each one flight per training trajectory).
     pub budget: usize,
     /// The vehicle.
     pub vehicle: &'a VehicleConfig,
@@ -157,7 +157,8 @@ fn evaluate(spec: &TuneSpec, tuning: &Tuning, log10: Vec<f64>) -> Result<Evaluat
     })
 }
 
-/// Runs the search; `progress` is called after each evaluation.
+/// Runs the search; `progress` is called after each evaluation. At most
+/// `budget` candidates are flown (a point seen before is not flown again).
 pub fn tune(spec: &TuneSpec, progress: &dyn Fn(&Evaluation, usize)) -> Result<TuneOutcome, String> {
     let groups = search_groups(&spec.base.model)?;
     if groups.is_empty() {
@@ -170,15 +171,23 @@ pub fn tune(spec: &TuneSpec, progress: &dyn Fn(&Evaluation, usize)) -> Result<Tu
     let mut trace: Vec<Evaluation> = Vec::new();
     let start = vec![0.0; groups.len()];
     let step = vec![LOG10_STEP; groups.len()];
-    minimise(
-        |x| -> Result<f64, String> {
+    // The simplex may ask for more points within an iteration than the budget
+    // has left: the search stops at the first point past the budget.
+    enum Stop {
+        Budget,
+        Failed(String),
+    }
+    let searched = minimise(
+        |x| -> Result<f64, Stop> {
             let log10 = clamp(x);
             // Outside the range the simplex sees the clamped point's objective plus the distance, so it comes back.
             let outside: f64 = x.iter().zip(&log10).map(|(a, b)| (a - b).abs()).sum();
             let evaluation = match trace.iter().find(|e| e.log10 == log10) {
                 Some(seen) => seen.clone(),
+                None if trace.len() >= spec.budget => return Err(Stop::Budget),
                 None => {
-                    let e = evaluate(spec, &candidate(&spec.base, &groups, &log10)?, log10)?;
+                    let tuning = candidate(&spec.base, &groups, &log10).map_err(Stop::Failed)?;
+                    let e = evaluate(spec, &tuning, log10).map_err(Stop::Failed)?;
                     trace.push(e.clone());
                     progress(&e, trace.len());
                     e
@@ -190,7 +199,10 @@ pub fn tune(spec: &TuneSpec, progress: &dyn Fn(&Evaluation, usize)) -> Result<Tu
         &step,
         1e-5,
         spec.budget,
-    )?;
+    );
+    if let Err(Stop::Failed(message)) = searched {
+        return Err(message);
+    }
     let best = trace
         .iter()
         .enumerate()
