@@ -195,7 +195,7 @@ impl Tuning {
     pub fn describe(&self) -> String {
         let mut parts = vec![format!("configuration `{}` ({})", self.config, self.source)];
         if let Some(first) = self.header.first() {
-            parts.push(first.clone());
+            parts.push(first.trim_end_matches('.').to_string());
         }
         parts.push(match self.integral_relaxation {
             Some(node) => format!("integral relaxation from node {node}"),
