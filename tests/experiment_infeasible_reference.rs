@@ -163,7 +163,7 @@ fn both_controllers_lag_the_stretch_without_flipping_and_recover() {
             protocol: FlightProtocol::default(),
             crash: CrashLimits::default(),
         };
-        let log = fly_model(model, &spec, &Tuning::paper(model).settings().unwrap()).unwrap();
+        let log = fly_model(model, &spec, &Tuning::load("tuned", model).unwrap().settings().unwrap()).unwrap();
         assert!(log.crash.is_none(), "{model}: {:?}", log.crash);
         let max_tilt = log.ticks.iter().map(|t| tilt_deg(&t.attitude)).fold(0.0, f64::max);
         let error = |t: &lolnmpc::experiment::TickRecord| (t.position - t.reference_position).norm();

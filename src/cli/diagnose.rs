@@ -31,7 +31,7 @@ use crate::traj::{read_trajectory, Trajectory};
 /// Which low-level parameters lol flies with.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum LolParams {
-    /// The experiments' tuning (the identified config/tuning/lol.toml).
+    /// The experiments' tuning (the `tuned` configuration, config/tuning/tuned/).
     Identified,
     /// The paper's NMPC values (the codegen defaults: PI, no D, torque gains 1).
     Paper,
@@ -87,7 +87,7 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
     let lol_overrides = [lol_param_overrides(args.lol_params, &vehicle)?, args.set_lol.clone()].concat();
     let mut logs = Vec::new();
     for (model, overrides) in [("standard", &args.set_standard), ("lol", &lol_overrides)] {
-        let tuning = Tuning::paper(model).with_overrides(overrides)?;
+        let tuning = Tuning::load("tuned", model)?.with_overrides(overrides)?;
         let spec = FlightSpec {
             vehicle: &vehicle,
             faults: &Default::default(),
@@ -152,7 +152,7 @@ fn lol_param_overrides(choice: LolParams, vehicle: &VehicleConfig) -> Result<Vec
         ),
         LolParams::Px4 => {
             let mut params = Lol::PARAM_DEFAULTS.to_vec();
-            for (name, value) in &Tuning::paper(Lol::NAME).params {
+            for (name, value) in &Tuning::load("tuned", Lol::NAME)?.params {
                 params[lol_param_index(name)?] = *value;
             }
             as_set(px4_mapped_overrides(vehicle, &params)?)

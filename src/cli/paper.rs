@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use super::config_arg::config_names;
 use super::step_response::{step_series, Axis};
 use super::protocol_args::ProtocolArgs;
 use super::CliError;
@@ -44,7 +45,14 @@ pub struct PaperArgs {
     /// Fault scenario every flight suffers (see `lolnmpc robustness --list`).
     #[arg(long, default_value = "nominal")]
     pub scenario: String,
-    /// Output folder: flight logs, summary.json, report.md, plots/.
+    /// Controller configuration (`config/tuning/<config>/<model>.toml`):
+    /// `paper`, `tuned`, `both` (one table each, side by side in the report)
+    /// or a folder of configuration files.
+    #[arg(long, default_value = "both")]
+    pub config: String,
+    /// Output folder: flight logs, summary.json, report.md, plots/ (one
+    /// `<config>/` subfolder of flights/ and plots/ per configuration when
+    /// there are several).
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
     /// The hover before the trajectory and the torque observer.
@@ -68,83 +76,119 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
         models.extend(["motor_speed".to_string(), "motor_force".to_string()]);
     }
     let scenario = Scenario::from_name(&args.scenario).map_err(|e| format!("--scenario: {e}"))?;
-    let ours = StudySpec {
-        scenario,
-        cases: cases.clone(),
-        controllers: models.iter().map(|m| Tuning::paper(m)).collect(),
-        seeds: args.seeds,
-        source: TrajectorySource::generated(),
-        vehicle,
-        log_dir: Some(args.out.join("flights")),
-        protocol: args.protocol.protocol()?,
-    };
-    let paper = paper_files_study(&args, &ours)?;
+    let configs = config_names(&args.config);
+    let several = configs.len() > 1;
+    let sub = |dir: &str, config: &str| if several { args.out.join(dir).join(config) } else { args.out.join(dir) };
+    let protocol = args.protocol.protocol()?;
+    let mut studies = Vec::new();
+    for config in &configs {
+        let ours = StudySpec {
+            scenario,
+            cases: cases.clone(),
+            controllers: models.iter().map(|m| Tuning::load(config, m)).collect::<Result<_, _>>()?,
+            seeds: args.seeds,
+            source: TrajectorySource::generated(),
+            vehicle: vehicle.clone(),
+            log_dir: Some(sub("flights", config)),
+            protocol,
+        };
+        let paper = paper_files_study(&args, &ours)?;
+        studies.push((config.clone(), ours, paper));
+    }
     let flights = |spec: &StudySpec| spec.cases.len() * spec.controllers.len() * spec.seeds as usize;
-    let ours_flights = flights(&ours);
-    let bar = ProgressBar::new((ours_flights + paper.as_ref().map_or(0, |p| flights(&p.spec))) as u64);
+    let total: usize = studies.iter().map(|(_, ours, paper)| flights(ours) + paper.as_ref().map_or(0, |p| flights(&p.spec))).sum();
+    let bar = ProgressBar::new(total as u64);
     bar.set_style(
         ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} flights ({eta} left)")
             .map_err(|e| e.to_string())?,
     );
-    let results = run_study(&ours, &|done, _| bar.set_position(done as u64))?;
-    let paper_results = match &paper {
-        Some(p) => run_study(&p.spec, &|done, _| bar.set_position((ours_flights + done) as u64))?,
-        None => Vec::new(),
-    };
+    let mut flown = Vec::new();
+    let mut offset = 0;
+    for (_, ours, paper) in &studies {
+        let results = run_study(ours, &|done, _| bar.set_position((offset + done) as u64))?;
+        offset += flights(ours);
+        let paper_results = match paper {
+            Some(p) => run_study(&p.spec, &|done, _| bar.set_position((offset + done) as u64))?,
+            None => Vec::new(),
+        };
+        offset += paper.as_ref().map_or(0, |p| flights(&p.spec));
+        flown.push((results, paper_results));
+    }
     bar.finish_and_clear();
 
+    let first_paper = studies[0].2.as_ref();
     let mut report = String::new();
     report.push_str(&format!(
-        "# lolnmpc paper study\n\nTrajectories: ours, {}; the paper's own files: {}. Seeds per case: {}. Plant: the paper's vehicle under the PX4 1.13-style low-level controller (src/sim). Scenario: {scenario} ({}). Protocol: {}.\n\n",
-        ours.source.label(),
-        paper.as_ref().map_or_else(|| paper_files_absent(&args), |p| p.description()),
+        "# lolnmpc paper study\n\nTrajectories: ours, {}; the paper's own files: {}. Seeds per case: {}. Plant: the paper's vehicle under PX4 v1.13.3's low-level controller (src/sim). Scenario: {scenario} ({}). Protocol: {protocol}. Configurations: {}.\n\n",
+        TrajectorySource::generated().label(),
+        first_paper.map_or_else(|| paper_files_absent(&args), |p| p.description()),
         args.seeds,
         scenario.description(),
-        ours.protocol
+        configs.join(", ")
     ));
-    report.push_str("## RMSE of position (m), mean ± std over seeds: our trajectories\n\n");
-    report.push_str(&markdown_table(&results, &cases, "standard", &models[1..]));
-    if let Some(p) = &paper {
-        report.push_str("\n## RMSE of position (m), mean ± std over seeds: the paper's own trajectory files\n\n");
-        report.push_str(
-            "Each file `<type>_<shape>_<drag|nodrag>_<n>g.csv` flies as the Table I case it was planned for; the paper columns are its Table I.\n\n",
-        );
-        report.push_str(&markdown_table(&paper_results, &p.spec.cases, "standard", &models[1..]));
-    }
-    let all: Vec<FlightResult> = results.iter().chain(&paper_results).cloned().collect();
-    report.push_str("\n## Compute time per tick and robustness (every flight)\n\n");
-    report.push_str(&compute_table(&all, &models));
-    report.push_str("\n## Tuning\n\n");
-    for tuning in &ours.controllers {
-        report.push_str(&format!("- {}\n", tuning.describe()));
+    let mut every_flight = Vec::new();
+    let mut summaries = serde_json::Map::new();
+    for ((config, ours, paper), (results, paper_results)) in studies.iter().zip(&flown) {
+        let title = if several { format!(", configuration `{config}`") } else { String::new() };
+        report.push_str(&format!("## RMSE of position (m), mean ± std over seeds: our trajectories{title}\n\n"));
+        report.push_str(&markdown_table(results, &cases, "standard", &models[1..]));
+        if let Some(p) = paper {
+            report.push_str(&format!(
+                "\n## RMSE of position (m), mean ± std over seeds: the paper's own trajectory files{title}\n\n"
+            ));
+            report.push_str(
+                "Each file `<type>_<shape>_<drag|nodrag>_<n>g.csv` flies as the Table I case it was planned for; the paper columns are its Table I.\n\n",
+            );
+            report.push_str(&markdown_table(paper_results, &p.spec.cases, "standard", &models[1..]));
+        }
+        let all: Vec<FlightResult> = results.iter().chain(paper_results).cloned().collect();
+        report.push_str(&format!("\n## Compute time per tick and robustness (every flight){title}\n\n"));
+        report.push_str(&compute_table(&all, &models));
+        report.push_str(&format!("\n## Tuning{title}\n\n"));
+        for tuning in &ours.controllers {
+            report.push_str(&format!("- {}\n", tuning.describe()));
+        }
+        report.push('\n');
+        let mut summary = summary_json(results);
+        summary["table"] = table_json(results, &cases, &models);
+        if let Some(p) = paper {
+            let mut files = summary_json(paper_results);
+            files["dir"] = p.dir.display().to_string().into();
+            files["missing_cases"] = p.missing.iter().map(Case::name).collect::<Vec<_>>().into();
+            files["table"] = table_json(paper_results, &p.spec.cases, &models);
+            summary["paper_files"] = files;
+        }
+        summaries.insert(config.clone(), summary);
+        every_flight.push((config.clone(), all));
     }
     report.push_str(MISMATCHES);
     print!("{report}");
     std::fs::create_dir_all(&args.out)?;
     std::fs::write(args.out.join("report.md"), &report)?;
-    let mut summary = summary_json(&results);
-    summary["table"] = table_json(&results, &cases, &models);
-    if let Some(p) = &paper {
-        let mut files = summary_json(&paper_results);
-        files["dir"] = p.dir.display().to_string().into();
-        files["missing_cases"] = p.missing.iter().map(Case::name).collect::<Vec<_>>().into();
-        files["table"] = table_json(&paper_results, &p.spec.cases, &models);
-        summary["paper_files"] = files;
-    }
+    let summary = if several { serde_json::Value::Object(summaries) } else { summaries.into_iter().next().map(|(_, s)| s).unwrap_or_default() };
     std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&summary)?)?;
     let started = std::time::Instant::now();
-    let plots = args.out.join("plots");
-    write_case_plots(&plots, &results, &cases, &models)?;
-    if let Some(p) = &paper {
-        write_case_plots(&plots.join("paper_files"), &paper_results, &p.spec.cases, &models)?;
+    for ((config, ours, paper), (results, paper_results)) in studies.iter().zip(&flown) {
+        let plots = sub("plots", config);
+        write_case_plots(&plots, results, &cases, &models)?;
+        if let Some(p) = paper {
+            write_case_plots(&plots.join("paper_files"), paper_results, &p.spec.cases, &models)?;
+        }
+        write_study_plots(&plots, results, &models, &ours.vehicle)?;
     }
-    write_study_plots(&plots, &results, &models, &ours.vehicle)?;
     eprintln!(
-        "wrote {}/report.md, summary.json, flights/ and plots/ (plots took {:.2} s)",
+        "wrote {}/report.md, summary.json{}, flights/ and plots/ (plots took {:.2} s)",
         args.out.display(),
+        if several { " (one object per configuration)" } else { "" },
         started.elapsed().as_secs_f64()
     );
-    check_invariants(&all).map_err(Into::into)
+    let broken: Vec<String> =
+        every_flight.iter().filter_map(|(c, all)| check_invariants(all).err().map(|e| format!("{c}: {e}"))).collect();
+    if broken.is_empty() {
+        Ok(())
+    } else {
+        Err(broken.join("\n").into())
+    }
 }
 
 /// The study on the paper's own files: the requested cases whose file the folder holds.
@@ -187,7 +231,7 @@ fn paper_files_study(args: &PaperArgs, ours: &StudySpec) -> Result<Option<PaperF
         let names: Vec<String> = missing.iter().map(Case::paper_file_name).collect();
         return Err(format!("--paper-trajectories: {}: none of {} found", dir.display(), names.join(", ")).into());
     }
-    let spec = StudySpec { cases, source, log_dir: Some(args.out.join("flights").join("paper_files")), ..ours.clone() };
+    let spec = StudySpec { cases, source, log_dir: ours.log_dir.as_ref().map(|dir| dir.join("paper_files")), ..ours.clone() };
     Ok(Some(PaperFilesStudy { spec, dir, missing }))
 }
 
@@ -268,7 +312,7 @@ const MISMATCHES: &str = "
 - Thrust: plant f = 20.21 w|w| behind an ESC map w_ref = 0.15 + 0.85 u and asymmetric motor lag (48.6 / 54.5 ms);
   models f_max = 17 N (lol, motor_speed), no ESC offset, symmetric first-order lag 50 ms (lol, motor models), none (standard).
 - Drag: plant body drag (0.28, 0.35, 0.70) N s/m plus rotor drag 0.1 |w| per rotor (x, y only); models linear body
-  drag (0.38, 0.47, 0.70): the paper's x, y and the plant's z (the paper NMPC's z, 1.5, made lol's error 2-3x on CPC).
+  drag as their configuration sets it (`paper`: the paper NMPC's (0.38, 0.47, 1.5); `tuned`: the plant's z, 0.70).
 - Low-level controller: plant PX4 rate PID with D term, filters, integrator limits and airmode-2 mixer;
   lol models a PI loop without D or filters; the other models assume the body rates follow the command.
 - Sensing: noise as configured in the vehicle file, rotor speeds from 65 Hz RPM telemetry.

@@ -101,7 +101,7 @@ pub(crate) fn param_sets(config: &VehicleConfig) -> Result<Vec<ParamSet>, CliErr
     }
     Ok(vec![
         ParamSet { label: "paper", source: "the paper's NMPC: codegen defaults (PI, no D, torque gains 1)", params: paper },
-        ParamSet { label: "identified", source: "the experiments' tuning: config/tuning/lol.toml (`lolnmpc identify`)", params: flown_lol_params()? },
+        ParamSet { label: "identified", source: "the experiments' tuning: config/tuning/tuned/lol.toml (`lolnmpc identify`, `lolnmpc tune`)", params: flown_lol_params()? },
         ParamSet { label: "px4", source: "PX4's P, I, D of the vehicle file, torque gains from its ESC, thrust law and arms", params: px4 },
         ParamSet { label: "px4_no_d", source: "as px4 with kd = 0", params: px4_no_d },
     ])
@@ -127,11 +127,11 @@ struct Row {
 }
 
 /// The lol model parameters as the experiments fly them: the codegen
-/// defaults with the overrides of [`Tuning::paper`] (the identified
-/// `config/tuning/lol.toml`).
+/// defaults with the overrides of the `tuned` configuration (the identified
+/// parameters, `config/tuning/tuned/lol.toml`).
 fn flown_lol_params() -> Result<Vec<f64>, CliError> {
     let mut params = Lol::PARAM_DEFAULTS.to_vec();
-    for (name, value) in Tuning::paper(Lol::NAME).params {
+    for (name, value) in Tuning::load("tuned", Lol::NAME)?.params {
         params[lol_param_index(&name)?] = value;
     }
     Ok(params)
