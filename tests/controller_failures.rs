@@ -1,12 +1,16 @@
-//! Failure injection: NaN measurements, an infeasible bound set and a 1 us
-//! time limit never produce a non-finite or out-of-bounds command, and the
-//! status and the statistics say which fallback was taken.
+//! Failure injection: NaN measurements, an infeasible bound set, a 1 us
+//! time limit and absurd model parameters never produce a non-finite or
+//! out-of-bounds command, and the status and the statistics say which
+//! fallback was taken.
 
 mod common;
 
+use common::closed_loop::{hover_reference, hover_state};
 use common::linear_model::{reference_window, BoundedLinear};
 use lolnmpc::controller::{Failure, Nmpc, NmpcSettings, TickOutput, TickStatus};
-use lolnmpc::models::Model;
+use lolnmpc::models::lol::Lol;
+use lolnmpc::models::standard::Standard;
+use lolnmpc::models::{Model, NREF};
 use lolnmpc::qp::{QpStatus, SolverSettings};
 
 const N: usize = 8;
@@ -114,4 +118,87 @@ fn wrong_lengths_are_errors_not_statuses() {
     let e = c.tick(&[0.0; 3], &refs()[1..], 0.01).unwrap_err();
     assert_eq!(e.argument, "reference");
     assert_eq!(c.stats().ticks, 0);
+}
+
+/// The collective thrust range (N) of `M`'s command over its input bounds
+/// with `f_max`, from the models' declared command laws (README, "The
+/// models"): standard sum(f), lol 4 f_max t_c^2.
+fn declared_collective_range<M: Model>(f_max: f64) -> (f64, f64) {
+    let b = M::INPUT_BOUNDS;
+    match M::NAME {
+        "standard" => (b.iter().map(|b| b.lower).sum(), b.iter().map(|b| b.upper).sum()),
+        "lol" => (4.0 * f_max * b[0].lower.powi(2), 4.0 * f_max * b[0].upper.powi(2)),
+        other => panic!("no declared command law for {other}"),
+    }
+}
+
+/// Ticks `M` with the parameter `overrides` at hover for 30 ticks: every
+/// command is finite, its collective within the declared range and its rates
+/// within the body-rate bounds (6, 6, 3 rad/s); returns the statuses.
+fn absurd_params_keep_the_command_in_bounds<M: Model>(overrides: &[(&str, f64)]) -> Vec<TickStatus> {
+    let mut builder = NmpcSettings::builder();
+    for &(name, value) in overrides {
+        builder = builder.param(name, value);
+    }
+    let mut nmpc = Nmpc::<M>::new(&builder.build().unwrap()).unwrap();
+    let f_max = overrides.iter().find(|(n, _)| *n == "f_max").map_or(17.0, |&(_, v)| v);
+    let (lower, upper) = declared_collective_range::<M>(f_max);
+    let x = hover_state::<M>([0.0, 0.0, 1.0]);
+    let r: Vec<f64> = (0..=nmpc.config().horizon()).flat_map(|_| hover_reference::<M>([0.0, 0.0, 1.0])).collect();
+    assert_eq!(r.len() % NREF, 0);
+    let tolerance = 1e-9 * (1.0 + upper);
+    let mut statuses = Vec::new();
+    for _ in 0..30 {
+        let out = nmpc.tick(&x, &r, 0.01).unwrap();
+        let c = out.command;
+        assert!(c.iter().all(|v| v.is_finite()), "{} {overrides:?}: {out:?}", M::NAME);
+        assert!(c[0] >= lower - tolerance && c[0] <= upper + tolerance, "{} {overrides:?}: collective outside [{lower}, {upper}]: {out:?}", M::NAME);
+        assert!(c[1].abs() <= 6.0 + 1e-9 && c[2].abs() <= 6.0 + 1e-9 && c[3].abs() <= 3.0 + 1e-9, "{} {overrides:?}: {out:?}", M::NAME);
+        statuses.push(out.status);
+    }
+    statuses
+}
+
+#[test]
+fn a_one_nanogram_vehicle_gets_the_safe_command_at_the_collective_floor() {
+    // Was: the safe command's hover thrust 1e-8 N, below the 2 N the input
+    // bounds allow (the plant's throttle -0.176).
+    for statuses in [
+        absurd_params_keep_the_command_in_bounds::<Lol>(&[("mass", 1e-9)]),
+        absurd_params_keep_the_command_in_bounds::<Standard>(&[("mass", 1e-9)]),
+    ] {
+        assert!(statuses.iter().all(|s| s.is_solved() || matches!(s, TickStatus::PreviousPlan(_) | TickStatus::SafeCommand(_))));
+    }
+    let nmpc = Nmpc::<Lol>::new(&NmpcSettings::builder().param("mass", 1e-9).build().unwrap()).unwrap();
+    let (lower, _) = declared_collective_range::<Lol>(17.0);
+    assert!((nmpc.safe_command()[0] - lower).abs() < 1e-12, "{:?}", nmpc.safe_command());
+    assert_eq!(nmpc.safe_command()[1..], [0.0; 3]);
+}
+
+#[test]
+fn absurd_thrusts_gains_and_inertias_never_give_an_out_of_range_command() {
+    for overrides in [
+        &[("f_max", 1e9)][..],
+        &[("kp_x", 1e9)],
+        &[("mass", 1e6)],
+        &[("inertia_x", 1e-12), ("inertia_y", 1e-12)],
+        &[("k_mot", 1e-9)],
+        &[("gravity", 1e-9)],
+    ] {
+        absurd_params_keep_the_command_in_bounds::<Lol>(overrides);
+    }
+    for overrides in [&[("mass", 1e6)][..], &[("inertia_z", 1e-12)], &[("gravity", 1e4)]] {
+        absurd_params_keep_the_command_in_bounds::<Standard>(overrides);
+    }
+}
+
+#[test]
+fn a_command_law_without_a_finite_range_is_a_settings_error() {
+    // 4 f_max t_c^2 overflows at the upper bound of t_c.
+    let e = Nmpc::<Lol>::new(&NmpcSettings::builder().param("f_max", 1e308).build().unwrap()).err().unwrap().to_string();
+    assert!(e.starts_with("invalid NMPC setting `param`: found a collective thrust range ["), "{e}");
+    assert!(
+        e.ends_with(", inf] N over the input bounds, expected parameters giving a finite, non-negative collective thrust range"),
+        "{e}"
+    );
 }

@@ -80,7 +80,7 @@ pub fn vehicle_toml(data: &[u8]) -> Result<(), String> {
 /// The controller tuning TOML loader (`lolnmpc::ident::parse_tuning_file`,
 /// how `Tuning::paper` reads `config/tuning/*.toml`); the parameters replace
 /// the shipped lol file's, the controller is built and ticks once at hover,
-/// and its command must be finite.
+/// and its command must be finite with its collective in range.
 pub fn tuning_toml(data: &[u8]) -> Result<(), String> {
     let params = lolnmpc::ident::parse_tuning_file(LABEL, text(data)?)?;
     let tuning = Tuning { params, params_file: None, ..Tuning::paper("lol") };
@@ -98,6 +98,7 @@ pub fn tuning_toml(data: &[u8]) -> Result<(), String> {
     let reference = row.repeat(settings.grid().node_times().len());
     let out = nmpc.tick(&x, &reference, 0.0).map_err(|e| e.to_string())?;
     assert!(out.command.iter().all(|c| c.is_finite()), "non-finite command {out:?}");
+    assert!(nmpc.collective_range().contains(out.command[0]), "collective outside {:?}: {out:?}", nmpc.collective_range());
     Ok(())
 }
 

@@ -10,6 +10,7 @@
 //!   command = M::command(x_0, u_0, x_1, p)
 //! ```
 
+mod command_bounds;
 mod disturbance;
 mod error;
 mod nmpc;

@@ -2,11 +2,12 @@
 
 use std::marker::PhantomData;
 
-use crate::models::{Model, NCMD};
+use crate::models::{Bound, Model, NCMD};
 use crate::ocp::{stage_qp, LineariseWork, OcpConfig, OcpData, QpAssembler, QpFormulation};
 use crate::qp::riccati::{OcpQp, RiccatiSolver};
 use crate::qp::{ClarabelBackend, QpBackend, QpProblem};
 
+use super::command_bounds::collective_range;
 use super::plan::Plan;
 use super::resolve::{hover_command, resolve};
 use super::{NmpcError, NmpcSettings, TickStats};
@@ -31,6 +32,8 @@ pub struct Nmpc<M: Model, B: QpBackend = ClarabelBackend> {
     pub(crate) dx: Vec<f64>,
     pub(crate) du: Vec<f64>,
     pub(crate) safe_command: [f64; NCMD],
+    /// The collective thrust range of the command (N), from the input bounds.
+    pub(crate) collective: Bound,
     pub(crate) stats: TickStats,
     /// Indices of the `dist_torque_{x,y,z}` parameters, if the model has them.
     pub(crate) torque_params: Option<[usize; 3]>,
@@ -42,7 +45,9 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
     /// QP structure and the solver are set up.
     pub fn new(settings: &NmpcSettings) -> Result<Self, NmpcError> {
         let cfg = resolve::<M>(settings)?;
-        let safe_command = hover_command::<M>(&cfg.params)?;
+        let collective = collective_range::<M>(&cfg)?;
+        let mut safe_command = hover_command::<M>(&cfg.params)?;
+        safe_command[0] = safe_command[0].clamp(collective.lower, collective.upper);
         let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
         let assembler = QpAssembler::new(&cfg);
         let qp = assembler.problem();
@@ -68,6 +73,7 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
             dx: vec![0.0; (n + 1) * nx],
             du: vec![0.0; n * nu],
             safe_command,
+            collective,
             stats: TickStats::default(),
             torque_params: torque_param_indices::<M>(),
             model: PhantomData,
@@ -101,9 +107,16 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
         &self.stats
     }
 
-    /// The command sent when no plan can be used: `[mass * gravity, 0, 0, 0]`.
+    /// The command sent when no plan can be used: `[mass * gravity, 0, 0, 0]`,
+    /// the hover thrust held within [`Nmpc::collective_range`].
     pub fn safe_command(&self) -> [f64; NCMD] {
         self.safe_command
+    }
+
+    /// The collective thrust range (N) of every command the tick returns: the
+    /// model's command at its input lower and upper bounds.
+    pub fn collective_range(&self) -> Bound {
+        self.collective
     }
 
     /// The QP handed to the solver at the last tick (for inspection and tests); under

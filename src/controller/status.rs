@@ -19,7 +19,8 @@ pub enum Failure {
     Solver(QpStatus),
     /// The QP solution held a non-finite number.
     NonFiniteSolution,
-    /// The planned first input or node-1 state left its bounds by more than the tolerance.
+    /// The planned first input or node-1 state left its bounds by more than the
+    /// tolerance, or the command's collective thrust left its range.
     OutOfBounds,
     /// The model's command function returned a non-finite value.
     NonFiniteCommand,
@@ -35,7 +36,8 @@ pub enum TickStatus {
     /// Fallback 1: the command comes from the previous plan, shifted to now.
     PreviousPlan(Failure),
     /// Fallback 2: no usable plan; the safe command (hover thrust from the `mass`
-    /// and `gravity` parameters, zero body rates) was sent and the plan dropped.
+    /// and `gravity` parameters within the collective range, zero body rates)
+    /// was sent and the plan dropped.
     SafeCommand(Failure),
 }
 

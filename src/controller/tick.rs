@@ -7,6 +7,7 @@ use crate::models::{Bound, DimensionError, Model, NCMD, NREF};
 use crate::ocp::{dense::all_finite, linearise, with_stage_qp, OcpConfig};
 use crate::qp::QpBackend;
 
+use super::command_bounds::project_collective;
 use super::nmpc::Nmpc;
 use super::plan::{normalise_quaternions, shift};
 use super::{Failure, TickOutput, TickStatus, TickTiming};
@@ -126,6 +127,9 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
         if !(ok && all_finite(&command)) {
             return Ok(self.fall_back(Failure::NonFiniteCommand, x_measured, start, timing, iterations));
         }
+        if !project_collective(&mut command, &self.collective, BOUND_TOLERANCE) {
+            return Ok(self.fall_back(Failure::OutOfBounds, x_measured, start, timing, iterations));
+        }
         self.plan.valid = true;
         let status = if outcome.status == crate::qp::QpStatus::Solved { TickStatus::Solved } else { TickStatus::AlmostSolved };
         self.stats.record(status);
@@ -147,6 +151,7 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
             if in_bounds
                 && M::command(x0, &self.guess.us[..nu], x1, &self.cfg.params, &mut command).is_ok()
                 && all_finite(&command)
+                && project_collective(&mut command, &self.collective, BOUND_TOLERANCE)
             {
                 status = TickStatus::PreviousPlan(failure);
             }
