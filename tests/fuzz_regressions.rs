@@ -40,14 +40,39 @@ fn a_trajectory_file_longer_than_an_hour_is_rejected_at_the_row() {
 #[test]
 fn a_trajectory_file_whose_duration_overflows_is_rejected_at_the_row() {
     // Was: accepted with an infinite duration (t from -1e308 to 1e308), which
-    // made every interpolated sample NaN.
+    // made every interpolated sample NaN; now its first time is out of range.
     assert_eq!(
         rejection(entries::traj_csv, "traj_csv", "duration_overflows.csv"),
-        format!(
-            "fuzz-input:3:1: found time {}, inf s after the first row's {}, expected a trajectory of at most 3600 s",
-            1e308, -1e308
-        )
+        "fuzz-input:2:1: found t = -1e308, expected |t| <= 1000000 s (the physical range of a quadrotor's reference)"
     );
+}
+
+#[test]
+fn a_position_of_1e308_is_rejected_at_its_row_and_column() {
+    // Was: accepted; `traj plot` and `fly` then hung on the infinite plot range.
+    assert_eq!(
+        rejection(entries::traj_csv, "traj_csv", "position_1e308.csv"),
+        "fuzz-input:2:2: found p_x = -1e308, expected |p_x| <= 10000 m (the physical range of a quadrotor's reference)"
+    );
+}
+
+#[test]
+fn a_pmm_acceleration_of_1e9_is_rejected_at_its_row_and_column() {
+    // Was: accepted; the reference asked for 1e8 g.
+    assert_eq!(
+        rejection(entries::traj_csv, "traj_csv", "pmm_acceleration_1e9.csv"),
+        "fuzz-input:2:8: found a_x = 1e9, expected |a_x| <= 200 m/s^2 (the physical range of a quadrotor's reference)"
+    );
+}
+
+#[test]
+fn a_native_file_with_a_byte_order_mark_is_read() {
+    // Was: the header was read as data ("found `\u{feff}t`, expected a number").
+    let data = input("traj_csv", "native_with_bom.csv");
+    assert_eq!(entries::traj_csv(&data), Ok(()));
+    let (traj, format) = parse_trajectory(Path::new("f.csv"), std::str::from_utf8(&data).unwrap()).unwrap();
+    assert_eq!(format, TrajFormat::Native);
+    assert_eq!(traj.samples()[1].p, Vector3::new(1.0, 0.0, 1.0));
 }
 
 #[test]
@@ -112,7 +137,7 @@ fn a_vehicle_latency_of_1e12_s_is_rejected() {
     // 1e15 of them (an allocation of 2.9 PB).
     assert_eq!(
         rejection(entries::vehicle_toml, "vehicle_toml", "latency_1e12_s.toml"),
-        "fuzz-input: sensing.latency_s = 1000000000000: expected a value in [0, 1]"
+        "fuzz-input:85: sensing.latency_s = 1000000000000: expected a value in [0, 1]"
     );
 }
 
@@ -122,25 +147,27 @@ fn a_physics_rate_of_1e12_hz_is_rejected() {
     // refused every time step ("a positive whole multiple of the physics step 0 s").
     assert_eq!(
         rejection(entries::vehicle_toml, "vehicle_toml", "physics_rate_1e12_hz.toml"),
-        "fuzz-input: simulation.physics_rate_hz = 1000000000000: expected a value in [1000, 1000000]"
+        "fuzz-input:8: simulation.physics_rate_hz = 1000000000000: expected a value in [1000, 1000000]"
     );
 }
 
 #[test]
-fn a_tuning_file_with_a_negative_mass_is_rejected_by_the_controller() {
-    // Was: accepted; the controller flew a model of mass -1.21 kg.
+fn a_tuning_file_with_a_negative_mass_is_rejected_at_its_line() {
+    // Was: accepted; the controller flew a model of mass -1.21 kg (then:
+    // rejected by the controller, without the line).
     assert_eq!(
         rejection(entries::tuning_toml, "tuning_toml", "negative_mass.toml"),
-        "invalid NMPC setting `param.mass`: found -1.21 kg, expected a value > 0"
+        "fuzz-input:2: params.mass = -1.21: expected a value in [0.01, 100] kg"
     );
 }
 
 #[test]
-fn a_tuning_file_with_a_zero_inertia_is_rejected_by_the_controller() {
-    // Was: accepted; the model's angular acceleration divides by it.
+fn a_tuning_file_with_a_zero_inertia_is_rejected_at_its_line() {
+    // Was: accepted; the model's angular acceleration divides by it (then:
+    // rejected by the controller, without the line).
     assert_eq!(
         rejection(entries::tuning_toml, "tuning_toml", "zero_inertia.toml"),
-        "invalid NMPC setting `param.inertia_z`: found 0 kg m^2, expected a value > 0"
+        "fuzz-input:2: params.inertia_z = 0: expected a value in [0.000001, 100] kg m^2"
     );
 }
 
@@ -160,6 +187,34 @@ fn a_rate_loop_of_1e_6_hz_is_rejected() {
     // period was then 1e6 s, 1e12 physics steps.
     assert_eq!(
         rejection(entries::vehicle_toml, "vehicle_toml", "rate_loop_1e-6_hz.toml"),
-        "fuzz-input: px4.rate_loop_hz = 0.000001: expected a value in [50, 1000000]"
+        "fuzz-input:48: px4.rate_loop_hz = 0.000001: expected a value in [50, 1000000]"
+    );
+}
+
+#[test]
+fn vehicle_values_outside_their_physical_range_are_rejected_at_their_line() {
+    // Were: accepted; `lolnmpc fly` then printed `rmse position -0.0000 m` or
+    // a crash and exited 0.
+    for (name, message) in [
+        ("mass_1e-9_kg.toml", "fuzz-input:13: body.mass_kg = 0.000000001: expected a value in [0.01, 100]".to_string()),
+        ("mass_1e308_kg.toml", format!("fuzz-input:13: body.mass_kg = {}: expected a value in [0.01, 100]", 1e308)),
+        ("rate_p_1e9.toml", "fuzz-input:62: px4.roll.p = 1000000000: expected a value in [0, 1]".to_string()),
+        ("motor_tau_1e-6_s.toml", "fuzz-input:46: propulsion.motor_tau_up_s = 0.000001: expected a value in [0.001, 1]".to_string()),
+        ("position_noise_1e9_m.toml", "fuzz-input:90: sensing.position_noise_m = 1000000000: expected a value in [0, 1]".to_string()),
+    ] {
+        assert_eq!(rejection(entries::vehicle_toml, "vehicle_toml", name), message, "{name}");
+    }
+}
+
+#[test]
+fn tuning_values_beyond_their_physical_range_are_rejected_at_their_line() {
+    // Were: accepted; the controller fell back on every tick.
+    assert_eq!(
+        rejection(entries::tuning_toml, "tuning_toml", "kp_x_1e9.toml"),
+        "fuzz-input:2: params.kp_x = 1000000000: expected a value in [0, 10] 1/(rad/s)"
+    );
+    assert_eq!(
+        rejection(entries::tuning_toml, "tuning_toml", "f_max_1e9.toml"),
+        "fuzz-input:2: params.f_max = 1000000000: expected a value in [0.1, 1000] N"
     );
 }

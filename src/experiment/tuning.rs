@@ -3,6 +3,7 @@
 
 use crate::controller::{NmpcSettings, NmpcSettingsBuilder};
 use crate::ident::parse_tuning_file;
+use crate::models::{check_param, check_weight};
 
 /// Parameter override files shipped in the repository, compiled in:
 /// `(model, path relative to the repository, text)`. `lolnmpc identify`
@@ -123,7 +124,9 @@ impl Tuning {
 
     /// Parses `name=value` overrides: `w.<residual>=<weight>` for a stage
     /// weight, `we.<residual>=<weight>` for a terminal weight,
-    /// `p.<param>=<value>` for a parameter, `relax=<node|off>`.
+    /// `p.<param>=<value>` for a parameter, `relax=<node|off>`. Weights must
+    /// lie in [`crate::models::WEIGHT_RANGE`], parameters in their physical
+    /// range ([`crate::models::param_range`]).
     pub fn with_overrides(mut self, overrides: &[String]) -> Result<Self, String> {
         for item in overrides {
             let (key, value) = item
@@ -138,6 +141,12 @@ impl Tuning {
                 continue;
             }
             let number: f64 = value.parse().map_err(|_| format!("--set `{item}`: `{value}` is not a number"))?;
+            let in_range = match key.split_once('.') {
+                Some(("w" | "we", name)) => check_weight(name, number),
+                Some(("p", name)) => check_param(name, number),
+                _ => Ok(()),
+            };
+            in_range.map_err(|e| format!("--set `{item}`: {e}"))?;
             match key.split_once('.') {
                 Some(("w", name)) => self.stage_weights.push((name.to_string(), number)),
                 Some(("we", name)) => self.terminal_weights.push((name.to_string(), number)),

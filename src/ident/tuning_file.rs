@@ -1,11 +1,19 @@
 //! Parameter override files, `config/tuning/<model>.toml`: a comment header
 //! saying what produced the file, then one table `[params]` of
 //! `name = number` (model parameter names, checked against the model when
-//! the controller is built).
+//! the controller is built; each value within the parameter's physical
+//! range, [`crate::models::param_range`]).
 
-/// Parses a tuning file's text; `file` names it in errors. Unknown tables or
-/// keys and non-numeric values are errors naming the file and the key.
+use crate::models::check_param;
+use crate::sim::config_lines::key_line;
+
+/// Parses a tuning file's text (a leading UTF-8 byte-order mark is
+/// accepted); `file` names it in errors. Unknown tables or keys,
+/// non-numeric values and values outside their parameter's physical range
+/// are errors naming the file, the line and the key.
 pub fn parse_tuning_file(file: &str, text: &str) -> Result<Vec<(String, f64)>, String> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let at = |key: &str| key_line(text, key).map_or(file.to_string(), |line| format!("{file}:{line}"));
     let table: toml::Table = text
         .parse()
         .map_err(|e| format!("{file}: not valid TOML: {e}"))?;
@@ -13,7 +21,8 @@ pub fn parse_tuning_file(file: &str, text: &str) -> Result<Vec<(String, f64)>, S
     for (key, value) in &table {
         if key != "params" {
             return Err(format!(
-                "{file}: unknown key `{key}` (expected only the table [params])"
+                "{}: unknown key `{key}` (expected only the table [params])",
+                at(key)
             ));
         }
         let entries = value.as_table().ok_or_else(|| {
@@ -23,20 +32,18 @@ pub fn parse_tuning_file(file: &str, text: &str) -> Result<Vec<(String, f64)>, S
             )
         })?;
         for (name, value) in entries {
+            let key = format!("params.{name}");
             let number = match value {
                 toml::Value::Float(v) => *v,
                 toml::Value::Integer(v) => *v as f64,
                 other => {
-                    return Err(format!(
-                        "{file}: params.{name} = {other}: expected a number"
-                    ))
+                    return Err(format!("{}: {key} = {other}: expected a number", at(&key)))
                 }
             };
             if !number.is_finite() {
-                return Err(format!(
-                    "{file}: params.{name} = {number}: expected a finite number"
-                ));
+                return Err(format!("{}: {key} = {number}: expected a finite number", at(&key)));
             }
+            check_param(name, number).map_err(|e| format!("{}: params.{e}", at(&key)))?;
             params.push((name.clone(), number));
         }
     }

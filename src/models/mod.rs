@@ -26,12 +26,14 @@ mod emitter_ops;
 mod fixed_size;
 mod lanes;
 mod layout;
+mod param_ranges;
 mod registry;
 
 pub use by_name::{evaluate, Arguments, Output, FUNCTION_NAMES};
 pub use dimension_error::DimensionError;
 use fixed_size::{fixed, fixed_lanes, fixed_lanes_mut, fixed_mut};
 pub use layout::{Bound, Sparsity, StateGroup};
+pub use param_ranges::{check_param, check_weight, param_range, ParamRange, WEIGHT_RANGE};
 pub use registry::{ModelInfo, ModelVisitor};
 
 /// Length of the flat full-state reference consumed by [`Model::reference`]:

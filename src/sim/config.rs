@@ -184,14 +184,22 @@ impl VehicleConfig {
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ConfigError> {
         let path = path.as_ref();
         let source = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::io(&source, &e))?;
+        let bytes = std::fs::read(path).map_err(|e| ConfigError::io(&source, &e))?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+            let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;
+            ConfigError::not_utf8(&source, line, e.as_bytes()[valid.len()])
+        })?;
         Self::from_toml_str(&text, &source)
     }
 
-    /// Parses and validates TOML text; `source` names the file in errors.
+    /// Parses and validates TOML text (a leading UTF-8 byte-order mark is
+    /// accepted); `source` names the file in errors, with the line of the
+    /// key at fault.
     pub fn from_toml_str(text: &str, source: &str) -> Result<Self, ConfigError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let config: Self = toml::from_str(text).map_err(|e| ConfigError::parse(source, &e))?;
-        config.validate().map_err(|e| e.in_file(source))?;
+        config.validate().map_err(|e| e.in_file(source, text))?;
         Ok(config)
     }
 

@@ -24,21 +24,15 @@ const MIN_RATE_LOOP_HZ: f64 = 50.0;
 /// physics step of it.
 const MAX_LATENCY_S: f64 = 1.0;
 
+/// The farthest a rotor hub may sit from the centre of mass, per axis (m).
+const MAX_ROTOR_OFFSET_M: f64 = 5.0;
+
 /// Requires `value > 0` (and finite).
 fn positive(key: &str, value: f64) -> Result<(), ConfigError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
         Err(ConfigError::invalid(key, value, "a finite value > 0"))
-    }
-}
-
-/// Requires `value >= 0` (and finite).
-fn non_negative(key: &str, value: f64) -> Result<(), ConfigError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(ConfigError::invalid(key, value, "a finite value >= 0"))
     }
 }
 
@@ -69,13 +63,36 @@ fn whole_ratio(key: &str, numerator: f64, denominator: f64, what: &str) -> Resul
     }
 }
 
+/// PX4's rate gains within twice PX4 1.13's own parameter limits
+/// (MC_ROLLRATE_P <= 0.5, D <= 0.01, K in [0.01, 5]); the integrator limit
+/// is a normalised torque (at most 1).
 fn check_gains(axis: &str, gains: &AxisGains) -> Result<(), ConfigError> {
-    non_negative(&format!("px4.{axis}.p"), gains.p)?;
-    non_negative(&format!("px4.{axis}.i"), gains.i)?;
-    non_negative(&format!("px4.{axis}.d"), gains.d)?;
-    positive(&format!("px4.{axis}.k"), gains.k)?;
-    non_negative(&format!("px4.{axis}.ff"), gains.ff)?;
-    non_negative(&format!("px4.{axis}.int_lim"), gains.int_lim)
+    within(&format!("px4.{axis}.p"), gains.p, 0.0, 1.0)?;
+    within(&format!("px4.{axis}.i"), gains.i, 0.0, 2.0)?;
+    within(&format!("px4.{axis}.d"), gains.d, 0.0, 0.05)?;
+    within(&format!("px4.{axis}.k"), gains.k, 0.01, 5.0)?;
+    within(&format!("px4.{axis}.ff"), gains.ff, 0.0, 2.0)?;
+    within(&format!("px4.{axis}.int_lim"), gains.int_lim, 0.0, 1.0)
+}
+
+/// The four rotors at full ESC input must lift the vehicle's weight.
+fn check_lift(config: &VehicleConfig) -> Result<(), ConfigError> {
+    let prop = &config.propulsion;
+    let full_speed = prop.esc_idle + prop.esc_gain;
+    let lift = config.rotors.len() as f64 * prop.max_thrust_n * full_speed * full_speed;
+    let weight = config.body.mass_kg * config.simulation.gravity_m_s2;
+    if lift > weight {
+        Ok(())
+    } else {
+        Err(ConfigError::invalid(
+            "propulsion.max_thrust_n",
+            prop.max_thrust_n,
+            &format!(
+                "rotors that lift the weight body.mass_kg * simulation.gravity_m_s2 = {weight} N \
+                 (their full thrust is {lift} N)"
+            ),
+        ))
+    }
 }
 
 fn check_rotors(config: &VehicleConfig) -> Result<(), ConfigError> {
@@ -90,12 +107,13 @@ fn check_rotors(config: &VehicleConfig) -> Result<(), ConfigError> {
     {
         let key = format!("rotors[{index}].position_m");
         let [x, y, z] = rotor.position_m;
-        if !(x.is_finite() && y.is_finite() && z.is_finite()) || x * sx <= 0.0 || y * sy <= 0.0 {
+        let reach = [x, y, z].iter().all(|v| v.abs() <= MAX_ROTOR_OFFSET_M);
+        if !(x.is_finite() && y.is_finite() && z.is_finite()) || !reach || x * sx <= 0.0 || y * sy <= 0.0 {
             let found = format!("{:?}", rotor.position_m);
             return Err(ConfigError::invalid(
                 &key,
                 found,
-                &format!("m{} {place} in PX4's quad_x order", index + 1),
+                &format!("m{} {place} in PX4's quad_x order, within {MAX_ROTOR_OFFSET_M} m of the centre of mass", index + 1),
             ));
         }
         if rotor.spin != spin {
@@ -113,7 +131,8 @@ fn check_rotors(config: &VehicleConfig) -> Result<(), ConfigError> {
 }
 
 impl VehicleConfig {
-    /// Checks every value against its physical range; the error names the key.
+    /// Checks every value against its physical range (the ranges the
+    /// comments of `config/vehicle/*.toml` state); the error names the key.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let sim = &self.simulation;
         // Above 1 MHz the step would be under a microsecond, and the physics
@@ -124,21 +143,22 @@ impl VehicleConfig {
             MIN_PHYSICS_RATE_HZ,
             MAX_PHYSICS_RATE_HZ,
         )?;
-        positive("simulation.gravity_m_s2", sim.gravity_m_s2)?;
+        within("simulation.gravity_m_s2", sim.gravity_m_s2, 0.1, 30.0)?;
 
-        positive("body.mass_kg", self.body.mass_kg)?;
+        // A 10 g micro quadrotor to a 100 kg heavy-lift one.
+        within("body.mass_kg", self.body.mass_kg, 0.01, 100.0)?;
         for (i, &j) in self.body.inertia_kg_m2.iter().enumerate() {
-            positive(&format!("body.inertia_kg_m2[{i}]"), j)?;
+            within(&format!("body.inertia_kg_m2[{i}]"), j, 1e-6, 100.0)?;
         }
         for (i, &d) in self.body.drag_n_s_m.iter().enumerate() {
-            non_negative(&format!("body.drag_n_s_m[{i}]"), d)?;
+            within(&format!("body.drag_n_s_m[{i}]"), d, 0.0, 100.0)?;
         }
         check_rotors(self)?;
 
         let prop = &self.propulsion;
-        positive("propulsion.max_thrust_n", prop.max_thrust_n)?;
-        non_negative("propulsion.yaw_moment_arm_m", prop.yaw_moment_arm_m)?;
-        non_negative("propulsion.rotor_drag_n_s_m", prop.rotor_drag_n_s_m)?;
+        within("propulsion.max_thrust_n", prop.max_thrust_n, 0.01, 1000.0)?;
+        within("propulsion.yaw_moment_arm_m", prop.yaw_moment_arm_m, 0.0, 1.0)?;
+        within("propulsion.rotor_drag_n_s_m", prop.rotor_drag_n_s_m, 0.0, 10.0)?;
         within("propulsion.esc_idle", prop.esc_idle, 0.0, 1.0)?;
         positive("propulsion.esc_gain", prop.esc_gain)?;
         within(
@@ -147,8 +167,10 @@ impl VehicleConfig {
             0.0,
             1.0 - prop.esc_idle,
         )?;
-        positive("propulsion.motor_tau_up_s", prop.motor_tau_up_s)?;
-        positive("propulsion.motor_tau_down_s", prop.motor_tau_down_s)?;
+        // No motor spins up or down in under a millisecond.
+        within("propulsion.motor_tau_up_s", prop.motor_tau_up_s, 1e-3, 1.0)?;
+        within("propulsion.motor_tau_down_s", prop.motor_tau_down_s, 1e-3, 1.0)?;
+        check_lift(self)?;
 
         let px4 = &self.px4;
         within(
@@ -165,38 +187,31 @@ impl VehicleConfig {
         )?;
         within("px4.thr_mdl_fac", px4.thr_mdl_fac, 0.0, 1.0)?;
         let nyquist = 0.5 * px4.rate_loop_hz;
-        positive("px4.gyro_cutoff_hz", px4.gyro_cutoff_hz)?;
-        within("px4.gyro_cutoff_hz", px4.gyro_cutoff_hz, 0.0, nyquist)?;
-        positive("px4.dgyro_cutoff_hz", px4.dgyro_cutoff_hz)?;
-        within("px4.dgyro_cutoff_hz", px4.dgyro_cutoff_hz, 0.0, nyquist)?;
-        positive("px4.i_attenuation_rad_s", px4.i_attenuation_rad_s)?;
+        within("px4.gyro_cutoff_hz", px4.gyro_cutoff_hz, 1.0, nyquist)?;
+        within("px4.dgyro_cutoff_hz", px4.dgyro_cutoff_hz, 1.0, nyquist)?;
+        within("px4.i_attenuation_rad_s", px4.i_attenuation_rad_s, 0.1, 100.0)?;
         check_gains("roll", &px4.roll)?;
         check_gains("pitch", &px4.pitch)?;
         check_gains("yaw", &px4.yaw)?;
 
         let sensing = &self.sensing;
-        positive("sensing.state_rate_hz", sensing.state_rate_hz)?;
         within(
             "sensing.state_rate_hz",
             sensing.state_rate_hz,
-            0.0,
+            1.0,
             sim.physics_rate_hz,
         )?;
         within("sensing.latency_s", sensing.latency_s, 0.0, MAX_LATENCY_S)?;
-        non_negative("sensing.position_noise_m", sensing.position_noise_m)?;
-        non_negative("sensing.attitude_noise_rad", sensing.attitude_noise_rad)?;
-        non_negative("sensing.velocity_noise_m_s", sensing.velocity_noise_m_s)?;
-        non_negative("sensing.rate_noise_rad_s", sensing.rate_noise_rad_s)?;
-        positive(
-            "sensing.rpm_telemetry_rate_hz",
-            sensing.rpm_telemetry_rate_hz,
-        )?;
+        within("sensing.position_noise_m", sensing.position_noise_m, 0.0, 1.0)?;
+        within("sensing.attitude_noise_rad", sensing.attitude_noise_rad, 0.0, 0.5)?;
+        within("sensing.velocity_noise_m_s", sensing.velocity_noise_m_s, 0.0, 10.0)?;
+        within("sensing.rate_noise_rad_s", sensing.rate_noise_rad_s, 0.0, 10.0)?;
         within(
             "sensing.rpm_telemetry_rate_hz",
             sensing.rpm_telemetry_rate_hz,
-            0.0,
+            1.0,
             sim.physics_rate_hz,
         )?;
-        non_negative("sensing.rotor_speed_noise", sensing.rotor_speed_noise)
+        within("sensing.rotor_speed_noise", sensing.rotor_speed_noise, 0.0, 1.0)
     }
 }

@@ -4,10 +4,12 @@ use std::fmt;
 
 /// A vehicle configuration that could not be read, parsed or accepted.
 ///
-/// The message always names the file, and the key when one is at fault.
+/// The message always names the file, and the key (with its line) when one is at fault.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConfigError {
     message: String,
+    /// The dotted key at fault, if one is.
+    key: Option<String>,
 }
 
 impl ConfigError {
@@ -15,20 +17,34 @@ impl ConfigError {
     pub(crate) fn invalid(key: &str, found: impl fmt::Display, expected: &str) -> Self {
         Self {
             message: format!("{key} = {found}: expected {expected}"),
+            key: Some(key.to_string()),
         }
     }
 
-    /// Prefixes the message with the file it came from.
-    pub(crate) fn in_file(self, source: &str) -> Self {
-        Self {
-            message: format!("{source}: {}", self.message),
-        }
+    /// Prefixes the message with the file it came from, `source:line:` when
+    /// the key at fault is found in the file's `text`.
+    pub(crate) fn in_file(self, source: &str, text: &str) -> Self {
+        let line = self.key.as_deref().and_then(|key| super::config_lines::key_line(text, key));
+        let message = match line {
+            Some(line) => format!("{source}:{line}: {}", self.message),
+            None => format!("{source}: {}", self.message),
+        };
+        Self { message, key: self.key }
     }
 
     /// The file could not be read.
     pub(crate) fn io(source: &str, error: &std::io::Error) -> Self {
         Self {
             message: format!("{source}: cannot read the vehicle file: {error}"),
+            key: None,
+        }
+    }
+
+    /// The file is not UTF-8 from line `line` on.
+    pub(crate) fn not_utf8(source: &str, line: usize, byte: u8) -> Self {
+        Self {
+            message: format!("{source}:{line}: found the byte 0x{byte:02x}, which is not UTF-8; expected a UTF-8 TOML file"),
+            key: None,
         }
     }
 
@@ -36,6 +52,7 @@ impl ConfigError {
     pub(crate) fn parse(source: &str, error: &toml::de::Error) -> Self {
         Self {
             message: format!("{source}: {}", error.to_string().trim_end()),
+            key: None,
         }
     }
 }

@@ -11,6 +11,7 @@
 mod butterworth;
 mod config;
 mod config_check;
+pub(crate) mod config_lines;
 mod error;
 mod faults;
 mod low_level;

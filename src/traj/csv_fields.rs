@@ -11,17 +11,38 @@ use super::TrajError;
 /// How far from 1 the norm of a quaternion read from a file may be.
 pub(crate) const QUATERNION_NORM_TOLERANCE: f64 = 1e-3;
 
-/// The text of `path`, or an I/O error naming it.
+/// The UTF-8 byte-order mark some editors write at the start of a file.
+const BOM: char = '\u{feff}';
+
+/// The text of `path`, or an error naming it: an I/O error, or the line and
+/// column of the first byte that is not UTF-8. A leading byte-order mark is
+/// accepted (and dropped by [`numbered_lines`]).
 pub(crate) fn read_text(path: &Path) -> Result<String, TrajError> {
-    std::fs::read_to_string(path).map_err(|source| TrajError::Io {
+    let bytes = std::fs::read(path).map_err(|source| TrajError::Io {
         file: path.to_path_buf(),
         source,
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;
+        let line_start = valid.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        let bad = e.as_bytes()[valid.len()];
+        TrajError::format(
+            path,
+            line,
+            0,
+            format!("the byte 0x{bad:02x} (byte {} of the line), which is not UTF-8", valid.len() - line_start + 1),
+            "UTF-8 text (ASCII numbers and column names)",
+        )
     })
 }
 
-/// The non-empty lines of `text` with their 1-based line numbers.
+/// The non-empty lines of `text` with their 1-based line numbers (a
+/// leading byte-order mark dropped).
 pub(crate) fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
-    text.lines()
+    text.strip_prefix(BOM)
+        .unwrap_or(text)
+        .lines()
         .enumerate()
         .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
         .filter(|(_, l)| !l.trim().is_empty())

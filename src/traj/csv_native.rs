@@ -8,6 +8,7 @@ use std::path::Path;
 use nalgebra::{Vector3, Vector4};
 
 use super::csv_fields::{check_quaternion, check_time, fields, numbered_lines, parse_row, read_text};
+use super::csv_ranges::check_ranges;
 use super::sample::Sample;
 use super::{Fields, TrajError, Trajectory};
 
@@ -157,6 +158,7 @@ pub fn parse_native_csv(path: &Path, text: &str) -> Result<Trajectory, TrajError
     let (mut previous, mut first) = (None, None);
     for (no, line) in lines {
         let x = parse_row(path, no, line, names.len(), false)?;
+        check_ranges(path, no, 1, &names, &x)?;
         let v3 = |c: &[usize]| Vector3::new(x[c[0]], x[c[1]], x[c[2]]);
         let v4 = |c: &[usize]| Vector4::new(x[c[0]], x[c[1]], x[c[2]], x[c[3]]);
         let t = x[req[0]];

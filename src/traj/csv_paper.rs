@@ -13,11 +13,20 @@ use nalgebra::{Vector3, Vector4};
 
 use super::csv_fields::{check_quaternion, check_time, fields, numbered_lines, parse_row, read_text};
 use super::csv_native::parse_native_csv;
+use super::csv_ranges::check_ranges;
 use super::sample::Sample;
 use super::{TrajError, Trajectory};
 
 /// Sample period of the paper's Poly files (s).
 pub const POLY_FILE_DT: f64 = 0.01;
+
+/// The columns of the paper's PMM files.
+const PMM_COLUMNS: [&str; 10] = ["t", "p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "a_x", "a_y", "a_z"];
+
+/// The values of the paper's Poly files.
+const POLY_COLUMNS: [&str; 14] = [
+    "p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "a_x", "a_y", "a_z", "j_x", "j_y", "j_z", "heading", "heading_rate",
+];
 
 /// A trajectory file format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -106,6 +115,7 @@ pub fn parse_cpc(path: &Path, text: &str) -> Result<Trajectory, TrajError> {
     let (mut previous, mut first) = (None, None);
     for (no, line) in lines {
         let x = parse_row(path, no, line, names.len(), false)?;
+        check_ranges(path, no, 1, &names, &x)?;
         let v3 = |i: usize| Vector3::new(x[c[i]], x[c[i + 1]], x[c[i + 2]]);
         let v4 = |i: usize| Vector4::new(x[c[i]], x[c[i + 1]], x[c[i + 2]], x[c[i + 3]]);
         let t = x[c[0]];
@@ -132,6 +142,7 @@ pub fn parse_headerless(path: &Path, text: &str, poly: bool) -> Result<Trajector
         last_line = no;
         let s = if poly {
             let x = parse_row(path, no, line, 14, true)?;
+            check_ranges(path, no, 1, &POLY_COLUMNS, &x)?;
             let v3 = |i: usize| Vector3::new(x[i], x[i + 1], x[i + 2]);
             let t = k as f64 * POLY_FILE_DT;
             // No time column: t = k dt only needs the duration check.
@@ -143,6 +154,7 @@ pub fn parse_headerless(path: &Path, text: &str, poly: bool) -> Result<Trajector
             s
         } else {
             let x = parse_row(path, no, line, 10, false)?;
+            check_ranges(path, no, 1, &PMM_COLUMNS, &x)?;
             let v3 = |i: usize| Vector3::new(x[i], x[i + 1], x[i + 2]);
             check_time(path, no, 1, x[0], previous, first)?;
             previous = Some(x[0]);

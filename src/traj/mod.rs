@@ -7,6 +7,7 @@ mod banded;
 mod csv_fields;
 mod csv_native;
 mod csv_paper;
+mod csv_ranges;
 mod error;
 mod flatness;
 mod pmm;

@@ -2,6 +2,7 @@
 
 use nalgebra::{Vector3, Vector4};
 
+use super::trajectory::{MAX_DURATION_S, MAX_RESAMPLE_STEPS};
 use super::TrajError;
 
 /// The reference at one instant. Optional fields are present when the
@@ -113,12 +114,27 @@ pub fn interpolate(s0: &Sample, s1: &Sample, t: f64) -> Sample {
 }
 
 /// Times `0, dt, 2 dt, ...` up to `end`, plus `end` itself when the grid
-/// misses it: where a generator samples its plan.
+/// misses it: where a generator samples its plan. A plan longer than
+/// [`MAX_DURATION_S`] or a grid of more than [`MAX_RESAMPLE_STEPS`] steps is
+/// an error before anything is allocated.
 pub(crate) fn sample_times(end: f64, dt: f64) -> Result<Vec<f64>, TrajError> {
     if !(dt.is_finite() && dt > 0.0) {
         return Err(TrajError::invalid("dt", format!("{dt}, expected a finite positive step")));
     }
-    let steps = (end / dt).floor() as usize;
+    if !(end.is_finite() && end > 0.0 && end <= MAX_DURATION_S) {
+        return Err(TrajError::invalid(
+            "duration",
+            format!("the plan lasts {end} s, expected a trajectory of more than 0 and at most {MAX_DURATION_S} s"),
+        ));
+    }
+    let steps = (end / dt).floor();
+    if steps > MAX_RESAMPLE_STEPS as f64 {
+        return Err(TrajError::invalid(
+            "dt",
+            format!("{dt} s gives {steps} samples over {end} s, expected at most {MAX_RESAMPLE_STEPS}"),
+        ));
+    }
+    let steps = steps as usize;
     let mut times: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
     if end - times[times.len() - 1] > 1e-9 * dt {
         times.push(end);
