@@ -27,6 +27,12 @@ enum Command {
     /// Identify the lol model's low-level parameters against the plant; writes config/tuning/lol.toml.
     Identify(cli::identify::IdentifyArgs),
     /// Fly one controller on one trajectory in the simulator.
+    ///
+    /// Exit status: 0 when the trajectory was tracked to its end; 2 for an
+    /// error (bad input, a command that broke an invariant); 3 when the
+    /// vehicle crashed (during the trajectory, or in the hover before it);
+    /// 4 when the controller never produced a solved command (it fell back
+    /// on every tick). The log and figures are written in every case.
     Fly(cli::fly::FlyArgs),
     /// The paper's simulation study: 18 cases, standard vs lol, seeds; Table I.
     Paper(cli::paper::PaperArgs),
@@ -49,7 +55,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
             eprintln!("lolnmpc: {error}");
-            ExitCode::from(2)
+            ExitCode::from(cli::exit_status::status_of(error.as_ref()))
         }
     }
 }

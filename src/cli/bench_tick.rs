@@ -18,7 +18,7 @@ use std::time::Duration;
 
 use serde_json::{json, Value};
 
-use super::CliError;
+use super::{ranges, CliError};
 use crate::controller::{Nmpc, NmpcSettings, TickStatus};
 use crate::experiment::{
     case_trajectory, fly as fly_flight, Case, CrashLimits, FlightProtocol, FlightSpec, FlightSummary, Perturbation,
@@ -43,14 +43,14 @@ pub struct BenchTickArgs {
     #[arg(long)]
     model: String,
     /// Shooting intervals N: N/2 of 0.02 s, N/4 of 0.04 s, the rest 0.08 s
-    /// (N = 20 is the paper's grid).
-    #[arg(long, default_value_t = 20)]
+    /// (N = 20 is the paper's grid); in [2, 200].
+    #[arg(long, default_value_t = 20, value_parser = ranges::horizon)]
     horizon: usize,
     /// `full`, `partial-<block size>`, `sparse`, `riccati`, or `all` (full, partial-2, partial-5, partial-10, sparse, riccati).
     #[arg(long, default_value = "all")]
     formulation: String,
-    /// Timed ticks per formulation.
-    #[arg(long, default_value_t = 1000)]
+    /// Timed ticks per formulation, in [1, 1000000].
+    #[arg(long, default_value_t = 1000, value_parser = ranges::bench_ticks)]
     ticks: usize,
     /// `circle` (the model as its own plant on an analytic circle) or a case
     /// name (`<cpc|pmm|poly>_<fig8|fig8_slanted|hypotrochoid>_<n>g`, flown in
@@ -58,8 +58,8 @@ pub struct BenchTickArgs {
     /// do not apply: every tick of the trajectory is timed).
     #[arg(long, default_value = "circle")]
     trajectory: String,
-    /// Untimed ticks flown first (from hover at the circle's start).
-    #[arg(long, default_value_t = 100)]
+    /// Untimed ticks flown first (from hover at the circle's start), in [0, 100000].
+    #[arg(long, default_value_t = 100, value_parser = ranges::warmup_ticks)]
     warmup: usize,
     /// Iterative refinement of Clarabel's KKT solves (`true` or `false`).
     #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
@@ -67,16 +67,13 @@ pub struct BenchTickArgs {
     /// Warm start of the Riccati solver from the previous tick (`true` or `false`).
     #[arg(long, default_value_t = SolverSettings::default().warm_start, action = clap::ArgAction::Set)]
     warm_start: bool,
-    /// Smallest slack and multiplier of a warm start.
-    #[arg(long, default_value_t = SolverSettings::default().warm_start_floor)]
+    /// Smallest slack and multiplier of a warm start, in [1e-12, 1].
+    #[arg(long, default_value_t = SolverSettings::default().warm_start_floor, value_parser = ranges::warm_start_floor)]
     warm_start_floor: f64,
 }
 
 /// Runs the subcommand.
 pub fn run(args: BenchTickArgs) -> Result<(), CliError> {
-    if args.horizon < 2 {
-        return Err(format!("--horizon {}: expected at least 2 intervals", args.horizon).into());
-    }
     let formulations = parse_formulations(&args.formulation)?;
     let case = match args.trajectory.as_str() {
         "circle" => None,

@@ -2,12 +2,14 @@
 
 use std::path::PathBuf;
 
+use super::exit_status::{ExitStatusError, CRASHED, NEVER_SOLVED};
+use super::output_paths::prepare_dir;
 use super::protocol_args::ProtocolArgs;
 use super::CliError;
 use crate::experiment::plots::{plot_flight_error, plot_paths, ErrorSeries, FlownPath};
 use crate::experiment::{
-    case_trajectory, fly_model, Case, CrashLimits, FlightSpec, FlightSummary, Perturbation, Scenario, TrajectorySource,
-    Tuning,
+    case_trajectory, fly_model, Case, CrashLimits, FlightOutcome, FlightSpec, FlightSummary, Perturbation, Scenario,
+    TrajectorySource, Tuning,
 };
 use crate::sim::VehicleConfig;
 use crate::traj::read_trajectory;
@@ -28,7 +30,9 @@ pub struct FlyArgs {
     /// Vehicle file (default: the paper's vehicle, config/vehicle/paper.toml).
     #[arg(long)]
     pub vehicle: Option<PathBuf>,
-    /// Tuning overrides: `w.<residual>=<weight>`, `we.<residual>=<weight>`, `p.<param>=<value>`, `relax=<node|off>`.
+    /// Tuning overrides: `w.<residual>=<weight>`, `we.<residual>=<weight>` (weights in [0, 1e6]),
+    /// `p.<param>=<value>` (within the parameter's physical range, e.g. mass in [0.01, 100] kg;
+    /// docs/tuning.md lists them), `relax=<node|off>`.
     #[arg(long = "set")]
     pub overrides: Vec<String>,
     /// Fault scenario (`lolnmpc robustness --list` describes them): nominal,
@@ -64,6 +68,7 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     let scenario = Scenario::from_name(&args.scenario).map_err(|e| format!("--scenario: {e}"))?;
     let (plant, faults) = scenario.plant(&vehicle, args.seed);
     let protocol = args.protocol.protocol()?;
+    prepare_dir("--out", &args.out)?;
     let spec = FlightSpec {
         vehicle: &plant,
         faults: &faults,
@@ -76,7 +81,6 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     };
     let log = fly_model(&args.model, &spec, &tuning.settings()?)?;
     let summary = FlightSummary::of(&log);
-    std::fs::create_dir_all(&args.out)?;
     let stem = format!("{}_{}{}_seed{}", label, args.model, scenario.file_suffix(), args.seed);
     let log_path = args.out.join(format!("{stem}.csv"));
     log.write_csv(&log_path)?;
@@ -92,7 +96,12 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     println!("trajectory {label}: {:.2} s", log.reference_duration);
     println!("scenario        {scenario}: {}", scenario.description());
     println!("protocol        {protocol}");
-    println!("rmse position   {:.4} m", summary.rmse_position_m);
+    println!("outcome         {}", summary.outcome);
+    if summary.outcome.has_tracking_result() {
+        println!("rmse position   {:.4} m", summary.rmse_position_m);
+    } else {
+        println!("rmse position   none (no tracking result)");
+    }
     println!("max speed       {:.2} m/s", summary.max_speed_m_s);
     println!("crashed         {}", summary.crash.as_deref().unwrap_or("no"));
     println!(
@@ -104,8 +113,13 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
         summary.linearise_time.median_us, summary.assemble_time.median_us, summary.solve_time.median_us
     );
     println!(
-        "fallback ticks  {} of {} (throttle clipped {}, motor saturated {})",
-        summary.fallback_ticks, summary.ticks, summary.throttle_clipped_ticks, summary.saturated_ticks
+        "fallback ticks  {} of {} ({} trajectory + {} hover before it; throttle clipped {}, motor saturated {})",
+        summary.fallback_ticks,
+        log.stats.ticks,
+        summary.ticks,
+        log.stats.ticks.saturating_sub(summary.ticks as u64),
+        summary.throttle_clipped_ticks,
+        summary.saturated_ticks
     );
     println!(
         "solver failures {}; open-loop estimate ticks {}; predicted estimate ticks {}; invariant violations {}{}",
@@ -122,8 +136,18 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     );
     println!("flight log      {}", log_path.display());
     println!("figures         {}, {}", path_png.display(), error_png.display());
-    match &summary.first_violation {
-        None => Ok(()),
-        Some(first) => Err(format!("{} ticks broke the command invariants, first {first}", summary.invariant_violations).into()),
+    if let Some(first) = &summary.first_violation {
+        return Err(format!("{} ticks broke the command invariants, first {first}", summary.invariant_violations).into());
     }
+    let crash = summary.crash.as_deref().unwrap_or("no crash");
+    let (status, message) = match summary.outcome {
+        FlightOutcome::Tracked => return Ok(()),
+        FlightOutcome::NeverSolved => (
+            NEVER_SOLVED,
+            format!("{}: {} of {} ticks fell back ({crash}); no tracking result", summary.outcome, summary.fallback_ticks, log.stats.ticks),
+        ),
+        FlightOutcome::Crashed => (CRASHED, format!("{}: {crash} at t = {:.2} s", summary.outcome, log.ticks.last().map_or(0.0, |t| t.t))),
+        FlightOutcome::CrashedBeforeStart => (CRASHED, format!("{}: {crash}; no tracking result", summary.outcome)),
+    };
+    Err(ExitStatusError { status, message }.into())
 }

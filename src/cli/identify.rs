@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 
 use super::step_response::metrics::StepMetrics;
-use super::CliError;
+use super::{output_paths, ranges, CliError};
 use crate::ident::{
     fit_error, identify, predict, record, render_tuning_file, Excitation, LowLevelParams,
     Recording, Shape, FITTED_NAMES, SAMPLE_DT,
@@ -26,8 +26,8 @@ pub struct IdentifyArgs {
     seed: u64,
     /// Model f_max held during the fit (N; default: the paper's 17 N). The
     /// responses cannot identify it (the gains absorb sqrt(f_max)); it sets
-    /// the model's rotor-speed constraints.
-    #[arg(long)]
+    /// the model's rotor-speed constraints; in [0.1, 1000].
+    #[arg(long, value_parser = ranges::f_max)]
     f_max: Option<f64>,
     /// Hold the I gains (ki_xy, ki_z) at the paper's values instead of fitting them.
     #[arg(long)]
@@ -90,11 +90,12 @@ pub fn run(args: IdentifyArgs) -> Result<(), CliError> {
             "config/vehicle/paper.toml".to_string(),
         ),
     };
+    if let Some(dir) = args.output.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("--output {}: cannot create its folder: {e}", args.output.display()))?;
+    }
+    output_paths::check_file("--output", &args.output)?;
     let mut start = LowLevelParams::paper()?;
     if let Some(f_max) = args.f_max {
-        if !(f_max.is_finite() && f_max > 0.0) {
-            return Err(format!("--f-max {f_max}: expected a thrust > 0 N").into());
-        }
         start.f_max = f_max;
     }
     let excitations = Excitation::default_set();
@@ -168,9 +169,6 @@ pub fn run(args: IdentifyArgs) -> Result<(), CliError> {
         .to_string(),
         "Applied by Tuning::paper(\"lol\") (src/experiment/tuning.rs); regenerate with the command above.".to_string(),
     ];
-    if let Some(dir) = args.output.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    }
     std::fs::write(
         &args.output,
         render_tuning_file(&header, &result.fitted.overrides()),

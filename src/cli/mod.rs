@@ -1,11 +1,14 @@
 //! The subcommands of the `lolnmpc` binary, one file each.
 
 pub mod bench_tick;
+pub mod exit_status;
 pub mod fly;
 pub mod identify;
 pub mod model;
+pub mod output_paths;
 pub mod paper;
 pub mod protocol_args;
+pub mod ranges;
 pub mod robustness;
 pub mod step_response;
 pub mod traj;

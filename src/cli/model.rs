@@ -28,7 +28,9 @@ enum ModelCommand {
     /// `xref` (NX; default: `x`), `uref` (NU; default: `u`), `r` (17, the
     /// flat reference) and `meas` (20, the measurement). Without `r`
     /// (`meas`), `reference` (`state_from_measurement`) prints `null`.
-    /// Non-finite results print as `null`.
+    /// A point at which a function's output is not finite (a value so large
+    /// that it overflows, a zero quaternion, ...) is an error naming the
+    /// function, the output and the entry.
     Eval {
         /// The model's name (see `lolnmpc model list`).
         name: String,
@@ -108,6 +110,15 @@ impl ModelVisitor for Eval<'_> {
                 "null".to_string()
             } else {
                 let outputs = evaluate::<M>(function, &args)?.ok_or_else(|| format!("{}: no function `{function}`", M::NAME))?;
+                for (output, values) in &outputs {
+                    if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                        return Err(format!(
+                            "stdin: at this point `{function}` output `{output}` entry {i} is {v}; expected a point where \
+                             every function is finite (a unit quaternion, values of a physical size)"
+                        )
+                        .into());
+                    }
+                }
                 let fields: Vec<String> = outputs
                     .iter()
                     .map(|(output, values)| Ok(format!("\"{output}\":{}", serde_json::to_string(values)?)))

@@ -7,7 +7,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::step_response::{step_series, Axis};
 use super::protocol_args::ProtocolArgs;
-use super::CliError;
+use super::{output_paths, ranges, CliError};
 use crate::experiment::plots::{
     mean_curve, plot_compute_time, plot_paths, plot_rmse_bars, plot_step_response, plot_thrust_prediction, FlownPath,
     MeanStd, PredictionCurve, TickTimes,
@@ -21,13 +21,13 @@ use crate::sim::VehicleConfig;
 /// Arguments of `lolnmpc paper`.
 #[derive(clap::Args, Debug)]
 pub struct PaperArgs {
-    /// Seeds per case and controller (the paper used 10).
-    #[arg(long, default_value_t = 2)]
+    /// Seeds per case and controller (the paper used 10), in [1, 100].
+    #[arg(long, default_value_t = 2, value_parser = ranges::seeds)]
     pub seeds: u64,
     /// Also fly the motor_speed and motor_force models.
     #[arg(long)]
     pub all_models: bool,
-    /// Only these cases (comma-separated names such as `cpc_fig8_3.5g`); default all 18.
+    /// Only these cases (comma-separated names such as `cpc_fig8_3.5g`, each at most once); default all 18.
     #[arg(long, value_delimiter = ',')]
     pub cases: Vec<String>,
     /// Fly the paper's own trajectory files from this folder instead of ours.
@@ -56,7 +56,7 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
     let cases = if args.cases.is_empty() {
         Case::paper_cases()
     } else {
-        args.cases.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
+        ranges::unique("--cases", &args.cases)?.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
     };
     let mut models = vec!["standard".to_string(), "lol".to_string()];
     if args.all_models {
@@ -77,6 +77,7 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
         log_dir: Some(args.out.join("flights")),
         protocol: args.protocol.protocol()?,
     };
+    output_paths::prepare_dir("--out", &args.out)?;
     let bar = ProgressBar::new((cases.len() * models.len()) as u64 * args.seeds);
     bar.set_style(
         ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} flights ({eta} left)")
@@ -138,7 +139,7 @@ fn write_plots(
     let names: Vec<String> = cases.iter().map(Case::name).collect();
     let cells: Vec<Vec<MeanStd>> = cases
         .iter()
-        .map(|case| models.iter().map(|m| cell(results, case, m).map(|c| (c.mean, c.std))).collect())
+        .map(|case| models.iter().map(|m| cell(results, case, m).filter(|c| c.scored > 0).map(|c| (c.mean, c.std))).collect())
         .collect();
     plot_rmse_bars(&dir.join("rmse_bars.png"), "Position RMSE per case", &names, models, &cells)?;
     let times: Vec<Vec<f64>> = models

@@ -1,5 +1,6 @@
 //! The flight-protocol flags `fly`, `paper` and `robustness` share.
 
+use super::ranges::TORQUE_OBSERVER_S;
 use super::CliError;
 use crate::experiment::{FlightProtocol, DEFAULT_SETTLE_S};
 
@@ -9,8 +10,8 @@ pub struct ProtocolArgs {
     /// Seconds of closed-loop hover at the start point before the trajectory (0 to 60).
     #[arg(long, default_value_t = DEFAULT_SETTLE_S)]
     pub settle: f64,
-    /// Time constant (s) of the external-torque observer that feeds every
-    /// controller's `dist_torque_*` parameters, or `off`.
+    /// Time constant (s, in [0.001, 10]) of the external-torque observer that
+    /// feeds every controller's `dist_torque_*` parameters, or `off`.
     #[arg(long, default_value = "0.1")]
     pub torque_observer: String,
     /// Carry each state sample from its sample time to now through the
@@ -28,8 +29,11 @@ impl ProtocolArgs {
         let torque_observer_s = match self.torque_observer.as_str() {
             "off" => None,
             text => match text.parse::<f64>() {
-                Ok(tc) if tc.is_finite() && tc > 0.0 => Some(tc),
-                _ => return Err(format!("--torque-observer: found `{text}`, expected a time constant > 0 s or `off`").into()),
+                Ok(tc) if TORQUE_OBSERVER_S.contains(&tc) => Some(tc),
+                _ => {
+                    let (lo, hi) = (TORQUE_OBSERVER_S.start(), TORQUE_OBSERVER_S.end());
+                    return Err(format!("--torque-observer: found `{text}`, expected a time constant in [{lo}, {hi}] s or `off`").into());
+                }
             },
         };
         let state_prediction = match self.state_prediction.as_str() {

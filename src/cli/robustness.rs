@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::protocol_args::ProtocolArgs;
-use super::CliError;
+use super::{output_paths, ranges, CliError};
 use crate::experiment::{
     check_invariants, robustness_json, robustness_table, run_study, Case, RobustnessRow, Scenario, StudySpec, TrajectorySource, Tuning,
 };
@@ -24,16 +24,16 @@ pub struct RobustnessArgs {
     /// Print the scenarios with what each does, and exit.
     #[arg(long)]
     pub list: bool,
-    /// Seeds per case, scenario and controller.
-    #[arg(long, default_value_t = 1)]
+    /// Seeds per case, scenario and controller, in [1, 100].
+    #[arg(long, default_value_t = 1, value_parser = ranges::seeds)]
     pub seeds: u64,
-    /// Cases (comma-separated names); default poly_fig8_2.5g, pmm_hypotrochoid_3.5g, cpc_fig8_slanted_3.5g.
+    /// Cases (comma-separated names, each at most once); default poly_fig8_2.5g, pmm_hypotrochoid_3.5g, cpc_fig8_slanted_3.5g.
     #[arg(long, value_delimiter = ',')]
     pub cases: Vec<String>,
-    /// Scenarios (comma-separated names); default all.
+    /// Scenarios (comma-separated names, each at most once); default all.
     #[arg(long, value_delimiter = ',')]
     pub scenarios: Vec<String>,
-    /// Controllers (comma-separated model names).
+    /// Controllers (comma-separated model names, each at most once).
     #[arg(long, value_delimiter = ',', default_value = "standard,lol")]
     pub models: Vec<String>,
     /// Vehicle file (default: the paper's vehicle).
@@ -62,15 +62,16 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
     let cases: Vec<Case> = if args.cases.is_empty() {
         DEFAULT_CASES.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
     } else {
-        args.cases.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
+        ranges::unique("--cases", &args.cases)?.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
     };
     let scenarios: Vec<Scenario> = if args.scenarios.is_empty() {
         Scenario::ALL.to_vec()
     } else {
-        args.scenarios.iter().map(|name| Scenario::from_name(name)).collect::<Result<_, _>>()?
+        ranges::unique("--scenarios", &args.scenarios)?.iter().map(|name| Scenario::from_name(name)).collect::<Result<_, _>>()?
     };
-    let controllers: Vec<Tuning> = args.models.iter().map(|m| Tuning::paper(m)).collect();
+    let controllers: Vec<Tuning> = ranges::unique("--models", &args.models)?.iter().map(|m| Tuning::paper(m)).collect();
     let protocol = args.protocol.protocol()?;
+    output_paths::prepare_dir("--out", &args.out)?;
     let per_scenario = cases.len() * controllers.len() * args.seeds as usize;
     let bar = ProgressBar::new((per_scenario * scenarios.len()) as u64);
     bar.set_style(
@@ -101,7 +102,9 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
 
     let mut report = format!(
         "# lolnmpc robustness study\n\nCases: {}. Seeds per case: {} (the same for every controller and scenario). \
-         Protocol: {protocol}. RMSE is the mean over the flights; a crashed flight counts up to its crash.\n\n",
+         Protocol: {protocol}. RMSE is the mean over the flights with a tracking result; a flight that crashed \
+         during the trajectory counts up to its crash; flights that crashed before the trajectory started or whose \
+         controller never solved have none (column `no tracking result`, listed below).\n\n",
         cases.iter().map(Case::name).collect::<Vec<_>>().join(", "),
         args.seeds
     );
@@ -114,6 +117,10 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
     let crashes: Vec<String> =
         rows.iter().flat_map(|r| r.crashes.iter().map(move |c| format!("- {} {}: {c}\n", r.scenario, r.controller))).collect();
     report.push_str(&if crashes.is_empty() { "none\n".to_string() } else { crashes.concat() });
+    report.push_str("\n## Flights without a tracking result\n\n");
+    let no_result: Vec<String> =
+        rows.iter().flat_map(|r| r.no_result.iter().map(move |c| format!("- {} {}: {c}\n", r.scenario, r.controller))).collect();
+    report.push_str(&if no_result.is_empty() { "none\n".to_string() } else { no_result.concat() });
     report.push_str("\n## Tuning\n\n");
     for tuning in &controllers {
         report.push_str(&format!("- {}\n", tuning.describe()));

@@ -22,7 +22,7 @@ pub(crate) mod metrics;
 
 use metrics::StepMetrics;
 
-use super::CliError;
+use super::{output_paths, ranges, CliError};
 use crate::experiment::plots::StepSeries;
 use crate::experiment::Tuning;
 use crate::ident::{lol_param_index, LolPrediction};
@@ -52,17 +52,17 @@ pub struct StepResponseArgs {
     /// Axis of the step (FLU).
     #[arg(long, value_enum, default_value = "roll")]
     axis: Axis,
-    /// Step size (rad/s, FLU sign).
-    #[arg(long, default_value_t = 3.0, allow_hyphen_values = true)]
+    /// Step size (rad/s, FLU sign), in [-20, 20], not 0.
+    #[arg(long, default_value_t = 3.0, allow_hyphen_values = true, value_parser = ranges::step_magnitude)]
     magnitude: f64,
-    /// How long the step is held (s).
-    #[arg(long, default_value_t = 0.5)]
+    /// How long the step is held (s), in [0.01, 60].
+    #[arg(long, default_value_t = 0.5, value_parser = ranges::step_phase)]
     duration: f64,
-    /// Hover before the step (s).
-    #[arg(long, default_value_t = 0.1)]
+    /// Hover before the step (s), in [0, 60].
+    #[arg(long, default_value_t = 0.1, value_parser = ranges::step_phase)]
     lead: f64,
-    /// Zero-rate command after the step (s).
-    #[arg(long, default_value_t = 0.5)]
+    /// Zero-rate command after the step (s), in [0, 60].
+    #[arg(long, default_value_t = 0.5, value_parser = ranges::step_phase)]
     tail: f64,
     /// Seed of the sensing noise.
     #[arg(long, default_value_t = 0)]
@@ -209,6 +209,7 @@ pub fn run(args: StepResponseArgs) -> Result<(), CliError> {
         let found = args.duration;
         return Err(format!("--duration {found}: expected at least {SAMPLE_DT} s").into());
     }
+    output_paths::check_file("--output", &args.output)?;
     let axis = args.axis as usize;
     let mut step = [0.0; 3];
     step[axis] = args.magnitude;

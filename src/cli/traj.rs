@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand, ValueEnum};
 use nalgebra::Vector3;
 
-use super::CliError;
+use super::{output_paths, ranges, CliError};
 use crate::sim::VehicleConfig;
 use crate::traj::{
     generate_pmm, generate_poly, generate_poly_rate_limited, read_trajectory, thrust_acceleration,
@@ -65,26 +65,26 @@ struct GenerateArgs {
     /// Shape: fig8, fig8_slanted or hypotrochoid.
     #[arg(long)]
     shape: String,
-    /// Thrust-to-weight limit n (thrust acceleration at most n g).
-    #[arg(long = "g")]
+    /// Thrust-to-weight limit n (thrust acceleration at most n g), in [1.1, 10].
+    #[arg(long = "g", value_parser = ranges::thrust_g)]
     thrust_g: f64,
-    /// Speed cap (m/s), PMM only.
-    #[arg(long)]
+    /// Speed cap (m/s, in [1, 100]), PMM only.
+    #[arg(long, value_parser = ranges::vmax)]
     vmax: Option<f64>,
     /// Count the paper vehicle's linear body drag (per world axis, per unit mass) in the PMM thrust limit.
     #[arg(long)]
     drag: bool,
-    /// Loops (figure-8s; default 5, the paper's PMM files fly 4) or tips (hypotrochoid; default 7).
-    #[arg(long)]
+    /// Loops (figure-8s; default 5, the paper's PMM files fly 4) or tips (hypotrochoid; default 7), in [1, 50].
+    #[arg(long, value_parser = ranges::shape_count)]
     count: Option<usize>,
-    /// Poly only: body-rate limits per body axis x y z (rad/s), e.g. `--max-body-rate 6 6 3`.
-    #[arg(long, num_args = 3, value_names = ["WX", "WY", "WZ"])]
+    /// Poly only: body-rate limits per body axis x y z (rad/s, each in [0.1, 50]), e.g. `--max-body-rate 6 6 3`.
+    #[arg(long, num_args = 3, value_names = ["WX", "WY", "WZ"], value_parser = ranges::body_rate_limit)]
     max_body_rate: Option<Vec<f64>>,
     /// Poly only: how the limit bounds the acceleration.
     #[arg(long, value_enum, default_value = "thrust")]
     limit: Limit,
-    /// Sample period of the written file (s); default 0.001 (pmm) or 0.01 (poly), the paper's.
-    #[arg(long)]
+    /// Sample period of the written file (s, in [0.0001, 1]); default 0.001 (pmm) or 0.01 (poly), the paper's.
+    #[arg(long, value_parser = ranges::sample_dt)]
     dt: Option<f64>,
     /// Output file (native CSV).
     #[arg(long)]
@@ -106,6 +106,7 @@ pub fn run(args: TrajArgs) -> Result<(), CliError> {
             Ok(())
         }
         TrajCommand::Plot { file, out } => {
+            output_paths::check_file("--out", &out)?;
             let (traj, _) = read_trajectory(&file)?;
             let labelled = plot::plot_path(&traj, &out)?;
             if !labelled {
@@ -119,6 +120,7 @@ pub fn run(args: TrajArgs) -> Result<(), CliError> {
 }
 
 fn generate(g: &GenerateArgs) -> Result<(), CliError> {
+    output_paths::check_file("--out", &g.out)?;
     let shape = Shape::parse(&g.shape)?;
     let waypoints = shape.waypoints_with(g.count.unwrap_or_else(|| shape.default_count()));
     let (traj, drag) = match g.method {

@@ -4,6 +4,7 @@
 use std::time::Duration;
 
 use super::log::FlightLog;
+use super::outcome::FlightOutcome;
 
 /// Median, 99th percentile and maximum of a set of durations (microseconds).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -37,7 +38,10 @@ pub fn percentile(sorted: &[f64], fraction: f64) -> f64 {
 /// The summary of one flight.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlightSummary {
-    /// Root mean square position error over the ticks flown (m).
+    /// What the flight's outcome is; only flights with a tracking result have an RMSE.
+    pub outcome: FlightOutcome,
+    /// Root mean square position error over the ticks flown (m); NaN when
+    /// the outcome has no tracking result ([`FlightOutcome::has_tracking_result`]).
     pub rmse_position_m: f64,
     /// Largest true speed (m/s).
     pub max_speed_m_s: f64,
@@ -82,10 +86,12 @@ impl FlightSummary {
     /// Summarises `log`.
     pub fn of(log: &FlightLog) -> Self {
         let n = log.ticks.len().max(1) as f64;
-        let squared: f64 = log.ticks.iter().map(|t| (t.position - t.reference_position).norm_squared()).sum();
+        let squared: f64 = log.ticks.iter().map(|t| (t.position - t.reference_position).norm_squared()).fold(0.0, |a, e| a + e);
         let flown = log.ticks.last().map_or(0.0, |t| t.t);
+        let outcome = FlightOutcome::of(log);
         Self {
-            rmse_position_m: (squared / n).sqrt(),
+            outcome,
+            rmse_position_m: if outcome.has_tracking_result() { (squared / n).sqrt() } else { f64::NAN },
             max_speed_m_s: log.ticks.iter().map(|t| t.velocity.norm()).fold(0.0, f64::max),
             crash: log.crash.map(|c| c.to_string()),
             completed_fraction: if log.crash.is_some() { flown / log.reference_duration.max(1e-9) } else { 1.0 },

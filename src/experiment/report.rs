@@ -8,44 +8,62 @@ use serde_json::{json, Value};
 use super::batch::FlightResult;
 use super::case::{Case, Method};
 use super::metrics::percentile;
+use super::outcome::FlightOutcome;
 use super::paper_table::{paper_row, PAPER_AVERAGE_GAIN, PAPER_MAX_GAIN};
 use crate::traj::Shape;
 
 /// The statistics of one controller on one case over its seeds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CellStats {
-    /// Mean RMSE (m).
+    /// Mean RMSE (m) over the flights with a tracking result; NaN when none has one.
     pub mean: f64,
-    /// Sample standard deviation of the RMSE (m); 0 for one seed.
+    /// Sample standard deviation of that RMSE (m); 0 for one flight, NaN for none.
     pub std: f64,
-    /// Flights that crashed.
+    /// Flights that crashed (during the trajectory or before it).
     pub crashes: usize,
     /// Flights.
     pub flights: usize,
+    /// Flights with a tracking result ([`FlightOutcome::has_tracking_result`]), which the RMSE is over.
+    pub scored: usize,
+    /// Flights that crashed during the trajectory (under a controller that solved).
+    pub crashed_during: usize,
+    /// Flights that crashed before the trajectory started.
+    pub crashed_before_start: usize,
+    /// Flights whose controller never produced a solved command.
+    pub never_solved: usize,
     /// Mean of the flights' max speeds (m/s).
     pub max_speed: f64,
 }
 
 /// The cell of `controller` on `case`, if it was flown.
 pub fn cell(results: &[FlightResult], case: &Case, controller: &str) -> Option<CellStats> {
-    let rmse: Vec<f64> = results
-        .iter()
-        .filter(|r| r.case == *case && r.controller == controller)
-        .map(|r| r.summary.rmse_position_m)
-        .collect();
-    if rmse.is_empty() {
+    let flights: Vec<&FlightResult> = results.iter().filter(|r| r.case == *case && r.controller == controller).collect();
+    if flights.is_empty() {
         return None;
     }
-    let flights: Vec<&FlightResult> = results.iter().filter(|r| r.case == *case && r.controller == controller).collect();
+    let rmse: Vec<f64> = flights
+        .iter()
+        .filter(|r| r.summary.outcome.has_tracking_result())
+        .map(|r| r.summary.rmse_position_m)
+        .collect();
     let n = rmse.len() as f64;
-    let mean = rmse.iter().sum::<f64>() / n;
-    let std = if rmse.len() > 1 { (rmse.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() } else { 0.0 };
+    let mean = if rmse.is_empty() { f64::NAN } else { rmse.iter().sum::<f64>() / n };
+    let std = match rmse.len() {
+        0 => f64::NAN,
+        1 => 0.0,
+        _ => (rmse.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt(),
+    };
+    let count = |outcome: FlightOutcome| flights.iter().filter(|r| r.summary.outcome == outcome).count();
     Some(CellStats {
         mean,
         std,
         crashes: flights.iter().filter(|r| r.summary.crash.is_some()).count(),
         flights: flights.len(),
-        max_speed: flights.iter().map(|r| r.summary.max_speed_m_s).sum::<f64>() / n,
+        scored: rmse.len(),
+        crashed_during: count(FlightOutcome::Crashed),
+        crashed_before_start: count(FlightOutcome::CrashedBeforeStart),
+        never_solved: count(FlightOutcome::NeverSolved),
+        max_speed: flights.iter().map(|r| r.summary.max_speed_m_s).sum::<f64>() / flights.len() as f64,
     })
 }
 
@@ -71,8 +89,22 @@ fn method_label(method: Method) -> &'static str {
 }
 
 fn cell_text(stats: &CellStats) -> String {
-    let crashed = if stats.crashes > 0 { format!(" ({} of {} crashed)", stats.crashes, stats.flights) } else { String::new() };
-    format!("{:.3} ± {:.3}{crashed}", stats.mean, stats.std)
+    let mut notes = Vec::new();
+    for (count, what) in [
+        (stats.crashed_during, "crashed"),
+        (stats.crashed_before_start, "crashed before the start"),
+        (stats.never_solved, "never solved"),
+    ] {
+        if count > 0 {
+            notes.push(format!("{count} of {} {what}", stats.flights));
+        }
+    }
+    let notes = if notes.is_empty() { String::new() } else { format!(" ({})", notes.join(", ")) };
+    if stats.scored == 0 {
+        format!("no tracking result{notes}")
+    } else {
+        format!("{:.3} ± {:.3}{notes}", stats.mean, stats.std)
+    }
 }
 
 /// The Markdown table of RMSE per case: `baseline` first, then each other
@@ -102,6 +134,10 @@ pub fn markdown_table(results: &[FlightResult], cases: &[Case], baseline: &str, 
         let mut max_speed = base.max_speed;
         for (i, other) in others.iter().enumerate() {
             match cell(results, case, other) {
+                Some(stats) if stats.scored == 0 || base.scored == 0 => {
+                    max_speed = max_speed.max(stats.max_speed);
+                    let _ = write!(line, " {} | - |", cell_text(&stats));
+                }
                 Some(stats) => {
                     let gain = gain_percent(base.mean, stats.mean);
                     gains[i].push(gain);
@@ -203,7 +239,8 @@ pub fn summary_json(results: &[FlightResult]) -> Value {
                 "case": r.case.name(),
                 "controller": r.controller,
                 "seed": r.seed,
-                "rmse_position_m": s.rmse_position_m,
+                "outcome": s.outcome.name(),
+                "rmse_position_m": s.outcome.has_tracking_result().then_some(s.rmse_position_m),
                 "max_speed_m_s": s.max_speed_m_s,
                 "crash": s.crash,
                 "completed_fraction": s.completed_fraction,

@@ -5,6 +5,7 @@
 use serde_json::{json, Value};
 
 use super::batch::FlightResult;
+use super::outcome::FlightOutcome;
 use super::scenario::Scenario;
 
 /// One row of the robustness table: a controller under a scenario.
@@ -16,10 +17,14 @@ pub struct RobustnessRow {
     pub controller: String,
     /// Flights flown.
     pub flights: usize,
-    /// Mean position RMSE over the flights (m; a crashed flight counts up to its crash).
+    /// Mean position RMSE over the flights with a tracking result (m; a flight
+    /// that crashed during the trajectory counts up to its crash; NaN if none has one).
     pub mean_rmse_m: f64,
-    /// Mean position RMSE over the flights that did not crash (m; NaN if all crashed).
+    /// Mean position RMSE over the flights that tracked to the end (m; NaN if none did).
     pub mean_rmse_survivors_m: f64,
+    /// Flights without a tracking result (crashed before the start, never
+    /// solved), with `case seed: outcome` for each.
+    pub no_result: Vec<String>,
     /// Crashed flights, with `case seed: why` for each.
     pub crashes: Vec<String>,
     /// Ticks whose QP solver failed.
@@ -51,10 +56,20 @@ impl RobustnessRow {
             scenario,
             controller: controller.to_string(),
             flights: mine.len(),
-            mean_rmse_m: mean(mine.iter().map(|r| r.summary.rmse_position_m).collect()),
-            mean_rmse_survivors_m: mean(
-                mine.iter().filter(|r| r.summary.crash.is_none()).map(|r| r.summary.rmse_position_m).collect(),
+            mean_rmse_m: mean(
+                mine.iter().filter(|r| r.summary.outcome.has_tracking_result()).map(|r| r.summary.rmse_position_m).collect(),
             ),
+            mean_rmse_survivors_m: mean(
+                mine.iter()
+                    .filter(|r| r.summary.outcome == FlightOutcome::Tracked)
+                    .map(|r| r.summary.rmse_position_m)
+                    .collect(),
+            ),
+            no_result: mine
+                .iter()
+                .filter(|r| !r.summary.outcome.has_tracking_result())
+                .map(|r| format!("{} seed {}: {}", r.case, r.seed, r.summary.outcome))
+                .collect(),
             crashes: mine
                 .iter()
                 .filter_map(|r| r.summary.crash.as_ref().map(|c| format!("{} seed {}: {c}", r.case, r.seed)))
@@ -69,21 +84,31 @@ impl RobustnessRow {
     }
 }
 
+/// An RMSE with three decimals, `-` when there is none (no flight to average).
+fn metres(value: f64) -> String {
+    if value.is_finite() {
+        format!("{value:.3}")
+    } else {
+        "-".to_string()
+    }
+}
+
 /// The Markdown table of `rows`.
 pub fn robustness_table(rows: &[RobustnessRow]) -> String {
     let mut out = String::from(
-        "| scenario | controller | flights | RMSE (m) | RMSE survivors (m) | crashes | solver failures | fallback ticks | open-loop estimate ticks | predicted estimate ticks | invariant violations | worst tick (ms) |\n\
-         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        "| scenario | controller | flights | RMSE (m) | RMSE survivors (m) | crashes | no tracking result | solver failures | fallback ticks | open-loop estimate ticks | predicted estimate ticks | invariant violations | worst tick (ms) |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for r in rows {
         out.push_str(&format!(
-            "| {} | {} | {} | {:.3} | {:.3} | {} | {} | {} | {} | {} | {} | {:.2} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} |\n",
             r.scenario,
             r.controller,
             r.flights,
-            r.mean_rmse_m,
-            r.mean_rmse_survivors_m,
+            metres(r.mean_rmse_m),
+            metres(r.mean_rmse_survivors_m),
             r.crashes.len(),
+            r.no_result.len(),
             r.solver_failures,
             r.fallback_ticks,
             r.open_loop_estimate_ticks,
@@ -105,8 +130,9 @@ pub fn robustness_json(rows: &[RobustnessRow]) -> Value {
                 "description": r.scenario.description(),
                 "controller": r.controller,
                 "flights": r.flights,
-                "mean_rmse_m": r.mean_rmse_m,
-                "mean_rmse_survivors_m": r.mean_rmse_survivors_m,
+                "mean_rmse_m": r.mean_rmse_m.is_finite().then_some(r.mean_rmse_m),
+                "mean_rmse_survivors_m": r.mean_rmse_survivors_m.is_finite().then_some(r.mean_rmse_survivors_m),
+                "no_tracking_result": r.no_result,
                 "crashes": r.crashes,
                 "solver_failures": r.solver_failures,
                 "fallback_ticks": r.fallback_ticks,

@@ -6,17 +6,8 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use crate::cli::CliError;
-use crate::experiment::plots::register_system_font;
+use crate::experiment::plots::{padded, register_system_font};
 use crate::traj::Trajectory;
-
-/// The range of `values` padded by 5 % (at least 1 m).
-fn padded(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
-        (l.min(v), h.max(v))
-    });
-    let pad = (0.05 * (hi - lo)).max(1.0);
-    (lo - pad)..(hi + pad)
-}
 
 /// Draws `traj`'s path to the PNG `out`; returns whether text was drawn.
 pub(super) fn plot_path(traj: &Trajectory, out: &Path) -> Result<bool, CliError> {
@@ -25,9 +16,10 @@ pub(super) fn plot_path(traj: &Trajectory, out: &Path) -> Result<bool, CliError>
     root.fill(&WHITE)?;
     let panels = root.split_evenly((1, 2));
     let s = traj.samples();
-    let xr = padded(s.iter().map(|x| x.p.x));
+    // Padded by 5 % (at least 1 m), finite whatever the positions.
+    let xr = padded(s.iter().map(|x| x.p.x), 0.05, 1.0);
     for (panel, (second, name)) in panels.iter().zip([(1usize, "y"), (2usize, "z")]) {
-        let yr = padded(s.iter().map(|x| x.p[second]));
+        let yr = padded(s.iter().map(|x| x.p[second]), 0.05, 1.0);
         let mut builder = ChartBuilder::on(panel);
         builder.margin(20);
         if labelled {

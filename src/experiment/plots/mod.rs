@@ -19,5 +19,5 @@ pub use font::register_system_font;
 pub use path::{plot_paths, FlownPath};
 pub use rmse_bars::{plot_rmse_bars, rmse_bars_size, MeanStd};
 pub use step_response::{plot_step_response, StepSeries};
-pub use style::{PlotError, SINGLE, TALL, WIDE};
+pub use style::{padded, PlotError, AXIS_LIMIT, SINGLE, TALL, WIDE};
 pub use thrust_prediction::{mean_curve, plot_thrust_prediction, PredictionCurve};

@@ -31,8 +31,13 @@ pub fn series_color(index: usize) -> RGBColor {
     PALETTE[index % PALETTE.len()]
 }
 
+/// The largest magnitude an axis reaches: values beyond it are drawn at the
+/// edge, so that any finite input gives a finite axis (plotters loops
+/// forever on an infinite one).
+pub const AXIS_LIMIT: f64 = 1e12;
+
 /// The range of `values` padded by `fraction` of its span on both sides (at
-/// least `min_pad`); `0..1` if there are no finite values.
+/// least `min_pad`), within +-[`AXIS_LIMIT`]; `0..1` if there are no finite values.
 pub fn padded(
     values: impl Iterator<Item = f64>,
     fraction: f64,
@@ -40,6 +45,7 @@ pub fn padded(
 ) -> std::ops::Range<f64> {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
+        .map(|v| v.clamp(-AXIS_LIMIT, AXIS_LIMIT))
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
             (l.min(v), h.max(v))
         });
@@ -52,7 +58,7 @@ pub fn padded(
 
 /// `0..` the largest finite value plus `fraction` headroom (`0..1` if none is positive).
 pub fn from_zero(values: impl Iterator<Item = f64>, fraction: f64) -> std::ops::Range<f64> {
-    let hi = values.filter(|v| v.is_finite()).fold(0.0, f64::max);
+    let hi = values.filter(|v| v.is_finite()).fold(0.0, f64::max).min(AXIS_LIMIT);
     if hi <= 0.0 {
         0.0..1.0
     } else {
