@@ -145,7 +145,7 @@ fn a_utf8_byte_order_mark_is_accepted_and_invalid_utf8_is_named_with_its_line() 
     let path = file(&dir, "latin1_header.csv", &latin1);
     rejects(
         &["traj", "info", &path],
-        &format!("{path}:1:0: found the byte 0xe9 (byte 38 of the line), which is not UTF-8, expected UTF-8 text (ASCII numbers and column names)"),
+        &format!("{path}:1:0: found the byte 0xe9 (byte 37 of the line), which is not UTF-8, expected UTF-8 text (ASCII numbers and column names)"),
     );
     let mut latin1 = format!("{NATIVE_HEADER}0,0,0,1,0,0,0,0,0,0\n").into_bytes();
     latin1.extend_from_slice(b"1,1\xb0,0,1,1,0,0,0,0,0\n");

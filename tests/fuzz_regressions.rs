@@ -11,6 +11,7 @@ mod entries;
 
 use std::path::Path;
 
+use lolnmpc::ident::parse_tuning_file;
 use lolnmpc::traj::{parse_trajectory, Sample, TrajFormat, Trajectory};
 use nalgebra::{Vector3, Vector4};
 
@@ -32,8 +33,12 @@ fn a_trajectory_file_longer_than_an_hour_is_rejected_at_the_row() {
     // Was: resampling to the 10 ms reference grid tried to allocate 800 GB.
     assert_eq!(
         rejection(entries::traj_csv, "traj_csv", "duration_1e9_s.csv"),
-        "fuzz-input:3:1: found time 1000000000, 1000000000 s after the first row's 0, \
-         expected a trajectory of at most 3600 s"
+        "fuzz-input:3:1: found t = 1e9, expected |t| <= 1000000 s (the physical range of a quadrotor's reference)"
+    );
+    // Within the time range, the duration is checked at the row as before.
+    assert_eq!(
+        parse_trajectory(Path::new("f.csv"), "0,0,0,0,0,0,0,0,0,0\n5000,0,0,0,0,0,0,0,0,0\n").unwrap_err().to_string(),
+        "f.csv:2:1: found time 5000, 5000 s after the first row's 0, expected a trajectory of at most 3600 s"
     );
 }
 
@@ -164,10 +169,15 @@ fn a_tuning_file_with_a_negative_mass_is_rejected_at_its_line() {
 #[test]
 fn a_tuning_file_with_a_zero_inertia_is_rejected_at_its_line() {
     // Was: accepted; the model's angular acceleration divides by it (then:
-    // rejected by the controller, without the line).
+    // rejected by the controller, without the line). Its drag_x = -0.38 is
+    // out of range too, and keys are checked in name order.
     assert_eq!(
         rejection(entries::tuning_toml, "tuning_toml", "zero_inertia.toml"),
-        "fuzz-input:2: params.inertia_z = 0: expected a value in [0.000001, 100] kg m^2"
+        "fuzz-input:3: params.drag_x = -0.38: expected a value in [0, 100] N s/m"
+    );
+    assert_eq!(
+        parse_tuning_file("t.toml", "[params]\ninertia_z = 0\n").unwrap_err(),
+        "t.toml:2: params.inertia_z = 0: expected a value in [0.000001, 100] kg m^2"
     );
 }
 

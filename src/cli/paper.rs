@@ -56,7 +56,8 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
     let cases = if args.cases.is_empty() {
         Case::paper_cases()
     } else {
-        ranges::unique("--cases", &args.cases)?.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
+        let parse = |name: &String| Case::parse(name).map_err(|e| format!("--cases: {e}"));
+        ranges::unique("--cases", &args.cases)?.iter().map(parse).collect::<Result<_, _>>()?
     };
     let mut models = vec!["standard".to_string(), "lol".to_string()];
     if args.all_models {

@@ -62,12 +62,14 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
     let cases: Vec<Case> = if args.cases.is_empty() {
         DEFAULT_CASES.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
     } else {
-        ranges::unique("--cases", &args.cases)?.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
+        let parse = |name: &String| Case::parse(name).map_err(|e| format!("--cases: {e}"));
+        ranges::unique("--cases", &args.cases)?.iter().map(parse).collect::<Result<_, _>>()?
     };
     let scenarios: Vec<Scenario> = if args.scenarios.is_empty() {
         Scenario::ALL.to_vec()
     } else {
-        ranges::unique("--scenarios", &args.scenarios)?.iter().map(|name| Scenario::from_name(name)).collect::<Result<_, _>>()?
+        let parse = |name: &String| Scenario::from_name(name).map_err(|e| format!("--scenarios: {e}"));
+        ranges::unique("--scenarios", &args.scenarios)?.iter().map(parse).collect::<Result<_, _>>()?
     };
     let controllers: Vec<Tuning> = ranges::unique("--models", &args.models)?.iter().map(|m| Tuning::paper(m)).collect();
     let protocol = args.protocol.protocol()?;

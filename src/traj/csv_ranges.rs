@@ -35,6 +35,15 @@ fn limit(name: &str) -> Option<(f64, &'static str)> {
         .map(|&(_, magnitude, unit)| (magnitude, unit))
 }
 
+/// `value` as a reader would type it: `1e9`, `-1e308`, `0.5`.
+fn short(value: f64) -> String {
+    if value != 0.0 && !(1e-4..1e6).contains(&value.abs()) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
+    }
+}
+
 /// Checks each of `values` (line `line_no`, the fields named `names`, in
 /// column order from `first_column`) against the range of its column.
 pub(crate) fn check_ranges(
@@ -51,7 +60,7 @@ pub(crate) fn check_ranges(
                 path,
                 line_no,
                 first_column + i,
-                format!("{name} = {value:?}"),
+                format!("{name} = {}", short(value)),
                 format!("|{name}| <= {magnitude} {unit} (the physical range of a quadrotor's reference)"),
             ));
         }
