@@ -198,7 +198,7 @@ fn a_command_law_without_a_finite_range_is_a_settings_error() {
     let e = Nmpc::<Lol>::new(&NmpcSettings::builder().param("f_max", 1e308).build().unwrap()).err().unwrap().to_string();
     assert!(e.starts_with("invalid NMPC setting `param`: found a collective thrust range ["), "{e}");
     assert!(
-        e.ends_with(", inf] N over the input bounds, expected parameters giving a finite, non-negative collective thrust range"),
+        e.ends_with(", inf] N over the input bounds, expected parameters giving a finite collective thrust range"),
         "{e}"
     );
 }

@@ -12,8 +12,9 @@ use crate::ocp::OcpConfig;
 use super::NmpcError;
 
 /// The collective thrust range (N) of `M`'s command over its input bounds
-/// under the parameters of `cfg`; an error naming the parameters when the
-/// range is not finite and non-negative.
+/// under the parameters of `cfg` (unbounded where an input is); an error
+/// naming the parameters when bounded inputs give a range that is not finite
+/// (4 f_max t_c^2 overflowing).
 pub(crate) fn collective_range<M: Model>(cfg: &OcpConfig) -> Result<Bound, NmpcError> {
     let mut x = vec![0.0; cfg.nx];
     for &q in &cfg.quaternion_starts {
@@ -27,15 +28,19 @@ pub(crate) fn collective_range<M: Model>(cfg: &OcpConfig) -> Result<Bound, NmpcE
             Err(_) => f64::NAN,
         }
     };
+    let bounded = cfg.input_bounds.iter().all(|b| b.lower.is_finite() && b.upper.is_finite());
     let (a, b) = (at(|b| b.lower), at(|b| b.upper));
-    let (lower, upper) = (a.min(b), a.max(b));
-    if lower.is_finite() && upper.is_finite() && lower >= 0.0 {
-        Ok(Bound { lower, upper })
+    if !bounded {
+        let (lower, upper) = if a.is_nan() || b.is_nan() { (f64::NEG_INFINITY, f64::INFINITY) } else { (a.min(b), a.max(b)) };
+        return Ok(Bound { lower, upper });
+    }
+    if a.is_finite() && b.is_finite() {
+        Ok(Bound { lower: a.min(b), upper: a.max(b) })
     } else {
         Err(NmpcError::setting(
             "param",
             format!("a collective thrust range [{a}, {b}] N over the input bounds"),
-            "parameters giving a finite, non-negative collective thrust range",
+            "parameters giving a finite collective thrust range",
         ))
     }
 }
