@@ -80,7 +80,7 @@ pub fn vehicle_toml(data: &[u8]) -> Result<(), String> {
 /// The parameter file loader (`lolnmpc::ident::parse_tuning_file`, how
 /// `lolnmpc tune --params` reads `config/tuning/lol.toml`); the parameters
 /// replace those of the shipped `paper` configuration of lol, the controller is built and ticks once at hover,
-/// and its command must be finite.
+/// and its command must be finite with its collective in range.
 pub fn tuning_toml(data: &[u8]) -> Result<(), String> {
     let params = lolnmpc::ident::parse_tuning_file(LABEL, text(data)?)?;
     let tuning = Tuning { params, ..Tuning::load("paper", "lol")? };
@@ -98,6 +98,7 @@ pub fn tuning_toml(data: &[u8]) -> Result<(), String> {
     let reference = row.repeat(settings.grid().node_times().len());
     let out = nmpc.tick(&x, &reference, 0.0).map_err(|e| e.to_string())?;
     assert!(out.command.iter().all(|c| c.is_finite()), "non-finite command {out:?}");
+    assert!(nmpc.collective_range().contains(out.command[0]), "collective outside {:?}: {out:?}", nmpc.collective_range());
     Ok(())
 }
 

@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::controller::{NmpcSettings, NmpcSettingsBuilder};
+use crate::models::{check_param, check_weight};
 
 use super::config_file::{parse_config_file, ConfigFile, ModelNames};
 
@@ -133,7 +134,9 @@ impl Tuning {
 
     /// Parses `name=value` overrides: `w.<residual>=<weight>` for a stage
     /// weight, `we.<residual>=<weight>` for a terminal weight,
-    /// `p.<param>=<value>` for a parameter, `relax=<node|off>`.
+    /// `p.<param>=<value>` for a parameter, `relax=<node|off>`. Weights must
+    /// lie in [`crate::models::WEIGHT_RANGE`], parameters in their physical
+    /// range ([`crate::models::param_range`]).
     pub fn with_overrides(mut self, overrides: &[String]) -> Result<Self, String> {
         for item in overrides {
             let (key, value) = item
@@ -148,6 +151,12 @@ impl Tuning {
                 continue;
             }
             let number: f64 = value.parse().map_err(|_| format!("--set `{item}`: `{value}` is not a number"))?;
+            let in_range = match key.split_once('.') {
+                Some(("w" | "we", name)) => check_weight(name, number),
+                Some(("p", name)) => check_param(name, number),
+                _ => Ok(()),
+            };
+            in_range.map_err(|e| format!("--set `{item}`: {e}"))?;
             match key.split_once('.') {
                 Some(("w", name)) => set(&mut self.stage_weights, name, number),
                 Some(("we", name)) => set(&mut self.terminal_weights, name, number),

@@ -13,6 +13,7 @@ mod alpha_filter;
 mod butterworth;
 mod config;
 mod config_check;
+pub(crate) mod config_lines;
 mod error;
 mod faults;
 mod gyro_filter;
