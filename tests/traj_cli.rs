@@ -87,7 +87,7 @@ fn bad_arguments_and_files_are_reported() {
     let (ok, _, err) = run(&[
         "traj", "generate", "--method", "poly", "--shape", "fig8", "--g", "0.5", "--out", out,
     ]);
-    assert!(!ok && err.contains("thrust_g"), "{err}");
+    assert!(!ok && err.contains("--g") && err.contains("expected a number in [1.1, 10]"), "{err}");
     let (ok, _, err) = run(&[
         "traj", "generate", "--method", "poly", "--shape", "fig8", "--g", "2.5", "--vmax", "10",
         "--out", out,

@@ -18,8 +18,8 @@ fn temp_file(name: &str, text: &str) -> PathBuf {
     path
 }
 
-/// A trajectory with every optional field and awkward values (tiny, huge,
-/// negative zero, many digits).
+/// A trajectory with every optional field and awkward values (tiny, the
+/// largest of the physical ranges, negative zero, many digits).
 fn full_trajectory() -> Trajectory {
     let samples = (0..50)
         .map(|k| {
@@ -28,7 +28,7 @@ fn full_trajectory() -> Trajectory {
             let mut s = Sample::kinematic(
                 t,
                 Vector3::new(x, -0.0, 1e-300 * x),
-                Vector3::new(1e300 * x, 2.0 / 3.0, -x),
+                Vector3::new(299.999_999_999_999_97 * x, 2.0 / 3.0, -x),
                 Vector3::new(x.exp(), x.ln_1p(), 0.1),
             );
             s.jerk = Some(Vector3::new(x * 7.0, -1.0 / 7.0, 5e-324));
