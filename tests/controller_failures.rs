@@ -121,13 +121,14 @@ fn wrong_lengths_are_errors_not_statuses() {
 }
 
 /// The collective thrust range (N) of `M`'s command over its input bounds
-/// with `f_max`, from the models' declared command laws (README, "The
-/// models"): standard sum(f), lol 4 f_max t_c^2.
+/// with `f_max`, from the models' declared bounds and command laws (README,
+/// "The models"): standard sum(f) over f in [f_min, f_max] (f_min 0.5 N);
+/// lol 4 f_max t_c^2 over a throttle bounded by the collective limits, 2.0
+/// and 53.4 N, whatever f_max.
 fn declared_collective_range<M: Model>(f_max: f64) -> (f64, f64) {
-    let b = M::INPUT_BOUNDS;
     match M::NAME {
-        "standard" => (b.iter().map(|b| b.lower).sum(), b.iter().map(|b| b.upper).sum()),
-        "lol" => (4.0 * f_max * b[0].lower.powi(2), 4.0 * f_max * b[0].upper.powi(2)),
+        "standard" => (4.0 * 0.5, 4.0 * f_max),
+        "lol" => (2.0, 53.4),
         other => panic!("no declared command law for {other}"),
     }
 }
