@@ -195,11 +195,11 @@ fn absurd_thrusts_gains_and_inertias_never_give_an_out_of_range_command() {
 
 #[test]
 fn a_command_law_without_a_finite_range_is_a_settings_error() {
-    // 4 f_max t_c^2 overflows at the upper bound of t_c.
+    // 4 f_max t_c^2 at the throttle bounds sqrt(collective / (4 f_max)):
+    // 4 f_max overflows to inf and t_c^2 underflows to 0, so inf * 0 = NaN.
     let e = Nmpc::<Lol>::new(&NmpcSettings::builder().param("f_max", 1e308).build().unwrap()).err().unwrap().to_string();
-    assert!(e.starts_with("invalid NMPC setting `param`: found a collective thrust range ["), "{e}");
-    assert!(
-        e.ends_with(", inf] N over the input bounds, expected parameters giving a finite collective thrust range"),
-        "{e}"
+    assert_eq!(
+        e,
+        "invalid NMPC setting `param`: found a collective thrust range [NaN, NaN] N over the input bounds, expected parameters giving a finite collective thrust range"
     );
 }

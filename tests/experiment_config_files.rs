@@ -69,12 +69,16 @@ fn paper_configuration_has_the_paper_codes_values() {
     }
     let lol = Tuning::load("paper", "lol").unwrap();
     assert_eq!(lol.integral_relaxation, Some(3), "section 3: relaxation from shooting node 3");
-    // Collective 2.0 - 53.4 N = 4 f_max t_c^2 with f_max = 17 N.
-    let (_, lower, upper) = lol.input_bounds.iter().find(|b| b.0 == "t_c").unwrap().clone();
-    assert!((4.0 * 17.0 * lower * lower - 2.0).abs() < 1e-9 && (4.0 * 17.0 * upper * upper - 53.4).abs() < 1e-9);
+    // Collective 2.0 - 53.4 N = 4 f_max t_c^2 with f_max = 17 N: the
+    // controller's throttle bounds follow the file's parameters.
+    let nmpc = lolnmpc::controller::Nmpc::<lolnmpc::models::lol::Lol>::new(&lol.settings().unwrap()).unwrap();
+    let t_c = nmpc.config().input_bounds[0];
+    assert!((4.0 * 17.0 * t_c.lower * t_c.lower - 2.0).abs() < 1e-9 && (4.0 * 17.0 * t_c.upper * t_c.upper - 53.4).abs() < 1e-9);
     let standard = Tuning::load("paper", "standard").unwrap();
     assert_eq!(standard.integral_relaxation, None);
-    assert!(standard.input_bounds.contains(&("f_1".to_string(), 0.5, 17.0)), "section 3: f in [f_min, f_max]");
+    // Section 3: f in [f_min, f_max] = [0.5, 17] N.
+    let nmpc = lolnmpc::controller::Nmpc::<lolnmpc::models::standard::Standard>::new(&standard.settings().unwrap()).unwrap();
+    assert!(nmpc.config().input_bounds.iter().all(|b| (b.lower, b.upper) == (0.5, 17.0)));
 }
 
 #[test]

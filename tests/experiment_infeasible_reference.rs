@@ -22,6 +22,9 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 const RECOVERED_ERROR_M: f64 = 0.5;
 /// How long after the stretch (s) it has to get there.
 const RECOVERY_S: f64 = 1.5;
+/// How long (s) it must then stay there: the window ends before the
+/// trajectory's own end, where the reference stops.
+const HOLD_S: f64 = 1.0;
 /// The infeasible stretch (s): a_z = -35 m/s^2.
 const STRETCH: (f64, f64) = (4.7, 4.9);
 
@@ -168,7 +171,8 @@ fn both_controllers_lag_the_stretch_without_flipping_and_recover() {
         let max_tilt = log.ticks.iter().map(|t| tilt_deg(&t.attitude)).fold(0.0, f64::max);
         let error = |t: &lolnmpc::experiment::TickRecord| (t.position - t.reference_position).norm();
         let peak = log.ticks.iter().map(error).fold(0.0, f64::max);
-        let after = log.ticks.iter().filter(|t| t.t >= STRETCH.1 + RECOVERY_S).map(error).fold(0.0, f64::max);
+        let recovered = STRETCH.1 + RECOVERY_S..=STRETCH.1 + RECOVERY_S + HOLD_S;
+        let after = log.ticks.iter().filter(|t| recovered.contains(&t.t)).map(error).fold(0.0, f64::max);
         println!("{model}: max tilt {max_tilt:.1} deg, peak error {peak:.3} m, error from {RECOVERY_S} s after the stretch {after:.3} m");
         let tilt_limit = if model == "lol" { 90.0 } else { CrashLimits::default().max_tilt_rad.to_degrees() };
         assert!(max_tilt < tilt_limit, "{model}: tilt {max_tilt:.1} deg, below {tilt_limit} expected");

@@ -142,7 +142,7 @@ fn a_vehicle_latency_of_1e12_s_is_rejected() {
     // 1e15 of them (an allocation of 2.9 PB).
     assert_eq!(
         rejection(entries::vehicle_toml, "vehicle_toml", "latency_1e12_s.toml"),
-        "fuzz-input:85: sensing.latency_s = 1000000000000: expected a value in [0, 1]"
+        "fuzz-input:87: sensing.latency_s = 1000000000000: expected a value in [0, 1]"
     );
 }
 
@@ -208,9 +208,9 @@ fn vehicle_values_outside_their_physical_range_are_rejected_at_their_line() {
     for (name, message) in [
         ("mass_1e-9_kg.toml", "fuzz-input:13: body.mass_kg = 0.000000001: expected a value in [0.01, 100]".to_string()),
         ("mass_1e308_kg.toml", format!("fuzz-input:13: body.mass_kg = {}: expected a value in [0.01, 100]", 1e308)),
-        ("rate_p_1e9.toml", "fuzz-input:62: px4.roll.p = 1000000000: expected a value in [0, 1]".to_string()),
+        ("rate_p_1e9.toml", "fuzz-input:68: px4.roll.p = 1000000000: expected a value in [0, 1]".to_string()),
         ("motor_tau_1e-6_s.toml", "fuzz-input:46: propulsion.motor_tau_up_s = 0.000001: expected a value in [0.001, 1]".to_string()),
-        ("position_noise_1e9_m.toml", "fuzz-input:90: sensing.position_noise_m = 1000000000: expected a value in [0, 1]".to_string()),
+        ("position_noise_1e9_m.toml", "fuzz-input:96: sensing.position_noise_m = 1000000000: expected a value in [0, 1]".to_string()),
     ] {
         assert_eq!(rejection(entries::vehicle_toml, "vehicle_toml", name), message, "{name}");
     }
