@@ -10,7 +10,7 @@ use serde_json::json;
 
 use super::config_arg::config_names;
 use super::protocol_args::ProtocolArgs;
-use super::CliError;
+use super::{ranges, study_inputs, CliError};
 use crate::experiment::{
     ablation_table, ablation_variants, check_invariants, run_study, AblationRow, Case, Scenario, StudySpec, TrajectorySource,
     Tuning,
@@ -20,8 +20,8 @@ use crate::sim::VehicleConfig;
 /// Arguments of `lolnmpc ablation`.
 #[derive(clap::Args, Debug)]
 pub struct AblationArgs {
-    /// Seeds per case and controller.
-    #[arg(long, default_value_t = 1)]
+    /// Seeds per case and controller, in [1, 100].
+    #[arg(long, default_value_t = 1, value_parser = ranges::seeds)]
     pub seeds: u64,
     /// Only these cases (comma-separated names); default all 18.
     #[arg(long, value_delimiter = ',')]
@@ -45,15 +45,8 @@ pub struct AblationArgs {
 
 /// Runs `lolnmpc ablation`.
 pub fn run(args: AblationArgs) -> Result<(), CliError> {
-    let vehicle = match &args.vehicle {
-        Some(path) => VehicleConfig::from_file(path)?,
-        None => VehicleConfig::paper(),
-    };
-    let cases = if args.cases.is_empty() {
-        Case::paper_cases()
-    } else {
-        args.cases.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
-    };
+    let vehicle = study_inputs::vehicle(&args.vehicle)?;
+    let cases = study_inputs::cases(&args.cases, || Ok(Case::paper_cases()))?;
     let all = ablation_variants();
     let variants: Vec<_> = if args.variants.is_empty() {
         all

@@ -18,7 +18,7 @@ mod segments;
 use segments::{segments, Segment};
 
 use super::protocol_args::ProtocolArgs;
-use super::CliError;
+use super::{study_inputs, CliError};
 use crate::experiment::{
     case_trajectory, fly_model, rate_prediction_rmse, thrust_prediction_rmse, Case, CrashLimits, FlightLog, FlightSpec,
     Perturbation, TrajectorySource, Tuning,
@@ -79,10 +79,7 @@ pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
     if !(args.window.is_finite() && args.window >= 0.1) {
         return Err(format!("--window {}: expected a window of at least 0.1 s", args.window).into());
     }
-    let vehicle = match &args.vehicle {
-        Some(path) => VehicleConfig::from_file(path)?,
-        None => VehicleConfig::paper(),
-    };
+    let vehicle = study_inputs::vehicle(&args.vehicle)?;
     let (trajectory, label) = trajectory(&args.trajectory, &vehicle)?;
     let lol_overrides = [lol_param_overrides(args.lol_params, &vehicle)?, args.set_lol.clone()].concat();
     let mut logs = Vec::new();

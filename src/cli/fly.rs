@@ -5,13 +5,12 @@ use std::path::PathBuf;
 use super::exit_status::{ExitStatusError, CRASHED, NEVER_SOLVED};
 use super::output_paths::prepare_dir;
 use super::protocol_args::ProtocolArgs;
-use super::CliError;
+use super::{study_inputs, CliError};
 use crate::experiment::plots::{plot_flight_error, plot_paths, ErrorSeries, FlownPath};
 use crate::experiment::{
     case_trajectory, fly_model, Case, CrashLimits, FlightOutcome, FlightSpec, FlightSummary, Perturbation, Scenario,
     TrajectorySource, Tuning,
 };
-use crate::sim::VehicleConfig;
 use crate::traj::read_trajectory;
 
 /// Arguments of `lolnmpc fly`.
@@ -54,10 +53,7 @@ pub struct FlyArgs {
 
 /// Runs `lolnmpc fly`.
 pub fn run(args: FlyArgs) -> Result<(), CliError> {
-    let vehicle = match &args.vehicle {
-        Some(path) => VehicleConfig::from_file(path)?,
-        None => VehicleConfig::paper(),
-    };
+    let vehicle = study_inputs::vehicle(&args.vehicle)?;
     let path = PathBuf::from(&args.trajectory);
     let (trajectory, label) = if path.exists() {
         let (trajectory, _) = read_trajectory(&path)?;

@@ -14,6 +14,7 @@ pub mod protocol_args;
 pub mod ranges;
 pub mod robustness;
 pub mod step_response;
+pub mod study_inputs;
 pub mod traj;
 pub mod tune;
 

@@ -9,7 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use super::config_arg::config_names;
 use super::step_response::{step_series, Axis};
 use super::protocol_args::ProtocolArgs;
-use super::{output_paths, ranges, CliError};
+use super::{study_inputs, output_paths, ranges, CliError};
 use crate::experiment::plots::{
     mean_curve, plot_compute_time, plot_paths, plot_rmse_bars, plot_step_response, plot_thrust_prediction, FlownPath,
     MeanStd, PredictionCurve, TickTimes,
@@ -62,16 +62,8 @@ pub struct PaperArgs {
 
 /// Runs `lolnmpc paper`.
 pub fn run(args: PaperArgs) -> Result<(), CliError> {
-    let vehicle = match &args.vehicle {
-        Some(path) => VehicleConfig::from_file(path)?,
-        None => VehicleConfig::paper(),
-    };
-    let cases = if args.cases.is_empty() {
-        Case::paper_cases()
-    } else {
-        let parse = |name: &String| Case::parse(name).map_err(|e| format!("--cases: {e}"));
-        ranges::unique("--cases", &args.cases)?.iter().map(parse).collect::<Result<_, _>>()?
-    };
+    let vehicle = study_inputs::vehicle(&args.vehicle)?;
+    let cases = study_inputs::cases(&args.cases, || Ok(Case::paper_cases()))?;
     let mut models = vec!["standard".to_string(), "lol".to_string()];
     if args.all_models {
         models.extend(["motor_speed".to_string(), "motor_force".to_string()]);

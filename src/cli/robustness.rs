@@ -9,11 +9,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::config_arg::config_names;
 use super::protocol_args::ProtocolArgs;
-use super::{output_paths, ranges, CliError};
+use super::{study_inputs, output_paths, ranges, CliError};
 use crate::experiment::{
     check_invariants, robustness_json, robustness_table, run_study, Case, RobustnessRow, Scenario, StudySpec, TrajectorySource, Tuning,
 };
-use crate::sim::VehicleConfig;
 
 /// The default cases: one per trajectory type, both shapes of figure 8 and
 /// the hypotrochoid, both acceleration levels.
@@ -61,16 +60,8 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
         }
         return Ok(());
     }
-    let vehicle = match &args.vehicle {
-        Some(path) => VehicleConfig::from_file(path)?,
-        None => VehicleConfig::paper(),
-    };
-    let cases: Vec<Case> = if args.cases.is_empty() {
-        DEFAULT_CASES.iter().map(|name| Case::parse(name)).collect::<Result<_, _>>()?
-    } else {
-        let parse = |name: &String| Case::parse(name).map_err(|e| format!("--cases: {e}"));
-        ranges::unique("--cases", &args.cases)?.iter().map(parse).collect::<Result<_, _>>()?
-    };
+    let vehicle = study_inputs::vehicle(&args.vehicle)?;
+    let cases = study_inputs::cases(&args.cases, || DEFAULT_CASES.iter().map(|name| Case::parse(name)).collect())?;
     let scenarios: Vec<Scenario> = if args.scenarios.is_empty() {
         Scenario::ALL.to_vec()
     } else {

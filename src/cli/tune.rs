@@ -7,13 +7,12 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use super::protocol_args::ProtocolArgs;
-use super::CliError;
+use super::{study_inputs, CliError};
 use crate::experiment::{
     config_dir, render_config_file, training_set, tune, Evaluation, Tuning, TuneSpec, LOG10_RANGE, LOG10_STEP,
     INELIGIBLE_RMSE_M,
 };
 use crate::ident::parse_tuning_file;
-use crate::sim::VehicleConfig;
 
 /// Arguments of `lolnmpc tune`.
 #[derive(clap::Args, Debug)]
@@ -56,10 +55,7 @@ pub struct TuneArgs {
 /// Runs `lolnmpc tune`.
 pub fn run(args: TuneArgs) -> Result<(), CliError> {
     let started = Instant::now();
-    let vehicle = match &args.vehicle {
-        Some(path) => VehicleConfig::from_file(path)?,
-        None => VehicleConfig::paper(),
-    };
+    let vehicle = study_inputs::vehicle(&args.vehicle)?;
     let mut base = Tuning::load(&args.base, &args.model)?;
     if let Some(path) = &args.params {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
