@@ -7,16 +7,16 @@ use lolnmpc::sim::VehicleConfig;
 
 fn variant(name: &str) -> VehicleConfig {
     let v = ablation_variants().into_iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no variant {name}"));
-    (v.apply)(&VehicleConfig::paper())
+    v.vehicle(&VehicleConfig::paper())
 }
 
 #[test]
 fn every_variant_is_a_valid_vehicle_and_names_are_unique() {
     let variants = ablation_variants();
     assert_eq!(variants[0].name, "nominal");
-    assert_eq!((variants[0].apply)(&VehicleConfig::paper()), VehicleConfig::paper());
+    assert_eq!(variants[0].vehicle(&VehicleConfig::paper()), VehicleConfig::paper());
     for (i, v) in variants.iter().enumerate() {
-        (v.apply)(&VehicleConfig::paper()).validate().unwrap_or_else(|e| panic!("{}: {e}", v.name));
+        v.vehicle(&VehicleConfig::paper()).validate().unwrap_or_else(|e| panic!("{}: {e}", v.name));
         assert!(variants[..i].iter().all(|w| w.name != v.name), "{} twice", v.name);
     }
 }

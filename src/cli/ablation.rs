@@ -65,7 +65,7 @@ pub fn run(args: AblationArgs) -> Result<(), CliError> {
     let configs = config_names(&args.config);
     let flown: Vec<(&str, &str, VehicleConfig)> = variants
         .iter()
-        .map(|v| (v.name, v.description, (v.apply)(&vehicle)))
+        .map(|v| (v.name, v.description, v.vehicle(&vehicle)))
         .collect();
     for (name, _, variant) in &flown {
         variant.validate().map_err(|e| format!("variant {name}: {e}"))?;

@@ -20,8 +20,17 @@ pub struct Variant {
     pub name: &'static str,
     /// What it changes, for the report.
     pub description: &'static str,
-    /// The vehicle file with the element switched to its simplest form.
-    pub apply: fn(&VehicleConfig) -> VehicleConfig,
+    /// Switches the element to its simplest form in a vehicle file.
+    pub apply: fn(&mut VehicleConfig),
+}
+
+impl Variant {
+    /// `base` with this variant's element in its simplest form.
+    pub fn vehicle(&self, base: &VehicleConfig) -> VehicleConfig {
+        let mut vehicle = base.clone();
+        (self.apply)(&mut vehicle);
+        vehicle
+    }
 }
 
 /// The highest filter cutoff the vehicle file accepts, just below the rate
@@ -39,63 +48,52 @@ fn declared(model: &str, param: &str) -> f64 {
 /// Every variant, the nominal vehicle first.
 pub fn ablation_variants() -> Vec<Variant> {
     vec![
-        Variant { name: "nominal", description: "the vehicle file as it is", apply: |v| v.clone() },
+        Variant { name: "nominal", description: "the vehicle file as it is", apply: |_| {} },
         Variant {
             name: "no_dterm_filter",
             description: "D-term pipeline: the rate derivative's low-pass (IMU_DGYRO_CUTOFF) at 0.45 x the rate-loop rate, nearly transparent",
             apply: |v| {
-                let mut v = v.clone();
                 v.px4.dgyro_cutoff_hz = transparent_cutoff_hz(&v);
-                v
             },
         },
         Variant {
             name: "no_d_term",
             description: "D-term pipeline: no D term (MC_*RATE_D = 0 on every axis), the PI loop the lol model has",
             apply: |v| {
-                let mut v = v.clone();
                 for axis in [&mut v.px4.roll, &mut v.px4.pitch, &mut v.px4.yaw] {
                     axis.d = 0.0;
                 }
-                v
             },
         },
         Variant {
             name: "no_gyro_filter",
             description: "gyro filter: the gyro low-pass (IMU_GYRO_CUTOFF) at 0.45 x the rate-loop rate, nearly transparent",
             apply: |v| {
-                let mut v = v.clone();
                 v.px4.gyro_cutoff_hz = transparent_cutoff_hz(&v);
-                v
             },
         },
         Variant {
             name: "symmetric_motors",
             description: "motor asymmetry and ESC offset: one motor time constant both ways (lol's declared k_mot) and the ESC map w_ref = u (idle 0, gain 1)",
             apply: |v| {
-                let mut v = v.clone();
                 let tau = declared("lol", "k_mot");
                 v.propulsion.motor_tau_up_s = tau;
                 v.propulsion.motor_tau_down_s = tau;
                 v.propulsion.esc_idle = 0.0;
                 v.propulsion.esc_gain = 1.0;
-                v
             },
         },
         Variant {
             name: "no_rotor_drag",
             description: "rotor drag: none (body drag kept)",
             apply: |v| {
-                let mut v = v.clone();
                 v.propulsion.rotor_drag_n_s_m = 0.0;
-                v
             },
         },
         Variant {
             name: "ideal_sensing",
             description: "estimator noise and lag: no noise on any channel, no state latency, ESC RPM telemetry at the physics rate instead of held samples",
             apply: |v| {
-                let mut v = v.clone();
                 let s = &mut v.sensing;
                 s.latency_s = 0.0;
                 s.position_noise_m = 0.0;
@@ -104,30 +102,26 @@ pub fn ablation_variants() -> Vec<Variant> {
                 s.rate_noise_rad_s = 0.0;
                 s.rotor_speed_noise = 0.0;
                 s.rpm_telemetry_rate_hz = v.simulation.physics_rate_hz;
-                v
             },
         },
         Variant {
             name: "no_command_latency",
-            description: "command latency: state samples published when taken (sensing.latency_s = 0; the simulator applies each command at its tick)",
+            description: "command latency: PX4 uses each command when it is sent (px4.command_latency_s = 0) and state samples are published when taken (sensing.latency_s = 0)",
             apply: |v| {
-                let mut v = v.clone();
+                v.px4.command_latency_s = 0.0;
                 v.sensing.latency_s = 0.0;
-                v
             },
         },
         Variant {
             name: "model_geometry",
             description: "arm and f_max mismatch: rotors at the models' declared (+-arm_x, +-arm_y), max thrust the lol model's declared f_max",
             apply: |v| {
-                let mut v = v.clone();
                 let (ax, ay) = (declared("standard", "arm_x"), declared("standard", "arm_y"));
                 for rotor in &mut v.rotors {
                     rotor.position_m[0] = ax.copysign(rotor.position_m[0]);
                     rotor.position_m[1] = ay.copysign(rotor.position_m[1]);
                 }
                 v.propulsion.max_thrust_n = declared("lol", "f_max");
-                v
             },
         },
     ]
