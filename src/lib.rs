@@ -1,14 +1,13 @@
 //! lolnmpc: a build-time OCP compiler and a real-time RTI runtime for quadrotor
 //! NMPC that models the low-level flight controller (LoL-NMPC).
 //!
-//! The embeddable core ([`models`], [`ocp`], [`qp`], [`controller`]) builds with
-//! `--no-default-features`; the simulator, trajectories and experiments need the
-//! `sim` / `cli` features.
+//! The embeddable core ([`controller`], [`ocp`], [`qp`], [`linalg`]: the crate
+//! `lolnmpc-core`) and the paper's models ([`models`]: `lolnmpc-models`, with
+//! the core's `Model` interface) build with `--no-default-features`; the
+//! simulator, trajectories and experiments need the `sim` / `cli` features.
 
-pub mod controller;
-pub mod models;
-pub mod ocp;
-pub mod qp;
+pub use lolnmpc_core::{controller, linalg, ocp, qp};
+pub use lolnmpc_models as models;
 
 #[cfg(feature = "sim")]
 pub mod ident;
@@ -22,4 +21,4 @@ pub mod cli;
 #[cfg(feature = "cli")]
 pub mod experiment;
 #[cfg(feature = "cli")]
-pub mod ir;
+pub use lolnmpc_ir as ir;

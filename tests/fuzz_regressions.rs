@@ -183,7 +183,7 @@ fn a_tuning_file_with_a_zero_inertia_is_rejected_at_its_line() {
 
 #[test]
 fn an_ir_column_pointer_past_the_nonzeros_is_rejected() {
-    // Was: a panic in the validator (build.rs shares it): `colind` [0, 5, 0, ...]
+    // Was: a panic in the validator (lolnmpc-build shares it): `colind` [0, 5, 0, ...]
     // starts at 0 and ends at the 0 nonzeros, and the first column sliced row[0..5].
     assert_eq!(
         rejection(entries::ir, "ir", "colind_past_the_nonzeros.ir.json"),

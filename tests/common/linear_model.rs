@@ -5,7 +5,7 @@
 
 #![allow(dead_code)]
 
-use lolnmpc::models::{Bound, DimensionError, Model, Sparsity, StateGroup};
+use lolnmpc::models::{Bound, DimensionError, Model, ShapeVisitor, Sparsity, StageShape, StateGroup};
 
 /// Continuous state matrix (row-major, for readability).
 pub const AC: [[f64; 3]; 3] = [[0.0, 1.0, 0.0], [-2.0, -0.5, 1.0], [0.0, 0.0, -3.0]];
@@ -52,6 +52,12 @@ macro_rules! linear_model {
     ($ty:ident, $name:literal, nh = $nh:expr, input_bounds = $ib:expr, state_bounds = $sb:expr, constraint_bounds = $cb:expr, max_substep = $ms:expr) => {
         /// A linear test model (see the module docs).
         pub struct $ty;
+
+        impl StageShape for $ty {
+            fn visit<V: ShapeVisitor>(visitor: V) -> V::Output {
+                visitor.visit::<3, 2>()
+            }
+        }
 
         impl Model for $ty {
             const NAME: &'static str = $name;

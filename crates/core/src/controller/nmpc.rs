@@ -1,0 +1,173 @@
+//! The controller: every buffer is allocated here, once.
+
+use std::marker::PhantomData;
+
+use crate::model::{Bound, Model, NCMD};
+use crate::ocp::{stage_qp, LineariseWork, OcpConfig, OcpData, QpAssembler, QpFormulation};
+use crate::qp::riccati::{OcpQp, RiccatiSolver};
+use crate::qp::{ClarabelBackend, QpBackend, QpProblem};
+
+use super::command_bounds::collective_range;
+use super::plan::Plan;
+use super::resolve::{hover_command, resolve};
+use super::{NmpcError, NmpcSettings, TickStats};
+
+/// A real-time-iteration NMPC for model `M`, solving one QP per tick with backend `B`.
+pub struct Nmpc<M: Model, B: QpBackend = ClarabelBackend> {
+    pub(crate) cfg: OcpConfig,
+    pub(crate) data: OcpData,
+    pub(crate) lin_work: LineariseWork<M>,
+    pub(crate) assembler: QpAssembler,
+    pub(crate) qp: QpProblem,
+    pub(crate) backend: B,
+    /// The stage-wise QP and its solver under [`QpFormulation::Riccati`] (then `backend` is unused);
+    /// the QP's stage blocks are the linearisation's, lent for each solve ([`crate::ocp::with_stage_qp`]).
+    pub(crate) structured: Option<(OcpQp, RiccatiSolver)>,
+    /// The current plan.
+    pub(crate) plan: Plan,
+    /// The previous plan shifted to now (the initial guess and fallback 1).
+    pub(crate) guess: Plan,
+    pub(crate) xref: Vec<f64>,
+    pub(crate) uref: Vec<f64>,
+    pub(crate) dx: Vec<f64>,
+    pub(crate) du: Vec<f64>,
+    pub(crate) safe_command: [f64; NCMD],
+    /// The collective thrust range of the command (N), from the input bounds.
+    pub(crate) collective: Bound,
+    pub(crate) stats: TickStats,
+    /// Indices of the `dist_torque_{x,y,z}` parameters, if the model has them.
+    pub(crate) torque_params: Option<[usize; 3]>,
+    pub(crate) model: PhantomData<M>,
+}
+
+impl<M: Model, B: QpBackend> Nmpc<M, B> {
+    /// A controller for `settings`; names are resolved against `M` here, and the
+    /// QP structure and the solver are set up.
+    pub fn new(settings: &NmpcSettings) -> Result<Self, NmpcError> {
+        let cfg = resolve::<M>(settings)?;
+        let collective = collective_range::<M>(&cfg)?;
+        let mut safe_command = hover_command::<M>(&cfg.params)?;
+        safe_command[0] = safe_command[0].clamp(collective.lower, collective.upper);
+        let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
+        let assembler = QpAssembler::new(&cfg);
+        let qp = assembler.problem();
+        let backend = B::new(&qp, &settings.solver).map_err(NmpcError::Solver)?;
+        let structured = if cfg.formulation == QpFormulation::Riccati {
+            let sqp = stage_qp(&cfg).map_err(NmpcError::Solver)?;
+            let solver = RiccatiSolver::for_shape::<M>(&sqp, &settings.solver);
+            Some((sqp, solver))
+        } else {
+            None
+        };
+        Ok(Self {
+            data: OcpData::new(&cfg),
+            lin_work: LineariseWork::new(&cfg),
+            assembler,
+            qp,
+            backend,
+            structured,
+            plan: Plan::new(n, nx, nu),
+            guess: Plan::new(n, nx, nu),
+            xref: vec![0.0; (n + 1) * nx],
+            uref: vec![0.0; (n + 1) * nu],
+            dx: vec![0.0; (n + 1) * nx],
+            du: vec![0.0; n * nu],
+            safe_command,
+            collective,
+            stats: TickStats::default(),
+            torque_params: torque_param_indices::<M>(),
+            model: PhantomData,
+            cfg,
+        })
+    }
+
+    /// The resolved OCP configuration.
+    pub fn config(&self) -> &OcpConfig {
+        &self.cfg
+    }
+
+    /// Planned states, `(N+1) x NX` (node 0 is the last measurement).
+    pub fn planned_states(&self) -> &[f64] {
+        &self.plan.xs
+    }
+
+    /// Planned inputs, `N x NU`.
+    pub fn planned_inputs(&self) -> &[f64] {
+        &self.plan.us
+    }
+
+    /// Whether a plan is held (false before the first successful tick and after a
+    /// safe-command fallback or [`Nmpc::reset`]).
+    pub fn has_plan(&self) -> bool {
+        self.plan.valid
+    }
+
+    /// Counters over all ticks so far.
+    pub fn stats(&self) -> &TickStats {
+        &self.stats
+    }
+
+    /// The command sent when no plan can be used: `[mass * gravity, 0, 0, 0]`,
+    /// the hover thrust held within [`Nmpc::collective_range`].
+    pub fn safe_command(&self) -> [f64; NCMD] {
+        self.safe_command
+    }
+
+    /// The collective thrust range (N) of every command the tick returns: the
+    /// model's command at its input lower and upper bounds.
+    pub fn collective_range(&self) -> Bound {
+        self.collective
+    }
+
+    /// The QP handed to the solver at the last tick (for inspection and tests); under
+    /// [`QpFormulation::Riccati`] it is not filled (see [`Nmpc::last_linearisation`]).
+    pub fn last_qp(&self) -> &QpProblem {
+        &self.qp
+    }
+
+    /// The linearisation of the last tick (for inspection, tests and other QP solvers).
+    pub fn last_linearisation(&self) -> &OcpData {
+        &self.data
+    }
+
+    /// Drops the plan: the next tick starts from the measurement and the reference inputs.
+    pub fn reset(&mut self) {
+        self.plan.valid = false;
+    }
+
+    /// Sets the model's external body torque (`dist_torque_{x,y,z}`, N m,
+    /// body FLU; e.g. a [`TorqueObserver`](super::TorqueObserver) estimate)
+    /// at every node, from the next tick on. An error, changing nothing, for
+    /// a model without these parameters or a non-finite value.
+    pub fn set_external_torque(&mut self, torque: [f64; 3]) -> Result<(), NmpcError> {
+        let Some(indices) = self.torque_params else {
+            return Err(NmpcError::setting(
+                "external_torque",
+                format!("model `{}`", M::NAME),
+                "a model with parameters dist_torque_x, dist_torque_y, dist_torque_z",
+            ));
+        };
+        if let Some((axis, value)) = ["x", "y", "z"].iter().zip(torque).find(|(_, v)| !v.is_finite()) {
+            return Err(NmpcError::setting(format!("external_torque.{axis}"), value.to_string(), "a finite torque (N m)"));
+        }
+        let np = self.cfg.np;
+        for (&i, value) in indices.iter().zip(torque) {
+            self.cfg.params[i] = value;
+            for node in self.cfg.stage_params.chunks_exact_mut(np) {
+                node[i] = value;
+            }
+        }
+        Ok(())
+    }
+
+    /// The external body torque the model currently assumes (N m), if it has one.
+    pub fn external_torque(&self) -> Option<[f64; 3]> {
+        self.torque_params.map(|indices| indices.map(|i| self.cfg.params[i]))
+    }
+}
+
+/// Indices of `dist_torque_{x,y,z}` among `M`'s parameters.
+fn torque_param_indices<M: Model>() -> Option<[usize; 3]> {
+    let index = |name: &str| M::PARAM_NAMES.iter().position(|n| *n == name);
+    Some([index("dist_torque_x")?, index("dist_torque_y")?, index("dist_torque_z")?])
+}

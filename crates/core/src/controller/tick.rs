@@ -1,0 +1,203 @@
+//! One real-time iteration: shift, linearise, assemble, solve, update, command.
+//! Nothing here allocates; failures degrade to the fallbacks of [`TickStatus`].
+
+use std::time::Instant;
+
+use crate::model::{Bound, DimensionError, Model, NCMD, NREF};
+use crate::linalg::dense::all_finite;
+use crate::ocp::{linearise, with_stage_qp, OcpConfig};
+use crate::qp::QpBackend;
+
+use super::command_bounds::project_collective;
+use super::nmpc::Nmpc;
+use super::plan::{normalise_quaternions, shift};
+use super::{Failure, TickOutput, TickStatus, TickTiming};
+
+/// How far (absolute, plus the same relative to the bound) a planned value may
+/// leave its bound and still be used; it is then projected onto the bound.
+pub const BOUND_TOLERANCE: f64 = 1e-6;
+
+impl<M: Model, B: QpBackend> Nmpc<M, B> {
+    /// Runs one tick.
+    ///
+    /// - `x_measured`: the measured state (NX), already mapped with `M::state_from_measurement`;
+    /// - `reference`: `N + 1` flat references ([`NREF`] each) at the grid's nodes;
+    /// - `elapsed`: seconds since the previous tick (the plan is shifted by it).
+    ///
+    /// `Err` only for slices of the wrong length; every other problem is a
+    /// status with a finite, in-bounds command.
+    pub fn tick(&mut self, x_measured: &[f64], reference: &[f64], elapsed: f64) -> Result<TickOutput, DimensionError> {
+        let start = Instant::now();
+        let (n, nx, nu) = (self.cfg.horizon(), self.cfg.nx, self.cfg.nu);
+        check_len("x_measured", x_measured, nx)?;
+        check_len("reference", reference, (n + 1) * NREF)?;
+        let mut timing = TickTiming::default();
+
+        if self.plan.valid {
+            shift(&self.cfg.grid, &self.plan, if elapsed.is_finite() { elapsed.max(0.0) } else { 0.0 }, nx, nu, &mut self.guess);
+            normalise_quaternions(&mut self.guess.xs, nx, &self.cfg.quaternion_starts);
+            self.guess.valid = self.guess.is_finite();
+        } else {
+            self.guess.valid = false;
+        }
+        if !(all_finite(x_measured) && all_finite(reference) && elapsed.is_finite() && elapsed >= 0.0) {
+            return Ok(self.fall_back(Failure::NonFiniteInput, x_measured, start, timing, 0));
+        }
+        let p = &self.cfg.params;
+        for k in 0..=n {
+            let r = &reference[k * NREF..(k + 1) * NREF];
+            let (xr, ur) = (&mut self.xref[k * nx..(k + 1) * nx], &mut self.uref[k * nu..(k + 1) * nu]);
+            if M::reference(r, p, xr, ur).is_err() {
+                return Ok(self.fall_back(Failure::ModelError, x_measured, start, timing, 0));
+            }
+        }
+        if self.guess.valid {
+            self.data.xbar.copy_from_slice(&self.guess.xs);
+            self.data.ubar.copy_from_slice(&self.guess.us);
+        } else {
+            for k in 0..=n {
+                self.data.xbar[k * nx..(k + 1) * nx].copy_from_slice(x_measured);
+            }
+            self.data.ubar.copy_from_slice(&self.uref[..n * nu]);
+        }
+        for ((d, x), xb) in self.data.dx0.iter_mut().zip(x_measured).zip(&self.data.xbar[..nx]) {
+            *d = x - xb;
+        }
+        if linearise::<M>(&self.cfg, &self.xref, &self.uref, &mut self.data, &mut self.lin_work).is_err() {
+            return Ok(self.fall_back(Failure::ModelError, x_measured, start, timing, 0));
+        }
+        let t_lin = Instant::now();
+        timing.linearise = t_lin - start;
+        if !self.data.is_finite() {
+            return Ok(self.fall_back(Failure::NonFiniteQp, x_measured, start, timing, 0));
+        }
+
+        let t_asm;
+        let outcome;
+        if let Some((sqp, solver)) = &mut self.structured {
+            if !self.guess.valid {
+                // Linearised around the measurement, not the previous solution: nothing to warm start from.
+                solver.reset();
+            }
+            (t_asm, outcome) = with_stage_qp(&self.cfg, &mut self.data, sqp, |sqp| {
+                let t_asm = Instant::now();
+                (t_asm, solver.solve(sqp))
+            });
+            timing.assemble = t_asm - t_lin;
+            timing.solve = t_asm.elapsed();
+            if !outcome.status.is_usable() {
+                return Ok(self.fall_back(Failure::Solver(outcome.status), x_measured, start, timing, outcome.iterations));
+            }
+            let (dx, du) = (solver.states(), solver.inputs());
+            self.dx.copy_from_slice(dx);
+            self.du.copy_from_slice(du);
+        } else {
+            self.assembler.assemble(&self.cfg, &self.data, &mut self.qp);
+            t_asm = Instant::now();
+            timing.assemble = t_asm - t_lin;
+            if !self.qp.is_finite() {
+                return Ok(self.fall_back(Failure::NonFiniteQp, x_measured, start, timing, 0));
+            }
+            outcome = self.backend.solve(&self.qp);
+            timing.solve = t_asm.elapsed();
+            if !outcome.status.is_usable() {
+                return Ok(self.fall_back(Failure::Solver(outcome.status), x_measured, start, timing, outcome.iterations));
+            }
+            let z = self.backend.solution();
+            if z.len() != self.qp.n() || !all_finite(z) {
+                return Ok(self.fall_back(Failure::NonFiniteSolution, x_measured, start, timing, outcome.iterations));
+            }
+            self.assembler.recover(&self.cfg, &self.data, z, &mut self.dx, &mut self.du);
+        }
+        let iterations = outcome.iterations;
+        if !(all_finite(&self.dx) && all_finite(&self.du)) {
+            return Ok(self.fall_back(Failure::NonFiniteSolution, x_measured, start, timing, iterations));
+        }
+        for ((x, xb), d) in self.plan.xs.iter_mut().zip(&self.data.xbar).zip(&self.dx) {
+            *x = xb + d;
+        }
+        for ((u, ub), d) in self.plan.us.iter_mut().zip(&self.data.ubar).zip(&self.du) {
+            *u = ub + d;
+        }
+        normalise_quaternions(&mut self.plan.xs, nx, &self.cfg.quaternion_starts);
+        if !project_start(&self.cfg, &mut self.plan.xs, &mut self.plan.us) {
+            return Ok(self.fall_back(Failure::OutOfBounds, x_measured, start, timing, iterations));
+        }
+        let mut command = [0.0; NCMD];
+        let ok = M::command(x_measured, &self.plan.us[..nu], &self.plan.xs[nx..2 * nx], &self.cfg.params, &mut command).is_ok();
+        if !(ok && all_finite(&command)) {
+            return Ok(self.fall_back(Failure::NonFiniteCommand, x_measured, start, timing, iterations));
+        }
+        if !project_collective(&mut command, &self.collective, BOUND_TOLERANCE) {
+            return Ok(self.fall_back(Failure::OutOfBounds, x_measured, start, timing, iterations));
+        }
+        self.plan.valid = true;
+        let status = if outcome.status == crate::qp::QpStatus::Solved { TickStatus::Solved } else { TickStatus::AlmostSolved };
+        self.stats.record(status);
+        timing.total = start.elapsed();
+        Ok(TickOutput { command, status, iterations, timing })
+    }
+
+    /// Fallback 1 (the shifted previous plan) if it is usable, else fallback 2
+    /// (the safe command, plan dropped).
+    fn fall_back(&mut self, failure: Failure, x_measured: &[f64], start: Instant, mut timing: TickTiming, iterations: u32) -> TickOutput {
+        let nx = self.cfg.nx;
+        let nu = self.cfg.nu;
+        let mut command = [0.0; NCMD];
+        let mut status = TickStatus::SafeCommand(failure);
+        if self.guess.valid {
+            let in_bounds = project_start(&self.cfg, &mut self.guess.xs, &mut self.guess.us);
+            let x0 = if all_finite(x_measured) { x_measured } else { &self.guess.xs[..nx] };
+            let x1 = &self.guess.xs[nx..2 * nx];
+            if in_bounds
+                && M::command(x0, &self.guess.us[..nu], x1, &self.cfg.params, &mut command).is_ok()
+                && all_finite(&command)
+                && project_collective(&mut command, &self.collective, BOUND_TOLERANCE)
+            {
+                status = TickStatus::PreviousPlan(failure);
+            }
+        }
+        match status {
+            TickStatus::PreviousPlan(_) => {
+                self.plan.xs.copy_from_slice(&self.guess.xs);
+                self.plan.us.copy_from_slice(&self.guess.us);
+                self.plan.valid = true;
+            }
+            _ => {
+                command = self.safe_command;
+                self.plan.valid = false;
+            }
+        }
+        self.stats.record(status);
+        timing.total = start.elapsed();
+        TickOutput { command, status, iterations, timing }
+    }
+}
+
+/// Checks the first input and the node-1 state of a plan against their bounds,
+/// projecting values within [`BOUND_TOLERANCE`] onto them; false if one is
+/// further out or not finite.
+fn project_start(cfg: &OcpConfig, xs: &mut [f64], us: &mut [f64]) -> bool {
+    let nx = cfg.nx;
+    let inputs = us.iter_mut().zip(&cfg.input_bounds).all(|(v, b)| project(v, b));
+    let states = cfg.node_state_bounds[1].iter().all(|(i, b)| project(&mut xs[nx + i], b));
+    inputs && states
+}
+
+fn project(v: &mut f64, b: &Bound) -> bool {
+    let tol_lo = BOUND_TOLERANCE * (1.0 + b.lower.abs().min(1e12));
+    let tol_hi = BOUND_TOLERANCE * (1.0 + b.upper.abs().min(1e12));
+    if !v.is_finite() || *v < b.lower - tol_lo || *v > b.upper + tol_hi {
+        return false;
+    }
+    *v = v.clamp(b.lower, b.upper);
+    true
+}
+
+fn check_len(argument: &'static str, slice: &[f64], expected: usize) -> Result<(), DimensionError> {
+    if slice.len() == expected {
+        Ok(())
+    } else {
+        Err(DimensionError { function: "Nmpc::tick", argument, expected, found: slice.len() })
+    }
+}
