@@ -41,6 +41,7 @@ const INPUTS: &[&str] = &[
     "src/ir/schema.rs",
     "src/ir/signature.rs",
     "src/ir/validate.rs",
+    "src/ir/validate_contract.rs",
     "src/ir/validate_function.rs",
 ];
 

@@ -52,10 +52,13 @@ fn the_generated_ir_is_valid() {
 fn schema_version_mismatch_names_versions_and_the_regeneration_command() {
     let error = error_after(|ir| ir["schema_version"] = json!(1));
     assert!(matches!(error.problem, Problem::SchemaVersion { .. }));
-    assert_message(&error, "schema_version", &["found schema version 1", "reads version 2", REGENERATE_COMMAND]);
-    // Checked before anything else: a v3 file with another layout still gets this error.
-    let error = error_after(|ir| *ir = json!({"schema_version": 3, "layout": "new"}));
-    assert_message(&error, "schema_version", &["found schema version 3", REGENERATE_COMMAND]);
+    assert_message(&error, "schema_version", &["found schema version 1", "reads version 3", REGENERATE_COMMAND]);
+    // A schema 2 file (before the contract layouts) is named as such.
+    let error = error_after(|ir| ir["schema_version"] = json!(2));
+    assert_message(&error, "schema_version", &["found schema version 2", "reads version 3"]);
+    // Checked before anything else: a v4 file with another layout still gets this error.
+    let error = error_after(|ir| *ir = json!({"schema_version": 4, "layout": "new"}));
+    assert_message(&error, "schema_version", &["found schema version 4", REGENERATE_COMMAND]);
 }
 
 #[test]
@@ -88,6 +91,54 @@ fn dims_inconsistent_with_the_name_lists_are_named() {
     assert_message(&error, "states[1].name", &["identifier", "\"p x\""]);
     let error = error_after(|ir| ir["states"][1]["name"] = json!("P_X"));
     assert_message(&error, "states[1].name", &["not used before"]);
+}
+
+#[test]
+fn contract_layouts_inconsistent_with_the_dims_are_named() {
+    let error = error_after(|ir| ir["dims"]["nmeas"] = json!(19));
+    assert_message(&error, "dims.nmeas", &["the length of `measurement.components` (20)", "found 19"]);
+    let error = error_after(|ir| drop(ir["reference"]["components"].as_array_mut().unwrap().pop()));
+    assert_message(&error, "dims.nref", &["the length of `reference.components` (16)", "found 17"]);
+    let error = error_after(|ir| ir["command"]["components"][1]["name"] = json!("w c"));
+    assert_message(&error, "command.components[1].name", &["an identifier"]);
+    let error = error_after(|ir| drop(ir["reference"].as_object_mut().unwrap().remove("feeds")));
+    assert_message(&error, "reference.feeds", &["missing"]);
+}
+
+#[test]
+fn contract_groups_must_tile_their_vector() {
+    // The measurement's f_esc group moved one channel: it no longer follows w.
+    let error = error_after(|ir| ir["measurement"]["groups"][4]["start"] = json!(14));
+    assert_message(&error, "measurement.groups[4]", &["starting at 13", "start 14, len 4"]);
+    let error = error_after(|ir| ir["residual_groups"][4]["len"] = json!(3));
+    assert_message(&error, "residual_groups", &["covering all 16 components", "covering 15"]);
+    let error = error_after(|ir| ir["input_groups"][0]["name"] = json!("1f"));
+    assert_message(&error, "input_groups[0].name", &["an identifier"]);
+    let error = error_after(|ir| ir["command"]["groups"] = json!([{"name": "collective", "start": 0, "len": 1}, {"name": "w_c", "start": 1, "len": 0}]));
+    assert_message(&error, "command.groups[1]", &["a non-empty group", "len 0"]);
+}
+
+#[test]
+fn contract_maps_name_declared_groups() {
+    let error = error_after(|ir| ir["reference"]["feeds"][0]["residual"] = json!(["p", "position"]));
+    assert_message(&error, "reference.feeds[0].residual[1]", &["a group of `residual_groups`", "\"position\""]);
+    let error = error_after(|ir| ir["reference"]["feeds"][4]["terminal_residual"] = json!(["f"]));
+    assert_message(&error, "reference.feeds[4].terminal_residual[0]", &["terminal_residual_groups", "\"f\""]);
+    let error = error_after(|ir| ir["measurement"]["sets"][5]["states"] = json!(["z"]));
+    assert_message(&error, "measurement.sets[5].states[0]", &["a group of `state_groups`", "\"z\""]);
+    let error = error_after(|ir| drop(ir["measurement"]["sets"].as_array_mut().unwrap().remove(0)));
+    assert_message(&error, "measurement.sets", &["one entry per group, in order: [p, q, v, w, f_esc, i_rate]"]);
+    let error = error_after(|ir| ir["command"]["components"][1]["lower"] = json!(7.0));
+    assert_message(&error, "command.components[1]", &["lower <= upper", "lower 7, upper 6"]);
+}
+
+#[test]
+fn function_sizes_follow_the_contract_dims() {
+    // `reference` reads r of nref entries; the measurement of nmeas.
+    let error = error_after(|ir| ir["functions"][11]["inputs"][0]["size"] = json!(18));
+    assert_message(&error, "functions[11].inputs[0].size", &["expected 17", "found 18"]);
+    let error = error_after(|ir| ir["functions"][9]["outputs"][0]["rows"] = json!(5));
+    assert_message(&error, "functions[9].outputs[0].rows", &["expected 4", "found 5"]);
 }
 
 #[test]

@@ -1,7 +1,10 @@
-"""``python -m lolnmpc_codegen [--out DIR]``: regenerate generated/ (IR + golden values).
+"""``python -m lolnmpc_codegen [MODELS.py --out DIR]``: write each model's IR and golden values.
 
-Files are rewritten only when their bytes change, so cargo rebuilds only what
-a model change touched.
+Without a file: the paper's four models into generated/. With one: the
+models that file declares (its ``MODELS``, a sequence of functions that
+return ``ModelBuilder(...).build()``; see docs/declaring-models.md) into DIR.
+Files are rewritten only when their bytes change, so cargo rebuilds only
+what a model change touched.
 """
 
 import argparse
@@ -12,6 +15,7 @@ from . import jsonfmt
 from .golden import golden_document
 from .ir import model_ir
 from .models import ALL_MODELS
+from .user_models import UserModelError, load_declarations
 
 DEFAULT_OUT = Path(__file__).resolve().parents[2] / "generated"
 
@@ -24,11 +28,11 @@ def write_if_changed(path, text):
     return True
 
 
-def generate(out_dir):
-    """Write every model's IR and golden file into ``out_dir``; the paths written."""
+def generate(out_dir, declarations=ALL_MODELS):
+    """Write the IR and golden file of every model ``declarations`` make into ``out_dir``; the paths written."""
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
-    for declare in ALL_MODELS:
+    for declare in declarations:
         model = declare()
         for suffix, document in (("ir", model_ir(model)), ("golden", golden_document(model))):
             path = out_dir / f"{model.name}.{suffix}.json"
@@ -39,12 +43,28 @@ def generate(out_dir):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m lolnmpc_codegen", description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help=f"output directory (default {DEFAULT_OUT})")
+    parser.add_argument("models", type=Path, nargs="?", help="a Python file declaring MODELS (default: the paper's models)")
+    parser.add_argument("--out", type=Path, help=f"output directory (default without MODELS.py: {DEFAULT_OUT})")
     args = parser.parse_args(argv)
-    written = generate(args.out)
+    if args.models is None:
+        declarations, out = ALL_MODELS, args.out or DEFAULT_OUT
+    else:
+        if args.out is None:
+            parser.error("--out DIR is required with a declaration file (generated/ holds the paper's models)")
+        try:
+            declarations = load_declarations(args.models)
+        except UserModelError as error:
+            print(f"error: {error}", file=sys.stderr)
+            return 2
+        out = args.out
+    try:
+        written = generate(out, declarations)
+    except ValueError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
     for path in written:
         print(f"wrote {path}")
-    print(f"{len(written)} file(s) changed in {args.out}")
+    print(f"{len(written)} file(s) changed in {out}")
     return 0
 
 

@@ -32,18 +32,11 @@ def rk4_step(dynamics, x, u, dt):
     return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
-def bound_ends(model, bounds):
-    """The lower and upper ends of ``bounds`` as column vectors (+-inf where unbounded),
-    checked to depend on the parameters only."""
+def bound_ends(bounds):
+    """The lower and upper ends of ``bounds`` as column vectors (+-inf where unbounded)."""
     lower = ca.vertcat(*[-ca.inf if b.lower is None else b.lower for b in bounds]) if bounds else ca.SX(0, 1)
     upper = ca.vertcat(*[ca.inf if b.upper is None else b.upper for b in bounds]) if bounds else ca.SX(0, 1)
-    lower, upper = ca.SX(lower), ca.SX(upper)
-    parameters = {model.params.symbol[i].name() for i in range(model.np)}
-    for end in (lower, upper):
-        others = sorted(s.name() for s in ca.symvar(end) if s.name() not in parameters)
-        if others:
-            raise ValueError(f"model {model.name}: bounds may depend on the parameters only, not on {others}")
-    return lower, upper
+    return ca.SX(lower), ca.SX(upper)
 
 
 def model_functions(model):
@@ -104,8 +97,8 @@ def model_functions(model):
         "bounds": function(
             "bounds",
             [("p", p)],
-            list(zip(("lbu", "ubu"), bound_ends(model, model.input_bounds)))
-            + list(zip(("lbh", "ubh"), bound_ends(model, model.constraint_bounds))),
+            list(zip(("lbu", "ubu"), bound_ends(model.input_bounds)))
+            + list(zip(("lbh", "ubh"), bound_ends(model.constraint_bounds))),
         ),
     }
     assert tuple(functions) == FUNCTION_ORDER

@@ -18,7 +18,8 @@ import numpy as np
 
 from .functions import model_functions
 from .ir import SCHEMA_VERSION
-from .models.common import GRAVITY, MEASUREMENT, REFERENCE
+from .declare import DeclarationError
+from .symbols import BODY_RATES, UNIT_QUATERNION
 
 SEED = 20261213
 GRID_STEPS = (0.01, 0.02, 0.04, 0.08)
@@ -82,24 +83,47 @@ def centred_uniform(rng, scale, size):
 
 
 class PointFactory:
-    """Builds the evaluation points of one model from its own hover reference."""
+    """Builds the evaluation points of one model from its own nominal (hover) reference.
+
+    Points that set an attitude or body rates need a unit-quaternion or
+    body-rates state group; a model without one gets as many more random
+    points instead. Draws follow the declared groups in order: a reference
+    or measurement group that is no state is drawn from its ``typical``
+    range, an unbounded input from its group's.
+    """
 
     def __init__(self, model, functions, rng):
         self.model = model
         self.rng = rng
         self.p = np.array(model.params.defaults())
-        mass = self.p[[pr.name for pr in model.params.declared].index("mass")]
-        self.hover_reference = np.zeros(REFERENCE.size)
-        self.hover_reference[REFERENCE.start("q")] = 1.0
-        self.hover_reference[REFERENCE.start("f") : REFERENCE.start("f") + 4] = mass * GRAVITY / 4
+        nominal = ca.Function("nominal", [model.params.symbol], [model.nominal_reference])
+        self.hover_reference = np.array(nominal(self.p), dtype=float).ravel()
         xref, uref = functions["reference"](self.hover_reference, self.p)
         self.x_hover = np.array(xref).ravel()
         self.u_hover = np.array(uref).ravel()
-        self.q_start = model.states.start("q")
-        self.w_start = model.states.start("w")
+        quaternions = model.states.of_kind(UNIT_QUATERNION)
+        rates = model.states.of_kind(BODY_RATES)
+        self.q_start = model.states.start(quaternions[0].name) if quaternions else None
+        self.w_start = model.states.start(rates[0].name) if rates else None
         lower, upper, _, _ = functions["bounds"](self.p)
-        self.u_lower = np.array(lower, dtype=float).ravel()
-        self.u_upper = np.array(upper, dtype=float).ravel()
+        self.u_lower = self.finite_input_ends(np.array(lower, dtype=float).ravel(), 0)
+        self.u_upper = self.finite_input_ends(np.array(upper, dtype=float).ravel(), 1)
+
+    def finite_input_ends(self, ends, which):
+        """Input bound ends at the default parameters, an unbounded end replaced by its group's typical range."""
+        inputs = self.model.inputs
+        for group in inputs.groups:
+            start = inputs.start(group.name)
+            for i in range(start, start + group.size):
+                if not math.isfinite(ends[i]):
+                    if group.typical is None:
+                        raise DeclarationError(
+                            self.model.name,
+                            f"inputs.{group.name}",
+                            "unbounded, so the golden points need its typical range: Group(..., typical=(low, high))",
+                        )
+                    ends[i] = group.typical[which]
+        return ends
 
     def point(self, label, x=None, u=None, p=None, dt=0.02, **overrides):
         x = self.x_hover.copy() if x is None else x
@@ -118,11 +142,22 @@ class PointFactory:
         return label, values
 
     def measurement(self, x):
-        """A plausible measurement: the rigid-body part of x, rotor thrusts, small integrator."""
-        meas = np.zeros(MEASUREMENT.size)
-        meas[:13] = x[:13]
-        meas[MEASUREMENT.start("f_esc") : MEASUREMENT.start("f_esc") + 4] = uniform(self.rng, 0.5, 17.0, 4)
-        meas[MEASUREMENT.start("i_rate") : MEASUREMENT.start("i_rate") + 3] = uniform(self.rng, -0.2, 0.2, 3)
+        """A plausible measurement: the state's groups where the measurement has
+        them (same name and size), typical values for the others."""
+        layout, states = self.model.measurement_layout, self.model.states
+        meas = np.zeros(layout.size)
+        for group in layout.groups:
+            start = layout.start(group.name)
+            if states.has(group.name) and states.group(group.name).size == group.size:
+                meas[start : start + group.size] = states.of(x, group.name)
+            elif group.typical is not None:
+                meas[start : start + group.size] = uniform(self.rng, *group.typical, group.size)
+            else:
+                raise DeclarationError(
+                    self.model.name,
+                    f"measurement.{group.name}",
+                    "no state group of that name and size, so the golden points need its typical range",
+                )
         return meas
 
     def with_attitude(self, q, base=None):
@@ -137,7 +172,9 @@ class PointFactory:
 
     def random_state(self):
         x = self.x_hover * uniform(self.rng, 0.5, 1.5, self.model.nx) + centred_uniform(self.rng, 2.0, self.model.nx)
-        x[self.q_start : self.q_start + 4] = random_quaternion(self.rng)
+        for group in self.model.states.of_kind(UNIT_QUATERNION):
+            start = self.model.states.start(group.name)
+            x[start : start + 4] = random_quaternion(self.rng)
         return x
 
     def random_input(self):
@@ -145,30 +182,47 @@ class PointFactory:
         return self.u_lower - 0.1 * span + uniform(self.rng, 0, 1.2, self.model.nu) * span
 
     def random_reference(self):
-        r = centred_uniform(self.rng, 3.0, REFERENCE.size)
-        r[REFERENCE.start("q") : REFERENCE.start("q") + 4] = random_quaternion(self.rng)
-        r[REFERENCE.start("f") : REFERENCE.start("f") + 4] = uniform(self.rng, 0.5, 17.0, 4)
+        layout = self.model.reference_layout
+        r = centred_uniform(self.rng, 3.0, layout.size)
+        for group in layout.groups:
+            start = layout.start(group.name)
+            if group.kind == UNIT_QUATERNION:
+                r[start : start + 4] = random_quaternion(self.rng)
+            elif group.typical is not None:
+                r[start : start + group.size] = uniform(self.rng, *group.typical, group.size)
         return r
 
     def all_points(self):
-        points = [
-            self.point("hover"),
-            self.point("hover, yawed 90 deg", x=self.with_attitude(axis_angle([0, 0, 1], np.pi / 2))),
-            self.point("large body rates", x=self.with_rates([9.0, -9.0, 4.5]), dt=0.04),
-            self.point("large negative body rates", x=self.with_rates([-12.0, 7.0, -6.0]), dt=0.08),
+        points = [self.point("hover")]
+        skipped = 0
+        if self.q_start is not None:
+            points.append(self.point("hover, yawed 90 deg", x=self.with_attitude(axis_angle([0, 0, 1], np.pi / 2))))
+        else:
+            skipped += 1
+        if self.w_start is not None:
+            points.append(self.point("large body rates", x=self.with_rates([9.0, -9.0, 4.5]), dt=0.04))
+            points.append(self.point("large negative body rates", x=self.with_rates([-12.0, 7.0, -6.0]), dt=0.08))
+        else:
+            skipped += 2
+        points += [
             self.point("inputs at lower bounds", u=self.u_lower.copy(), dt=0.08),
             self.point("inputs at upper bounds", u=self.u_upper.copy(), dt=0.08),
             self.point("inputs beyond upper bounds", u=1.2 * self.u_upper, dt=0.02),
-            self.point("upside down", x=self.with_attitude(axis_angle([1, 0, 0], np.pi))),
-            self.point("tilted 170 deg", x=self.with_attitude(axis_angle([1, 1, 0], 170 * np.pi / 180)), dt=0.04),
-            self.point(
-                "attitude far from reference",
-                x=self.with_attitude(axis_angle([0.3, -0.5, 0.8], 2.5)),
-                xref=self.with_attitude(axis_angle([-0.7, 0.2, 0.4], 1.9)),
-            ),
-            self.point("negative quaternion hemisphere", x=self.with_attitude(-axis_angle([0.2, 0.9, 0.1], 0.7))),
         ]
-        for k in range(13):
+        if self.q_start is not None:
+            points += [
+                self.point("upside down", x=self.with_attitude(axis_angle([1, 0, 0], np.pi))),
+                self.point("tilted 170 deg", x=self.with_attitude(axis_angle([1, 1, 0], 170 * np.pi / 180)), dt=0.04),
+                self.point(
+                    "attitude far from reference",
+                    x=self.with_attitude(axis_angle([0.3, -0.5, 0.8], 2.5)),
+                    xref=self.with_attitude(axis_angle([-0.7, 0.2, 0.4], 1.9)),
+                ),
+                self.point("negative quaternion hemisphere", x=self.with_attitude(-axis_angle([0.2, 0.9, 0.1], 0.7))),
+            ]
+        else:
+            skipped += 4
+        for k in range(13 + skipped):
             p = self.p * uniform(self.rng, 0.8, 1.2, self.model.np)
             scales = np.array([parameter.scale for parameter in self.model.params.declared])
             zero = self.p == 0
@@ -194,7 +248,7 @@ def _dense(value):
 
 
 def golden_document(model):
-    """Golden evaluations of every function of ``model`` at >= 20 seeded points."""
+    """Golden evaluations of every function of ``model`` at 24 seeded points."""
     functions = model_functions(model)
     factory = PointFactory(model, functions, np.random.default_rng(SEED))
     points = []

@@ -1,28 +1,25 @@
-"""What a model declaration produces: symbols, expressions, names, defaults."""
+"""What a model declaration produces: symbols, expressions, names, defaults.
+
+A ``Model`` is built and validated by ``declare.ModelBuilder``; the OCP
+function builder (``functions``), the IR writer (``ir``) and the golden
+points (``golden``) read it.
+"""
 
 from dataclasses import dataclass, field
-
 import casadi as ca
 
 from .symbols import Layout, Parameters
 
-REFERENCE_SIZE = 17
-"""Flat full-state reference: p(3), q(4, w first), v(3), w(3), f(4) rotor thrusts (N)."""
-
-MEASUREMENT_SIZE = 20
-"""Measurement: p(3), q(4), v(3), w(3), f_esc(4) (N), i_rate(3) (rate integrator)."""
-
-COMMAND_SIZE = 4
-"""Low-level command: collective thrust (N), body rates w_c(3) (rad/s)."""
-
 
 @dataclass(frozen=True)
 class ResidualTerm:
-    """One least-squares residual component and its default weight."""
+    """One least-squares residual component, its default weight and the
+    residual group it belongs to (``p``, ``att``, ``f``, ...)."""
 
     name: str
     expression: ca.SX
     weight: float
+    group: str
 
 
 @dataclass(frozen=True)
@@ -59,14 +56,27 @@ class Model:
     state_bounds: dict  # state component name -> Bound
     x1: ca.SX  # predicted state at node 1, for the command
     command: ca.SX
+    command_layout: Layout
+    command_bounds: list  # one Bound of numbers per command component
     rotor_thrusts: ca.SX
-    reference: ca.SX  # flat reference symbol r
+    reference_layout: Layout  # the flat reference r, its symbol
     reference_state: ca.SX
     reference_input: ca.SX
-    measurement: ca.SX
+    nominal_reference: ca.SX  # r at rest (hover), an expression of the parameters
+    measurement_layout: Layout  # the measurement vector meas, its symbol
     state_from_measurement: ca.SX
     max_substep: float
-    notes: list = field(default_factory=list)
+    sources: tuple = field(default_factory=tuple)  # declaration files outside the package (source hash)
+
+    @property
+    def reference(self):
+        """The flat reference symbol r."""
+        return self.reference_layout.symbol
+
+    @property
+    def measurement(self):
+        """The measurement symbol meas."""
+        return self.measurement_layout.symbol
 
     @property
     def nx(self):

@@ -6,13 +6,30 @@ from dataclasses import dataclass
 import casadi as ca
 
 
+UNIT_QUATERNION = "unit_quaternion"
+"""Group kind: a unit quaternion, w first (golden points draw it on the unit sphere)."""
+
+BODY_RATES = "body_rates"
+"""Group kind: body rates (golden points set them large)."""
+
+GROUP_KINDS = (None, UNIT_QUATERNION, BODY_RATES)
+
+
 @dataclass(frozen=True)
 class Group:
-    """A named block of a vector: its component suffixes and their unit."""
+    """A named block of a vector: its component suffixes and their unit.
+
+    ``kind`` says what the golden points must respect (a unit quaternion)
+    or probe (body rates); ``typical`` is the (low, high) range of typical
+    values that golden points draw from where nothing else fixes them (a
+    measurement or reference group that is not a state, an unbounded input).
+    """
 
     name: str
     components: tuple
     unit: str
+    kind: str | None = None
+    typical: tuple | None = None
 
     @property
     def size(self):
@@ -62,8 +79,19 @@ class Layout:
     def units(self):
         return [group.unit for group in self.groups for _ in group.components]
 
+    def has(self, name):
+        """Whether a group ``name`` is declared."""
+        return name in self._starts
+
+    def of_kind(self, kind):
+        """The declared groups of ``kind``, in order."""
+        return [group for group in self.groups if group.kind == kind]
+
     def describe_groups(self):
         return [{"name": g.name, "start": self._starts[g.name], "len": g.size} for g in self.groups]
+
+    def describe_components(self):
+        return [{"name": n, "unit": u} for n, u in zip(self.names(), self.units())]
 
 
 XYZ = ("x", "y", "z")

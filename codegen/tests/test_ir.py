@@ -41,8 +41,9 @@ def test_dims_match_the_name_lists(documents):
 
 
 def test_the_paper_dimensions(documents):
-    assert documents["standard"]["dims"] == {"nx": 13, "nu": 4, "np": 16, "ny": 16, "nye": 12, "nh": 0}
-    assert documents["lol"]["dims"] == {"nx": 20, "nu": 4, "np": 31, "ny": 23, "nye": 19, "nh": 4}
+    contract = {"nref": 17, "nmeas": 20, "ncmd": 4, "nrotors": 4}
+    assert documents["standard"]["dims"] == {"nx": 13, "nu": 4, "np": 16, "ny": 16, "nye": 12, "nh": 0, **contract}
+    assert documents["lol"]["dims"] == {"nx": 20, "nu": 4, "np": 31, "ny": 23, "nye": 19, "nh": 4, **contract}
 
 
 def test_generation_is_deterministic(models):

@@ -4,7 +4,7 @@ rotor thrusts and the lol mixer constraint, against hand-computed values."""
 import numpy as np
 
 from lolnmpc_codegen.geometry import px4_mixer
-from lolnmpc_codegen.models.common import F_MAX
+from lolnmpc_codegen.models.rigid_body import F_MAX
 
 
 def call(functions, model, name, **args):

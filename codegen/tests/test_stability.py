@@ -12,7 +12,7 @@ import pytest
 
 from lolnmpc_codegen.functions import model_functions
 from lolnmpc_codegen.models import ALL_MODELS
-from lolnmpc_codegen.models.common import F_MAX, GRAVITY
+from lolnmpc_codegen.models.rigid_body import F_MAX, GRAVITY
 
 PAPER_INTERVALS = (0.02, 0.04, 0.08)
 COLLECTIVE_RANGE = np.linspace(2.0, 53.4, 12)  # N, the lol model's collective thrust range

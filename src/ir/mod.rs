@@ -14,6 +14,7 @@ mod parse;
 mod schema;
 mod signature;
 mod validate;
+mod validate_contract;
 mod validate_function;
 
 use std::path::Path;
@@ -50,6 +51,7 @@ pub fn parse_ir(text: &str, file_label: &str) -> Result<ModelIr, IrError> {
     })?;
     let ir = parse::model_from_json(&value).map_err(|e| e.in_file(file_label))?;
     validate::check_model(&ir).map_err(|e| e.in_file(file_label))?;
+    validate_contract::check_contract(&ir).map_err(|e| e.in_file(file_label))?;
     validate_function::check_functions(&ir.functions, &ir.dims).map_err(|e| e.in_file(file_label))?;
     Ok(ir)
 }

@@ -10,16 +10,19 @@ use super::schema::*;
 
 const TOP_KEYS: &[&str] = &[
     "schema_version", "generator", "casadi_version", "source_hash", "model", "description", "dims",
-    "states", "state_groups", "inputs", "params", "residual", "terminal_residual", "state_bounds",
+    "states", "state_groups", "inputs", "input_groups", "params", "residual", "residual_groups",
+    "terminal_residual", "terminal_residual_groups", "state_bounds", "reference", "measurement", "command",
     "max_substep", "functions",
 ];
+
+const DIMS_KEYS: &[&str] = &["nx", "nu", "np", "ny", "nye", "nh", "nref", "nmeas", "ncmd", "nrotors"];
 
 /// Parses the JSON document into the data model, checking the schema
 /// version before anything else.
 pub(crate) fn model_from_json(root: &Value) -> Result<ModelIr, IrError> {
     check_schema_version(root)?;
     let top = Node::root(root).object(TOP_KEYS)?;
-    let dims = top.get("dims")?.object(&["nx", "nu", "np", "ny", "nye", "nh"])?;
+    let dims = top.get("dims")?.object(DIMS_KEYS)?;
     Ok(ModelIr {
         schema_version: SCHEMA_VERSION,
         generator: top.get("generator")?.string()?,
@@ -34,17 +37,15 @@ pub(crate) fn model_from_json(root: &Value) -> Result<ModelIr, IrError> {
             ny: dims.get("ny")?.usize()?,
             nye: dims.get("nye")?.usize()?,
             nh: dims.get("nh")?.usize()?,
+            nref: dims.get("nref")?.usize()?,
+            nmeas: dims.get("nmeas")?.usize()?,
+            ncmd: dims.get("ncmd")?.usize()?,
+            nrotors: dims.get("nrotors")?.usize()?,
         },
         states: list(&top.get("states")?, quantity)?,
-        state_groups: list(&top.get("state_groups")?, |node| {
-            let group = node.object(&["name", "start", "len"])?;
-            Ok(StateGroupIr {
-                name: group.get("name")?.string()?,
-                start: group.get("start")?.usize()?,
-                len: group.get("len")?.usize()?,
-            })
-        })?,
+        state_groups: list(&top.get("state_groups")?, group)?,
         inputs: list(&top.get("inputs")?, quantity)?,
+        input_groups: list(&top.get("input_groups")?, group)?,
         params: list(&top.get("params")?, |node| {
             let param = node.object(&["name", "unit", "default", "description"])?;
             Ok(Param {
@@ -55,11 +56,16 @@ pub(crate) fn model_from_json(root: &Value) -> Result<ModelIr, IrError> {
             })
         })?,
         residual: list(&top.get("residual")?, residual_component)?,
+        residual_groups: list(&top.get("residual_groups")?, group)?,
         terminal_residual: list(&top.get("terminal_residual")?, residual_component)?,
+        terminal_residual_groups: list(&top.get("terminal_residual_groups")?, group)?,
         state_bounds: list(&top.get("state_bounds")?, |node| {
             let index = node.object(&["index", "lower", "upper"])?.get("index")?.usize()?;
             Ok(StateBoundIr { index, bound: bound(node, &["index", "lower", "upper"])? })
         })?,
+        reference: reference(&top.get("reference")?)?,
+        measurement: measurement(&top.get("measurement")?)?,
+        command: command(&top.get("command")?)?,
         max_substep: top.get("max_substep")?.finite()?,
         functions: list(&top.get("functions")?, function)?,
     })
@@ -83,6 +89,55 @@ fn list<'a, T>(node: &Node<'a>, item: impl Fn(&Node<'a>) -> Result<T, IrError>) 
 fn quantity(node: &Node) -> Result<Quantity, IrError> {
     let quantity = node.object(&["name", "unit"])?;
     Ok(Quantity { name: quantity.get("name")?.string()?, unit: quantity.get("unit")?.string()? })
+}
+
+fn group(node: &Node) -> Result<GroupIr, IrError> {
+    let group = node.object(&["name", "start", "len"])?;
+    Ok(GroupIr { name: group.get("name")?.string()?, start: group.get("start")?.usize()?, len: group.get("len")?.usize()? })
+}
+
+fn reference(node: &Node) -> Result<ReferenceIr, IrError> {
+    let reference = node.object(&["components", "groups", "feeds"])?;
+    Ok(ReferenceIr {
+        components: list(&reference.get("components")?, quantity)?,
+        groups: list(&reference.get("groups")?, group)?,
+        feeds: list(&reference.get("feeds")?, |node| {
+            let feed = node.object(&["group", "residual", "terminal_residual"])?;
+            Ok(ReferenceFeed {
+                group: feed.get("group")?.string()?,
+                residual: list(&feed.get("residual")?, Node::string)?,
+                terminal_residual: list(&feed.get("terminal_residual")?, Node::string)?,
+            })
+        })?,
+    })
+}
+
+fn measurement(node: &Node) -> Result<MeasurementIr, IrError> {
+    let measurement = node.object(&["components", "groups", "sets"])?;
+    Ok(MeasurementIr {
+        components: list(&measurement.get("components")?, quantity)?,
+        groups: list(&measurement.get("groups")?, group)?,
+        sets: list(&measurement.get("sets")?, |node| {
+            let set = node.object(&["group", "states"])?;
+            Ok(MeasurementSet { group: set.get("group")?.string()?, states: list(&set.get("states")?, Node::string)? })
+        })?,
+    })
+}
+
+fn command(node: &Node) -> Result<CommandIr, IrError> {
+    let command = node.object(&["components", "groups"])?;
+    Ok(CommandIr {
+        components: list(&command.get("components")?, |node| {
+            const KEYS: &[&str] = &["name", "unit", "lower", "upper"];
+            let component = node.object(KEYS)?;
+            Ok(CommandComponent {
+                name: component.get("name")?.string()?,
+                unit: component.get("unit")?.string()?,
+                bound: bound(node, KEYS)?,
+            })
+        })?,
+        groups: list(&command.get("groups")?, group)?,
+    })
 }
 
 fn residual_component(node: &Node) -> Result<ResidualComponent, IrError> {

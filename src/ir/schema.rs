@@ -3,7 +3,7 @@
 use super::op::{BinaryOp, UnaryOp};
 
 /// The schema version this build reads.
-pub const SCHEMA_VERSION: u64 = 2;
+pub const SCHEMA_VERSION: u64 = 3;
 
 /// The command that regenerates `generated/` (run from the repository root,
 /// see the README).
@@ -29,18 +29,30 @@ pub struct ModelIr {
     /// State components, in order.
     pub states: Vec<Quantity>,
     /// Named contiguous state groups.
-    pub state_groups: Vec<StateGroupIr>,
+    pub state_groups: Vec<GroupIr>,
     /// Input components, in order.
     pub inputs: Vec<Quantity>,
-    /// Runtime parameters with their defaults.
+    /// Named contiguous input groups, tiling the inputs.
+    pub input_groups: Vec<GroupIr>,
+    /// Runtime parameters with their defaults (a parameter's index is its position).
     pub params: Vec<Param>,
     /// Stage residual components and default weights.
     pub residual: Vec<ResidualComponent>,
+    /// Named contiguous row groups of the stage residual (`p`, `att`, ...), tiling it.
+    pub residual_groups: Vec<GroupIr>,
     /// Terminal residual components and default weights.
     pub terminal_residual: Vec<ResidualComponent>,
+    /// Named contiguous row groups of the terminal residual, tiling it.
+    pub terminal_residual_groups: Vec<GroupIr>,
     /// Bounded states (input and path-constraint bounds are the `bounds`
     /// function of the parameters).
     pub state_bounds: Vec<StateBoundIr>,
+    /// The flat reference `r` the `reference` function reads.
+    pub reference: ReferenceIr,
+    /// The measurement vector `meas` the `state_from_measurement` function reads.
+    pub measurement: MeasurementIr,
+    /// The command vector the `command` function writes.
+    pub command: CommandIr,
     /// Longest stable RK4 substep (s).
     pub max_substep: f64,
     /// The model's functions, in the order of [`super::SIGNATURES`].
@@ -62,6 +74,14 @@ pub struct Dims {
     pub nye: usize,
     /// Number of path constraints.
     pub nh: usize,
+    /// Length of the flat reference `r`.
+    pub nref: usize,
+    /// Length of the measurement vector `meas`.
+    pub nmeas: usize,
+    /// Length of the command `cmd`.
+    pub ncmd: usize,
+    /// Number of rotor thrusts `rotor_thrusts` predicts.
+    pub nrotors: usize,
 }
 
 /// A named vector component with its unit.
@@ -73,15 +93,77 @@ pub struct Quantity {
     pub unit: String,
 }
 
-/// A named contiguous slice of the state.
+/// A named contiguous slice of a vector (states, inputs, residual rows, ...).
 #[derive(Debug, Clone, PartialEq)]
-pub struct StateGroupIr {
+pub struct GroupIr {
     /// The group's name.
     pub name: String,
-    /// Index of its first state.
+    /// Index of its first component.
     pub start: usize,
-    /// Number of states.
+    /// Number of components.
     pub len: usize,
+}
+
+/// The flat reference layout and which residual groups each of its groups feeds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceIr {
+    /// Components, in order (`dims.nref` of them).
+    pub components: Vec<Quantity>,
+    /// Named contiguous groups, tiling the components.
+    pub groups: Vec<GroupIr>,
+    /// One entry per group, in group order.
+    pub feeds: Vec<ReferenceFeed>,
+}
+
+/// The residual groups a reference group reaches through `(xref, uref)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceFeed {
+    /// The reference group.
+    pub group: String,
+    /// Stage residual groups whose rows depend on it.
+    pub residual: Vec<String>,
+    /// Terminal residual groups whose rows depend on it.
+    pub terminal_residual: Vec<String>,
+}
+
+/// The measurement layout and which state groups each of its groups sets.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasurementIr {
+    /// Components, in order (`dims.nmeas` of them).
+    pub components: Vec<Quantity>,
+    /// Named contiguous groups, tiling the components.
+    pub groups: Vec<GroupIr>,
+    /// One entry per group, in group order.
+    pub sets: Vec<MeasurementSet>,
+}
+
+/// The state groups `state_from_measurement` computes from a measurement group.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasurementSet {
+    /// The measurement group.
+    pub group: String,
+    /// State groups whose components depend on it.
+    pub states: Vec<String>,
+}
+
+/// The command layout with what the vehicle accepts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CommandIr {
+    /// Components, in order (`dims.ncmd` of them), each with its bound.
+    pub components: Vec<CommandComponent>,
+    /// Named contiguous groups, tiling the components.
+    pub groups: Vec<GroupIr>,
+}
+
+/// One command component: name, unit and the range the vehicle accepts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CommandComponent {
+    /// The component's name.
+    pub name: String,
+    /// Its unit.
+    pub unit: String,
+    /// The range the vehicle accepts (the body-rate limits; unbounded ends `None`).
+    pub bound: BoundIr,
 }
 
 /// A runtime parameter.

@@ -2,8 +2,7 @@
 //! output names and sizes: the contract between the codegen and
 //! `models::Model`, in the IR's fixed order.
 
-/// A size in a function signature, in terms of the model's dimensions or of
-/// a length fixed by the runtime (`models::NREF`, ...).
+/// A size in a function signature, in terms of the model's dimensions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Size {
     /// `nx`.
@@ -20,13 +19,13 @@ pub enum Size {
     Nh,
     /// `1` (a scalar, such as `dt`).
     One,
-    /// `models::NREF`, the flat full-state reference.
+    /// `nref`, the flat reference.
     Reference,
-    /// `models::NMEAS`, the measurement vector.
+    /// `nmeas`, the measurement vector.
     Measurement,
-    /// `models::NCMD`, the low-level command.
+    /// `ncmd`, the command.
     Command,
-    /// `models::NROTORS`.
+    /// `nrotors`, the predicted rotor thrusts.
     Rotors,
 }
 
@@ -162,18 +161,20 @@ pub const SIGNATURES: &[Signature] = &[
 ];
 
 impl Size {
-    /// The size for `dims`, or `None` for a length fixed by the runtime
-    /// (checked against `models::NREF` etc. when the generated code compiles).
-    pub fn resolve(self, dims: &super::Dims) -> Option<usize> {
+    /// The size for `dims`.
+    pub fn resolve(self, dims: &super::Dims) -> usize {
         match self {
-            Nx => Some(dims.nx),
-            Nu => Some(dims.nu),
-            Np => Some(dims.np),
-            Ny => Some(dims.ny),
-            Nye => Some(dims.nye),
-            Nh => Some(dims.nh),
-            One => Some(1),
-            Reference | Measurement | Command | Rotors => None,
+            Nx => dims.nx,
+            Nu => dims.nu,
+            Np => dims.np,
+            Ny => dims.ny,
+            Nye => dims.nye,
+            Nh => dims.nh,
+            One => 1,
+            Reference => dims.nref,
+            Measurement => dims.nmeas,
+            Command => dims.ncmd,
+            Rotors => dims.nrotors,
         }
     }
 }

@@ -52,6 +52,8 @@ pub(crate) fn check_model(ir: &ModelIr) -> Result<(), IrError> {
     unique_identifiers("inputs", ir.inputs.iter().map(|s| s.name.as_str()))?;
     unique_identifiers("params", ir.params.iter().map(|s| s.name.as_str()))?;
     unique_identifiers("state_groups", ir.state_groups.iter().map(|s| s.name.as_str()))?;
+    unique_identifiers("residual", ir.residual.iter().map(|s| s.name.as_str()))?;
+    unique_identifiers("terminal_residual", ir.terminal_residual.iter().map(|s| s.name.as_str()))?;
     for (i, group) in ir.state_groups.iter().enumerate() {
         let end = group.start.checked_add(group.len);
         if group.len == 0 || end.map_or(true, |end| end > dims.nx) {
@@ -86,7 +88,7 @@ pub(crate) fn check_model(ir: &ModelIr) -> Result<(), IrError> {
 
 /// Names that become constants (`STATE_P_X`): identifiers, unique even
 /// after upper-casing.
-fn unique_identifiers<'a>(list: &str, names: impl Iterator<Item = &'a str>) -> Result<(), IrError> {
+pub(crate) fn unique_identifiers<'a>(list: &str, names: impl Iterator<Item = &'a str>) -> Result<(), IrError> {
     let mut seen = HashSet::new();
     for (i, name) in names.enumerate() {
         if !is_identifier(name) {
@@ -99,7 +101,7 @@ fn unique_identifiers<'a>(list: &str, names: impl Iterator<Item = &'a str>) -> R
     Ok(())
 }
 
-fn check_bound(field: &str, bound: &BoundIr) -> Result<(), IrError> {
+pub(crate) fn check_bound(field: &str, bound: &BoundIr) -> Result<(), IrError> {
     if let (Some(lower), Some(upper)) = (bound.lower, bound.upper) {
         if lower > upper {
             return Err(IrError::invalid(field, "lower <= upper", format!("lower {lower}, upper {upper}")));

@@ -51,13 +51,12 @@ fn check_signature(field: &str, function: &FunctionIr, signature: &Signature, di
     Ok(())
 }
 
-/// A size equal to the model's dimension, or positive where the runtime
-/// fixes it (`expected` is `None`).
-fn check_size(field: &str, found: usize, expected: Option<usize>) -> Result<(), IrError> {
-    match expected {
-        Some(expected) if found != expected => Err(IrError::invalid(field, expected.to_string(), found.to_string())),
-        None if found == 0 => Err(IrError::invalid(field, "a positive size", "0")),
-        _ => Ok(()),
+/// A size equal to the model's dimension.
+fn check_size(field: &str, found: usize, expected: usize) -> Result<(), IrError> {
+    if found == expected {
+        Ok(())
+    } else {
+        Err(IrError::invalid(field, expected.to_string(), found.to_string()))
     }
 }
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..models.common import GRAVITY
+from ..models.rigid_body import GRAVITY
 
 VEHICLE = {
     "mass": 1.21,

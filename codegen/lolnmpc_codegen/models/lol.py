@@ -5,24 +5,8 @@ Methodology")."""
 import casadi as ca
 
 from ..geometry import px4_mixer
-from ..model import Bound, Model, ResidualTerm
-from ..symbols import ROTORS, SCALAR, XYZ, Group, Layout, Parameter, Parameters
-from .common import (
-    F_MAX,
-    F_MIN_PARAMETER,
-    MEASUREMENT,
-    REFERENCE,
-    RATE_LIMITS,
-    RIGID_BODY_GROUPS,
-    RIGID_BODY_PARAMETERS,
-    ROTOR_THRUST_WEIGHT,
-    rate_bounds,
-    rigid_body_derivative,
-    rigid_body_measurement,
-    rigid_body_reference,
-    tracking_residual,
-    vector_residual,
-)
+from ..symbols import ROTORS, SCALAR, XYZ, Group, Parameter
+from .rigid_body import F_MAX, F_MIN_PARAMETER, RATE_LIMITS, ROTOR_THRUST_WEIGHT, RigidBodyBuilder
 
 LOL_PARAMETERS = (
     Parameter("kp_x", "1/(rad/s)", 0.060, "model rate P gain, roll"),
@@ -87,93 +71,60 @@ def lol_model():
     Every bound is an expression of the parameters, so it follows f_max and
     the limits at run time.
     """
-    states = Layout(
-        "x",
-        RIGID_BODY_GROUPS + (Group("z", XYZ, "rad"), Group("r", ROTORS, "1")),
+    b = RigidBodyBuilder(
+        "lol",
+        "LoL-NMPC: rigid body + PI rate controller + PX4 mixer + first-order rotor speed (20 states, 4 inputs)",
+        extra_states=(Group("z", XYZ, "rad"), Group("r", ROTORS, "1")),
+        inputs=(Group("t_c", SCALAR, "1"), Group("w_c", XYZ, "rad/s")),
+        extra_params=LOL_PARAMETERS,
     )
-    inputs = Layout("u", (Group("t_c", SCALAR, "1"), Group("w_c", XYZ, "rad/s")))
-    params = Parameters(RIGID_BODY_PARAMETERS + LOL_PARAMETERS)
-    x, u, p = states.symbol, inputs.symbol, params
-    xref = ca.SX.sym("xref", states.size)
-    uref = ca.SX.sym("uref", inputs.size)
-    x1 = ca.SX.sym("x1", states.size)
-    r = REFERENCE.symbol
-    meas = MEASUREMENT.symbol
-
+    x, p = b.x, b.p
     f_max = p["f_max"]
     kp = p.vector("kp_x", "kp_y", "kp_z")
     ki = p.vector("ki_x", "ki_y", "ki_z")
     kd = p.vector("kd_x", "kd_y", "kd_z")
-    t_c, w_c = inputs["t_c"], inputs["w_c"]
-    speed = states["r"]
+    t_c, w_c = b.u["t_c"], b.u["w_c"]
+    speed = x["r"]
     thrusts = f_max * speed * speed
-    rigid_body = rigid_body_derivative(states, p, thrusts)
-    rate_error = w_c - states["w"]
-    torque_command = kp * rate_error + ki * states["z"] - kd * states.of(rigid_body, "w")
+    rigid_body = b.rigid_body_derivative(thrusts)
+    rate_error = w_c - x["w"]
+    torque_command = kp * rate_error + ki * x["z"] - kd * b.states_of(rigid_body, "w")
     torque_gain = p.vector("torque_gain_x", "torque_gain_y", "torque_gain_z")
     rotor_command = px4_mixer() @ ca.vertcat(t_c, torque_gain * torque_command)
-    xdot = ca.vertcat(
-        rigid_body,
-        rate_error,
-        (rotor_command - speed) / p["k_mot"],
-    )
+    b.dynamics(ca.vertcat(rigid_body, rate_error, (rotor_command - speed) / p["k_mot"]))
 
     def thrusts_of(vector):
-        rotor_speed = states.of(vector, "r")
+        rotor_speed = b.states_of(vector, "r")
         return f_max * rotor_speed * rotor_speed
 
     def collective_of(throttle):
         return 4 * f_max * throttle * throttle
 
-    state_terms = tracking_residual(states, x, xref)
-    state_terms += vector_residual("z", states["z"] - states.of(xref, "z"), INTEGRAL_WEIGHT, XYZ)
-    state_terms += vector_residual("f", thrusts - thrusts_of(xref), ROTOR_THRUST_WEIGHT)
-    input_terms = [
-        ResidualTerm("collective", collective_of(t_c) - collective_of(inputs.of(uref, "t_c")), COLLECTIVE_WEIGHT)
-    ]
-    input_terms += vector_residual("w_c", w_c - inputs.of(uref, "w_c"), RATE_COMMAND_WEIGHT, XYZ)
+    def throttle_of(collective):
+        return ca.sqrt(collective / (4 * f_max))
 
-    reference_thrusts = ca.fmax(REFERENCE.of(r, "f"), 0)
-    reference_speeds = ca.sqrt(reference_thrusts / f_max)
-    reference_throttle = ca.sqrt(ca.sum1(reference_thrusts) / (4 * f_max))
+    b.track()
+    b.residual("z", x["z"] - b.states_of(b.xref, "z"), INTEGRAL_WEIGHT, XYZ, terminal=True)
+    b.residual("f", thrusts - thrusts_of(b.xref), ROTOR_THRUST_WEIGHT, ROTORS, terminal=True)
+    b.residual("collective", collective_of(t_c) - collective_of(b.inputs_of(b.uref, "t_c")), COLLECTIVE_WEIGHT)
+    b.residual("w_c", w_c - b.inputs_of(b.uref, "w_c"), RATE_COMMAND_WEIGHT, XYZ)
 
     # No bounds on z: it is estimated as PX4's integrator over the model's ki
     # (z = I / ki), so the paper configuration's |z| <= 1 would bound PX4's
     # integral torque to |ki| (0.0044) and make the QP infeasible whenever the
     # measured integrator exceeds it; PX4 limits its integrator itself (INT_LIM).
-    state_bounds = rate_bounds(states)
-    min_speed = ca.sqrt(p["f_min"] / f_max)
+    b.constraint("r_c", rotor_command, ca.sqrt(p["f_min"] / f_max), 1.0, ROTORS)
+    b.input_bounds("t_c", throttle_of(p["collective_min"]), throttle_of(p["collective_max"]))
+    b.input_bounds("w_c", [-limit for limit in RATE_LIMITS], list(RATE_LIMITS))
 
-    def throttle_of(collective):
-        return ca.sqrt(collective / (4 * f_max))
-
-    return Model(
-        name="lol",
-        description="LoL-NMPC: rigid body + PI rate controller + PX4 mixer + first-order rotor speed (20 states, 4 inputs)",
-        states=states,
-        inputs=inputs,
-        params=params,
-        xdot=xdot,
-        xref=xref,
-        uref=uref,
-        residual=state_terms + input_terms,
-        terminal_residual=state_terms,
-        constraints=rotor_command,
-        constraint_bounds=[Bound(min_speed, 1.0)] * 4,
-        input_bounds=[Bound(throttle_of(p["collective_min"]), throttle_of(p["collective_max"]))]
-        + [Bound(-l, l) for l in RATE_LIMITS],
-        state_bounds=state_bounds,
-        x1=x1,
-        command=ca.vertcat(collective_of(t_c), w_c),
-        rotor_thrusts=thrusts,
-        reference=r,
-        reference_state=rigid_body_reference(states, r, ca.vertcat(ca.DM.zeros(3), reference_speeds)),
-        reference_input=ca.vertcat(reference_throttle, REFERENCE.of(r, "w")),
-        measurement=meas,
-        state_from_measurement=ca.vertcat(
-            rigid_body_measurement(meas),
-            MEASUREMENT.of(meas, "i_rate") / ki,
-            ca.sqrt(ca.fmax(MEASUREMENT.of(meas, "f_esc"), 0) / f_max),
-        ),
-        max_substep=MAX_SUBSTEP,
+    b.low_level_command(collective_of(t_c), w_c)
+    b.rotor_thrusts(thrusts)
+    reference_thrusts = ca.fmax(b.r["f"], 0)
+    reference_speeds = ca.sqrt(reference_thrusts / f_max)
+    reference_throttle = ca.sqrt(ca.sum1(reference_thrusts) / (4 * f_max))
+    b.rigid_body_reference_map(ca.vertcat(ca.DM.zeros(3), reference_speeds), ca.vertcat(reference_throttle, b.r["w"]))
+    b.rigid_body_measurement_map(
+        ca.vertcat(b.meas["i_rate"] / ki, ca.sqrt(ca.fmax(b.meas["f_esc"], 0) / f_max))
     )
+    b.max_substep(MAX_SUBSTEP)
+    return b.build()

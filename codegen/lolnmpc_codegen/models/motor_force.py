@@ -3,23 +3,8 @@ following commanded thrusts (section "Choice of control inputs")."""
 
 import casadi as ca
 
-from ..model import Bound, Model
-from ..symbols import ROTORS, Group, Layout, Parameter, Parameters
-from .common import (
-    F_MAX,
-    F_MIN_PARAMETER,
-    MEASUREMENT,
-    REFERENCE,
-    RIGID_BODY_GROUPS,
-    RIGID_BODY_PARAMETERS,
-    ROTOR_THRUST_WEIGHT,
-    rate_bounds,
-    rigid_body_derivative,
-    rigid_body_measurement,
-    rigid_body_reference,
-    tracking_residual,
-    vector_residual,
-)
+from ..symbols import ROTORS, Group, Parameter
+from .rigid_body import F_MAX, F_MIN_PARAMETER, ROTOR_THRUST_WEIGHT, RigidBodyBuilder
 
 MOTOR_FORCE_PARAMETERS = (
     Parameter("k_mot_f", "s", 0.05, "first-order rotor thrust time constant"),
@@ -39,42 +24,22 @@ def motor_force_model():
     f_dot = (f_c - f) / k_mot_f. Command: collective thrust sum(f_c,0) and the
     body rate at node 1.
     """
-    states = Layout("x", RIGID_BODY_GROUPS + (Group("f", ROTORS, "N"),))
-    inputs = Layout("u", (Group("f_c", ROTORS, "N"),))
-    params = Parameters(RIGID_BODY_PARAMETERS + MOTOR_FORCE_PARAMETERS)
-    x, u, p = states.symbol, inputs.symbol, params
-    xref = ca.SX.sym("xref", states.size)
-    uref = ca.SX.sym("uref", inputs.size)
-    x1 = ca.SX.sym("x1", states.size)
-    r = REFERENCE.symbol
-    meas = MEASUREMENT.symbol
-
-    thrusts = states["f"]
-    tracking = tracking_residual(states, x, xref)
-    state_terms = tracking + vector_residual("f", thrusts - states.of(xref, "f"), ROTOR_THRUST_WEIGHT)
-    input_terms = vector_residual("f_c", u - uref, ROTOR_THRUST_WEIGHT)
-    return Model(
-        name="motor_force",
-        description="first-order rotor thrust model: rigid body + rotor thrusts (17 states, 4 inputs)",
-        states=states,
-        inputs=inputs,
-        params=params,
-        xdot=ca.vertcat(rigid_body_derivative(states, p, thrusts), (u - thrusts) / p["k_mot_f"]),
-        xref=xref,
-        uref=uref,
-        residual=state_terms + input_terms,
-        terminal_residual=state_terms,
-        constraints=ca.SX(0, 1),
-        constraint_bounds=[],
-        input_bounds=[Bound(p["f_min"], p["f_max"])] * inputs.size,
-        state_bounds=rate_bounds(states),
-        x1=x1,
-        command=ca.vertcat(ca.sum1(u), states.of(x1, "w")),
-        rotor_thrusts=thrusts,
-        reference=r,
-        reference_state=rigid_body_reference(states, r, REFERENCE.of(r, "f")),
-        reference_input=REFERENCE.of(r, "f"),
-        measurement=meas,
-        state_from_measurement=ca.vertcat(rigid_body_measurement(meas), MEASUREMENT.of(meas, "f_esc")),
-        max_substep=MAX_SUBSTEP,
+    b = RigidBodyBuilder(
+        "motor_force",
+        "first-order rotor thrust model: rigid body + rotor thrusts (17 states, 4 inputs)",
+        extra_states=(Group("f", ROTORS, "N"),),
+        inputs=(Group("f_c", ROTORS, "N"),),
+        extra_params=MOTOR_FORCE_PARAMETERS,
     )
+    thrusts, f_c, p = b.x["f"], b.u["f_c"], b.p
+    b.dynamics(ca.vertcat(b.rigid_body_derivative(thrusts), (f_c - thrusts) / p["k_mot_f"]))
+    b.track()
+    b.residual("f", thrusts - b.states_of(b.xref, "f"), ROTOR_THRUST_WEIGHT, ROTORS, terminal=True)
+    b.residual("f_c", f_c - b.uref, ROTOR_THRUST_WEIGHT, ROTORS)
+    b.input_bounds("f_c", p["f_min"], p["f_max"])
+    b.low_level_command(ca.sum1(f_c), b.states_of(b.x1, "w"))
+    b.rotor_thrusts(thrusts)
+    b.rigid_body_reference_map(b.r["f"], b.r["f"])
+    b.rigid_body_measurement_map(b.meas["f_esc"])
+    b.max_substep(MAX_SUBSTEP)
+    return b.build()

@@ -3,23 +3,8 @@ following commanded speeds (section "Choice of control inputs")."""
 
 import casadi as ca
 
-from ..model import Bound, Model
-from ..symbols import ROTORS, Group, Layout, Parameter, Parameters
-from .common import (
-    F_MAX,
-    F_MIN_PARAMETER,
-    MEASUREMENT,
-    REFERENCE,
-    RIGID_BODY_GROUPS,
-    RIGID_BODY_PARAMETERS,
-    ROTOR_THRUST_WEIGHT,
-    rate_bounds,
-    rigid_body_derivative,
-    rigid_body_measurement,
-    rigid_body_reference,
-    tracking_residual,
-    vector_residual,
-)
+from ..symbols import ROTORS, Group, Parameter
+from .rigid_body import F_MAX, F_MIN_PARAMETER, ROTOR_THRUST_WEIGHT, RigidBodyBuilder
 
 MOTOR_SPEED_PARAMETERS = (
     Parameter("k_mot", "s", 0.05, "first-order rotor speed time constant"),
@@ -40,50 +25,28 @@ def motor_speed_model():
     normalised by its maximum, so c_f = f_max). Command: collective thrust of
     the commanded speeds, sum f_max Omega_c^2, and the body rate at node 1.
     """
-    states = Layout("x", RIGID_BODY_GROUPS + (Group("omega", ROTORS, "1"),))
-    inputs = Layout("u", (Group("omega_c", ROTORS, "1"),))
-    params = Parameters(RIGID_BODY_PARAMETERS + MOTOR_SPEED_PARAMETERS)
-    x, u, p = states.symbol, inputs.symbol, params
-    xref = ca.SX.sym("xref", states.size)
-    uref = ca.SX.sym("uref", inputs.size)
-    x1 = ca.SX.sym("x1", states.size)
-    r = REFERENCE.symbol
-    meas = MEASUREMENT.symbol
+    b = RigidBodyBuilder(
+        "motor_speed",
+        "first-order rotor speed model: rigid body + normalised rotor speeds (17 states, 4 inputs)",
+        extra_states=(Group("omega", ROTORS, "1"),),
+        inputs=(Group("omega_c", ROTORS, "1"),),
+        extra_params=MOTOR_SPEED_PARAMETERS,
+    )
+    speed, omega_c, p = b.x["omega"], b.u["omega_c"], b.p
     f_max = p["f_max"]
 
-    def thrust(speed):
-        return f_max * speed * speed
+    def thrust(rotor_speed):
+        return f_max * rotor_speed * rotor_speed
 
-    speed = states["omega"]
-    tracking = tracking_residual(states, x, xref)
-    state_terms = tracking + vector_residual("f", thrust(speed) - thrust(states.of(xref, "omega")), ROTOR_THRUST_WEIGHT)
-    input_terms = vector_residual("f_c", thrust(u) - thrust(uref), ROTOR_THRUST_WEIGHT)
-    reference_speeds = ca.sqrt(ca.fmax(REFERENCE.of(r, "f"), 0) / f_max)
-    min_speed = ca.sqrt(p["f_min"] / f_max)
-    return Model(
-        name="motor_speed",
-        description="first-order rotor speed model: rigid body + normalised rotor speeds (17 states, 4 inputs)",
-        states=states,
-        inputs=inputs,
-        params=params,
-        xdot=ca.vertcat(rigid_body_derivative(states, p, thrust(speed)), (u - speed) / p["k_mot"]),
-        xref=xref,
-        uref=uref,
-        residual=state_terms + input_terms,
-        terminal_residual=state_terms,
-        constraints=ca.SX(0, 1),
-        constraint_bounds=[],
-        input_bounds=[Bound(min_speed, 1.0)] * inputs.size,
-        state_bounds=rate_bounds(states),
-        x1=x1,
-        command=ca.vertcat(ca.sum1(thrust(u)), states.of(x1, "w")),
-        rotor_thrusts=thrust(speed),
-        reference=r,
-        reference_state=rigid_body_reference(states, r, reference_speeds),
-        reference_input=reference_speeds,
-        measurement=meas,
-        state_from_measurement=ca.vertcat(
-            rigid_body_measurement(meas), ca.sqrt(ca.fmax(MEASUREMENT.of(meas, "f_esc"), 0) / f_max)
-        ),
-        max_substep=MAX_SUBSTEP,
-    )
+    b.dynamics(ca.vertcat(b.rigid_body_derivative(thrust(speed)), (omega_c - speed) / p["k_mot"]))
+    b.track()
+    b.residual("f", thrust(speed) - thrust(b.states_of(b.xref, "omega")), ROTOR_THRUST_WEIGHT, ROTORS, terminal=True)
+    b.residual("f_c", thrust(omega_c) - thrust(b.uref), ROTOR_THRUST_WEIGHT, ROTORS)
+    b.input_bounds("omega_c", ca.sqrt(p["f_min"] / f_max), 1.0)
+    b.low_level_command(ca.sum1(thrust(omega_c)), b.states_of(b.x1, "w"))
+    b.rotor_thrusts(thrust(speed))
+    reference_speeds = ca.sqrt(ca.fmax(b.r["f"], 0) / f_max)
+    b.rigid_body_reference_map(reference_speeds, reference_speeds)
+    b.rigid_body_measurement_map(ca.sqrt(ca.fmax(b.meas["f_esc"], 0) / f_max))
+    b.max_substep(MAX_SUBSTEP)
+    return b.build()

@@ -2,23 +2,8 @@
 
 import casadi as ca
 
-from ..model import Bound, Model
-from ..symbols import ROTORS, Group, Layout, Parameter, Parameters
-from .common import (
-    F_MAX,
-    F_MIN_PARAMETER,
-    REFERENCE,
-    MEASUREMENT,
-    RIGID_BODY_GROUPS,
-    RIGID_BODY_PARAMETERS,
-    ROTOR_THRUST_WEIGHT,
-    rate_bounds,
-    rigid_body_derivative,
-    rigid_body_measurement,
-    rigid_body_reference,
-    tracking_residual,
-    vector_residual,
-)
+from ..symbols import ROTORS, Group, Parameter
+from .rigid_body import F_MAX, F_MIN_PARAMETER, ROTOR_THRUST_WEIGHT, RigidBodyBuilder
 
 STANDARD_PARAMETERS = (
     F_MIN_PARAMETER,
@@ -36,39 +21,21 @@ def standard_model():
     thrust of the first input, sum(f_0) (the paper's section "Choice of
     control inputs").
     """
-    states = Layout("x", RIGID_BODY_GROUPS)
-    inputs = Layout("u", (Group("f", ROTORS, "N"),))
-    params = Parameters(RIGID_BODY_PARAMETERS + STANDARD_PARAMETERS)
-    x, u, p = states.symbol, inputs.symbol, params
-    xref = ca.SX.sym("xref", states.size)
-    uref = ca.SX.sym("uref", inputs.size)
-    x1 = ca.SX.sym("x1", states.size)
-    r = REFERENCE.symbol
-    meas = MEASUREMENT.symbol
-
-    tracking = tracking_residual(states, x, xref)
-    return Model(
-        name="standard",
-        description="standard NMPC: rigid body, rotor thrust inputs (13 states, 4 inputs)",
-        states=states,
-        inputs=inputs,
-        params=params,
-        xdot=rigid_body_derivative(states, p, u),
-        xref=xref,
-        uref=uref,
-        residual=tracking + vector_residual("f", u - uref, ROTOR_THRUST_WEIGHT),
-        terminal_residual=tracking,
-        constraints=ca.SX(0, 1),
-        constraint_bounds=[],
-        input_bounds=[Bound(p["f_min"], p["f_max"])] * inputs.size,
-        state_bounds=rate_bounds(states),
-        x1=x1,
-        command=ca.vertcat(ca.sum1(u), states.of(x1, "w")),
-        rotor_thrusts=u,
-        reference=r,
-        reference_state=rigid_body_reference(states, r, ca.SX(0, 1)),
-        reference_input=REFERENCE.of(r, "f"),
-        measurement=meas,
-        state_from_measurement=rigid_body_measurement(meas),
-        max_substep=MAX_SUBSTEP,
+    b = RigidBodyBuilder(
+        "standard",
+        "standard NMPC: rigid body, rotor thrust inputs (13 states, 4 inputs)",
+        extra_states=(),
+        inputs=(Group("f", ROTORS, "N"),),
+        extra_params=STANDARD_PARAMETERS,
     )
+    f, p = b.u["f"], b.p
+    b.dynamics(b.rigid_body_derivative(f))
+    b.track()
+    b.residual("f", f - b.uref, ROTOR_THRUST_WEIGHT, ROTORS)
+    b.input_bounds("f", p["f_min"], p["f_max"])
+    b.low_level_command(ca.sum1(f), b.states_of(b.x1, "w"))
+    b.rotor_thrusts(f)
+    b.rigid_body_reference_map(ca.SX(0, 1), b.r["f"])
+    b.rigid_body_measurement_map(ca.SX(0, 1))
+    b.max_substep(MAX_SUBSTEP)
+    return b.build()
