@@ -258,7 +258,11 @@ class ModelBuilder:
         x1 and p, laid out by ``groups``; ``bounds`` maps a group to the
         (lower, upper) numbers the vehicle accepts (the rate limits)."""
         self._layout("command", groups)
-        self._once("command", (expression, dict(bounds or {})))
+        bounds = dict(bounds or {})
+        for group, pair in bounds.items():
+            if not isinstance(pair, (tuple, list)) or len(pair) != 2:
+                raise DeclarationError(self.name, f"command.bounds.{group}", f"{pair!r}: expected a (lower, upper) pair")
+        self._once("command", (expression, bounds))
 
     def rotor_thrusts(self, f):
         """The predicted rotor thrusts (N) as an expression of x, u, p."""
@@ -411,9 +415,7 @@ class ModelBuilder:
         command_layout = self.layout("command")
         expression, declared_bounds = self._require("command")
         command = self._expression("command", expression, [("x0", x), ("u0", u), ("x1", self.x1), ("p", p)], command_layout.size)
-        command_bounds = self._group_bounds(
-            "command.bounds", command_layout, {g: tuple(b) for g, b in declared_bounds.items()}, []
-        )
+        command_bounds = self._group_bounds("command.bounds", command_layout, declared_bounds, [])
 
         rotor_thrusts = self._expression("rotor_thrusts", self._require("rotor_thrusts"), xup)
         if rotor_thrusts.shape[0] == 0:

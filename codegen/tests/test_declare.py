@@ -144,6 +144,8 @@ def test_bounds_are_numbers_or_expressions_of_the_parameters():
     assert "model pm: state_bounds.v.lower: " in message and "expected a number" in message
     message = error(command=lambda b: b.command(b.layout("inputs")["a"], A, bounds={"a": (-b.p["a_max"], 1.0)}))
     assert "model pm: command.bounds.a.lower:" in message and "expected a number" in message
+    message = error(command=lambda b: b.command(b.layout("inputs")["a"], A, bounds={"a": 1.0}))
+    assert "model pm: command.bounds.a: 1.0: expected a (lower, upper) pair" in message
     message = error(max_substep=lambda b: b.max_substep(0))
     assert "model pm: max_substep: 0: expected a positive number of seconds" in message
 

@@ -46,6 +46,49 @@ def test_the_paper_dimensions(documents):
     assert documents["lol"]["dims"] == {"nx": 20, "nu": 4, "np": 31, "ny": 23, "nye": 19, "nh": 4, **contract}
 
 
+def test_the_contract_maps_follow_the_models_equations(documents):
+    # lol: f_esc sets the rotor speeds (r = sqrt(f / f_max)), i_rate the
+    # integrator (z = I / ki); the reference's f feeds the thrust and
+    # collective rows, its w the rate and rate-command rows.
+    lol = documents["lol"]
+    assert lol["measurement"]["sets"] == [
+        {"group": "p", "states": ["p"]},
+        {"group": "q", "states": ["q"]},
+        {"group": "v", "states": ["v"]},
+        {"group": "w", "states": ["w"]},
+        {"group": "f_esc", "states": ["r"]},
+        {"group": "i_rate", "states": ["z"]},
+    ]
+    feeds = {feed["group"]: feed for feed in lol["reference"]["feeds"]}
+    assert feeds["f"] == {"group": "f", "residual": ["f", "collective"], "terminal_residual": ["f"]}
+    assert feeds["w"] == {"group": "w", "residual": ["w", "w_c"], "terminal_residual": ["w"]}
+    assert feeds["q"]["residual"] == ["att"]
+    # standard: no state takes the ESC thrusts or the integrator; f feeds the input rows only.
+    standard = documents["standard"]
+    assert {s["group"]: s["states"] for s in standard["measurement"]["sets"]}["f_esc"] == []
+    assert {s["group"]: s["states"] for s in standard["measurement"]["sets"]}["i_rate"] == []
+    assert {f["group"]: f for f in standard["reference"]["feeds"]}["f"] == {"group": "f", "residual": ["f"], "terminal_residual": []}
+    # motor_force: the reference thrusts feed its thrust state and thrust command rows.
+    motor_force = {f["group"]: f for f in documents["motor_force"]["reference"]["feeds"]}
+    assert motor_force["f"] == {"group": "f", "residual": ["f", "f_c"], "terminal_residual": ["f"]}
+
+
+def test_every_model_commands_collective_thrust_and_rates_within_the_rate_limits(documents):
+    for name, document in documents.items():
+        command = document["command"]
+        assert [(c["name"], c["unit"]) for c in command["components"]] == [
+            ("collective", "N"), ("w_c_x", "rad/s"), ("w_c_y", "rad/s"), ("w_c_z", "rad/s")
+        ], name
+        assert [(c["lower"], c["upper"]) for c in command["components"]] == [
+            (None, None), (-6.0, 6.0), (-6.0, 6.0), (-3.0, 3.0)
+        ], name
+        # The same limits bound the body-rate states.
+        w = next(g for g in document["state_groups"] if g["name"] == "w")
+        assert [(b["index"], b["lower"], b["upper"]) for b in document["state_bounds"]] == [
+            (w["start"] + i, -limit, limit) for i, limit in enumerate((6.0, 6.0, 3.0))
+        ], name
+
+
 def test_generation_is_deterministic(models):
     model = models["lol"]
     assert jsonfmt.dumps(model_ir(model)) == jsonfmt.dumps(model_ir(model))

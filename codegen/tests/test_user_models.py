@@ -51,7 +51,33 @@ POINT_MASS = textwrap.dedent(
         return b.build()
 
 
-    MODELS = [point_mass]
+    def soft_quad():
+        """The paper's rigid body from outside the package, with softer thrust weights."""
+        from lolnmpc_codegen.models.rigid_body import RigidBodyBuilder
+        from lolnmpc_codegen.models.standard import STANDARD_PARAMETERS
+        from lolnmpc_codegen.symbols import ROTORS
+
+        b = RigidBodyBuilder(
+            "soft_quad",
+            "the paper's rigid body declared outside the package, softer thrust weights",
+            extra_states=(),
+            inputs=(Group("f", ROTORS, "N"),),
+            extra_params=STANDARD_PARAMETERS,
+        )
+        f = b.u["f"]
+        b.dynamics(b.rigid_body_derivative(f))
+        b.track()
+        b.residual("f", f - b.uref, 0.05, ROTORS)
+        b.input_bounds("f", b.p["f_min"], b.p["f_max"])
+        b.low_level_command(ca.sum1(f), b.states_of(b.x1, "w"))
+        b.rotor_thrusts(f)
+        b.rigid_body_reference_map(ca.SX(0, 1), b.r["f"])
+        b.rigid_body_measurement_map(ca.SX(0, 1))
+        b.max_substep(0.08)
+        return b.build()
+
+
+    MODELS = [point_mass, soft_quad]
     '''
 )
 
@@ -74,12 +100,13 @@ def generated(tmp_path_factory):
     return {
         "ir": json.loads((out / "point_mass.ir.json").read_text()),
         "golden": json.loads((out / "point_mass.golden.json").read_text()),
+        "soft_quad": json.loads((out / "soft_quad.golden.json").read_text()),
         "files": sorted(p.name for p in out.iterdir()),
     }
 
 
 def test_the_file_generates_its_models_ir_and_golden_values(generated):
-    assert generated["files"] == ["point_mass.golden.json", "point_mass.ir.json"]
+    assert generated["files"] == ["point_mass.golden.json", "point_mass.ir.json", "soft_quad.golden.json", "soft_quad.ir.json"]
     ir = generated["ir"]
     assert ir["dims"] == {"nx": 6, "nu": 3, "np": 3, "ny": 9, "nye": 6, "nh": 0, "nref": 6, "nmeas": 6, "ncmd": 3, "nrotors": 3}
     assert [r["weight"] for r in ir["residual"]] == [10.0] * 3 + [1.0] * 3 + [0.1, 0.1, 0.2]
@@ -121,6 +148,15 @@ def test_the_golden_values_are_the_point_mass_physics(generated):
         assert abs(a[3, 3] - exact_vv) < (k * dt) ** 5
 
 
+def test_a_users_rigid_body_model_has_the_paper_standard_models_dynamics(generated, functions):
+    # Same builder, same equations: at every golden point the user's model's
+    # dynamics are what the paper's standard model computes there.
+    for point in generated["soft_quad"]["points"]:
+        expected = functions["standard"]["dynamics"](point["x"], point["u"], point["p"])
+        np.testing.assert_array_equal(point["outputs"]["dynamics"]["xdot"], np.array(expected).ravel(), err_msg=point["label"])
+    assert generated["soft_quad"]["points"][0]["outputs"]["residual"]["y"][12:] == [0.0] * 4
+
+
 def test_the_source_hash_covers_the_users_file(generated, tmp_path):
     # The same declaration under another directory hashes the same (file name and contents).
     source = tmp_path / "my_models.py"
@@ -153,6 +189,7 @@ def test_the_source_hash_covers_the_users_file(generated, tmp_path):
         ("MODELS = 3\n", "MODELS = 3: expected a non-empty list of functions"),
         ("import nonexistent_module\n", "importing it failed: ModuleNotFoundError"),
         ("MODELS = [lambda: 42]\n", "returned int, expected a built Model"),
+        (POINT_MASS + "\nMODELS = [point_mass, lambda: point_mass()]\n", "model point_mass declared by both point_mass() and <lambda>()"),
     ],
 )
 def test_a_bad_declaration_file_is_named(tmp_path, text, message):
