@@ -319,4 +319,12 @@ fn degenerate_study_options_are_rejected() {
         &["fly", "--torque-observer", "1e9"],
         "--torque-observer: found `1e9`, expected a time constant in [0.001, 10] s or `off`",
     );
+    let no_paper_files = folder("no_paper_files");
+    rejects(
+        &["paper", "--cases", "cpc_fig8_9.9g", "--paper-trajectories", no_paper_files.to_str().unwrap()],
+        &format!(
+            "--cases: none of the selected cases (cpc_fig8_9.9g) has a paper file in {} (looked for cpc_fig8_drag_9.9g.csv)",
+            no_paper_files.display()
+        ),
+    );
 }

@@ -86,3 +86,29 @@ fn eval_defaults_and_errors_are_as_documented() {
     let (ok, _, stderr) = lolnmpc(&["eval", "no_such_model"], &minimal);
     assert!(!ok && stderr.contains("unknown model `no_such_model`"), "{stderr}");
 }
+
+#[test]
+fn eval_rejects_a_quaternion_that_is_not_unit() {
+    for name in MODEL_NAMES {
+        let golden = model_support::golden(name);
+        let args = golden.points[0].arguments();
+        let mut zero_attitude = args.x.clone();
+        zero_attitude[3..7].fill(0.0);
+        let input = json!({"x": zero_attitude, "u": args.u, "dt": args.dt}).to_string();
+        let (ok, _, stderr) = lolnmpc(&["eval", name], &input);
+        assert!(!ok, "{name}: a zero quaternion in x was accepted");
+        assert!(stderr.contains("field `x` entries 3..7") && stderr.contains("norm 0"), "{name}: {stderr}");
+
+        let mut doubled_reference = args.r.clone();
+        doubled_reference[3..7].iter_mut().for_each(|q| *q *= 2.0);
+        let input = json!({"x": args.x, "u": args.u, "dt": args.dt, "r": doubled_reference}).to_string();
+        let (ok, _, stderr) = lolnmpc(&["eval", name], &input);
+        assert!(!ok && stderr.contains("field `r` entries 3..7") && stderr.contains("norm 2"), "{name}: {stderr}");
+
+        let mut nearly_unit = args.x.clone();
+        nearly_unit[3..7].iter_mut().for_each(|q| *q *= 1.0 + 1e-4);
+        let input = json!({"x": nearly_unit, "u": args.u, "dt": args.dt}).to_string();
+        let (ok, _, stderr) = lolnmpc(&["eval", name], &input);
+        assert!(ok, "{name}: a quaternion of norm 1 + 1e-4 was rejected: {stderr}");
+    }
+}

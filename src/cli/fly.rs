@@ -2,13 +2,15 @@
 
 use std::path::PathBuf;
 
+use indicatif::{ProgressBar, ProgressStyle};
+
 use super::exit_status::{ExitStatusError, CRASHED, NEVER_SOLVED};
 use super::output_paths::prepare_dir;
 use super::protocol_args::ProtocolArgs;
 use super::{study_inputs, CliError};
 use crate::experiment::plots::{plot_flight_error, plot_paths, ErrorSeries, FlownPath};
 use crate::experiment::{
-    case_trajectory, fly_model, Case, CrashLimits, FlightOutcome, FlightSpec, FlightSummary, Perturbation, Scenario,
+    case_trajectory, fly_model_reporting, Case, CrashLimits, CONTROL_DT, FlightOutcome, FlightSpec, FlightSummary, Perturbation, Scenario,
     TrajectorySource, Tuning,
 };
 use crate::traj::read_trajectory;
@@ -79,7 +81,12 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
         protocol,
         crash: CrashLimits::default(),
     };
-    let log = fly_model(&args.model, &spec, &tuning.settings()?)?;
+    let bar = flight_progress_bar();
+    let flown = fly_model_reporting(&args.model, &spec, &tuning.settings()?, &mut |done, total| {
+        show_progress(&bar, &label, done, total)
+    });
+    bar.finish_and_clear();
+    let log = flown?;
     let summary = FlightSummary::of(&log);
     let stem = format!("{}_{}{}_seed{}", label, args.model, scenario.file_suffix(), args.seed);
     let log_path = args.out.join(format!("{stem}.csv"));
@@ -151,3 +158,25 @@ pub fn run(args: FlyArgs) -> Result<(), CliError> {
     };
     Err(ExitStatusError { status, message }.into())
 }
+
+/// A progress bar on stderr (drawn only where stderr is a terminal): long
+/// flights (up to an hour of trajectory) show how far they are.
+fn flight_progress_bar() -> ProgressBar {
+    let bar = ProgressBar::new(0);
+    if let Ok(style) = ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {msg} ({eta} left)") {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Moves `bar` once per simulated second of the flight `label`.
+fn show_progress(bar: &ProgressBar, label: &str, done: usize, total: usize) {
+    if done % TICKS_PER_PROGRESS_UPDATE == 0 || done == total {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+        bar.set_message(format!("{label}: {:.0} of {:.0} s flown", done as f64 * CONTROL_DT, total as f64 * CONTROL_DT));
+    }
+}
+
+/// Control ticks between two progress updates (1 s of flight at 100 Hz).
+const TICKS_PER_PROGRESS_UPDATE: usize = 100;

@@ -103,6 +103,16 @@ impl ModelVisitor for Eval<'_> {
             u,
             dt,
         };
+        if let Some(attitude) = M::STATE_GROUPS.iter().find(|group| group.name == "q") {
+            for (field, values) in [("x", &args.x), ("x1", &args.x1), ("xref", &args.xref)] {
+                check_unit_quaternion(field, values, attitude.start)?;
+            }
+        }
+        for (field, values) in [("r", &r), ("meas", &meas)] {
+            if let Some(values) = values {
+                check_unit_quaternion(field, values, LAYOUT_QUATERNION_START)?;
+            }
+        }
         let mut functions = Vec::new();
         for function in FUNCTION_NAMES {
             let skipped = (function == "reference" && r.is_none()) || (function == "state_from_measurement" && meas.is_none());
@@ -129,6 +139,31 @@ impl ModelVisitor for Eval<'_> {
         }
         Ok(format!("{{\"model\":{},\"outputs\":{{{}}}}}", serde_json::to_string(M::NAME)?, functions.join(",")))
     }
+}
+
+/// Where the attitude quaternion (w first) starts in the flat reference and
+/// in the measurement (`NREF`, `NMEAS`: `p(3), q(4), ...`).
+const LAYOUT_QUATERNION_START: usize = 3;
+
+/// How far from 1 a quaternion's norm may be: the models' attitude residuals
+/// and rotations assume a unit quaternion, so a point far from one (a zero
+/// quaternion, a typo) evaluates to numbers that describe no attitude.
+const QUATERNION_NORM_TOLERANCE: f64 = 1e-3;
+
+/// An error naming `field` unless its quaternion at `start..start + 4` has a
+/// norm within [`QUATERNION_NORM_TOLERANCE`] of 1.
+fn check_unit_quaternion(field: &str, values: &[f64], start: usize) -> Result<(), CliError> {
+    let q = &values[start..start + 4];
+    let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if (norm - 1.0).abs() <= QUATERNION_NORM_TOLERANCE {
+        return Ok(());
+    }
+    Err(format!(
+        "stdin: field `{field}` entries {start}..{}: the attitude quaternion {q:?} has norm {norm}; expected a unit \
+         quaternion (norm within {QUATERNION_NORM_TOLERANCE} of 1, w first)",
+        start + 4
+    )
+    .into())
 }
 
 fn missing(field: &str, size: usize, dimension: &str) -> CliError {

@@ -195,7 +195,6 @@ struct PaperFilesStudy {
 }
 
 impl PaperFilesStudy {
-
     fn description(&self) -> String {
         let missing: Vec<String> = self.missing.iter().map(Case::name).collect();
         let missing = if missing.is_empty() { String::new() } else { format!("; no file for {}", missing.join(", ")) };
@@ -222,8 +221,16 @@ fn paper_files_study(args: &PaperArgs, ours: &StudySpec) -> Result<Option<PaperF
     let source = TrajectorySource::PaperFiles { dir: dir.clone() };
     let (cases, missing): (Vec<Case>, Vec<Case>) = ours.cases.iter().partition(|case| source.has(case));
     if cases.is_empty() {
-        let names: Vec<String> = missing.iter().map(Case::paper_file_name).collect();
-        return Err(format!("--paper-trajectories: {}: none of {} found", dir.display(), names.join(", ")).into());
+        let selected: Vec<String> = missing.iter().map(Case::name).collect();
+        let files: Vec<String> = missing.iter().map(Case::paper_file_name).collect();
+        return Err(format!(
+            "--cases: none of the selected cases ({}) has a paper file in {} (looked for {}); \
+             `--no-paper-trajectories` flies our cases only",
+            selected.join(", "),
+            dir.display(),
+            files.join(", ")
+        )
+        .into());
     }
     let spec = StudySpec { cases, source, log_dir: ours.log_dir.as_ref().map(|dir| dir.join("paper_files")), ..ours.clone() };
     Ok(Some(PaperFilesStudy { spec, dir, missing }))

@@ -133,6 +133,17 @@ impl std::fmt::Display for FlightProtocol {
 /// Flies `spec` with an NMPC for `M` built from `settings`; `Err` for a setup
 /// that cannot fly (bad settings or vehicle), never for what happens in flight.
 pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<FlightLog, String> {
+    fly_reporting::<M>(spec, settings, &mut |_, _| {})
+}
+
+/// [`fly`], calling `progress(ticks done, ticks in all)` after every control
+/// tick (the hover before the trajectory included), so that a long flight can
+/// show how far it is.
+pub fn fly_reporting<M: Model>(
+    spec: &FlightSpec,
+    settings: &NmpcSettings,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<FlightLog, String> {
     let settle_s = spec.protocol.settle_s;
     if !(settle_s.is_finite() && (0.0..=60.0).contains(&settle_s)) {
         return Err(format!("settle_s: found {settle_s}, expected a time in [0, 60] s"));
@@ -246,6 +257,7 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
             break;
         }
         sim.advance(CONTROL_DT).map_err(|e| format!("tick {i}: {e}"))?;
+        progress(i + 1, settle_ticks + ticks);
     }
     log.stats = *nmpc.stats();
     log.open_loop_estimate_ticks = estimator.open_loop_ticks();

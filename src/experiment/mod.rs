@@ -32,7 +32,7 @@ pub use flight::{fly, FlightProtocol, FlightSpec, Perturbation, CONTROL_DT, DEFA
 pub use log::{status_label, FlightLog, TickRecord, LOG_COLUMNS};
 pub use metrics::{percentile, rate_prediction_rmse, thrust_prediction_rmse, FlightSummary, TimeStats, SATURATION_MARGIN};
 pub use outcome::FlightOutcome;
-pub use run::fly_model;
+pub use run::{fly_model, fly_model_reporting};
 pub use scenario::Scenario;
 pub use robustness::{robustness_json, robustness_table, RobustnessRow};
 pub use feasible_reference::FeasibleReference;
