@@ -261,7 +261,7 @@ fn every_shipped_vehicle_file_loads() {
 
 #[test]
 fn filter_cutoffs_are_zero_or_below_nyquist() {
-    // 0 turns a filter off (PX4's semantics); at or above half the 250 Hz loop is an error.
+    // 0 turns a filter off (PX4's semantics); below 1 Hz or at or above half the 250 Hz loop is an error.
     for key in ["gyro_cutoff_hz", "dgyro_cutoff_hz"] {
         let line = format!("{key} = 30.0");
         let off = paper_with(&line, &format!("{key} = 0.0"));
@@ -269,6 +269,11 @@ fn filter_cutoffs_are_zero_or_below_nyquist() {
         let (message, file) = load_error("cutoff.toml", &paper_with(&line, &format!("{key} = 125.0")));
         assert!(message.starts_with(&file), "{message}");
         assert!(message.contains(&format!("px4.{key} = 125")) && message.contains("0 (filter off)"), "{message}");
+        // A filter that passes nothing the loop needs (Butterworth delay sqrt(2) / (2 pi f) > 0.2 s) is a broken file.
+        let (message, _) = load_error("cutoff.toml", &paper_with(&line, &format!("{key} = 1e-9")));
+        assert!(message.contains(&format!("px4.{key} = 0.000000001")) && message.contains("[1, 125)"), "{message}");
+        let lowest = paper_with(&line, &format!("{key} = 1.0"));
+        VehicleConfig::from_toml_str(&lowest, "lowest.toml").unwrap_or_else(|e| panic!("{e}"));
     }
 }
 

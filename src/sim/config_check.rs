@@ -30,16 +30,23 @@ const PWM_MAX_RANGE_US: (u16, u16) = (1600, 2200);
 
 /// A filter cutoff: 0 (off) or in (0, nyquist).
 fn cutoff(key: &str, value: f64, nyquist: f64) -> Result<(), ConfigError> {
-    if value == 0.0 || (value > 0.0 && value < nyquist) {
+    if value == 0.0 || (value >= MIN_FILTER_CUTOFF_HZ && value < nyquist) {
         Ok(())
     } else {
         Err(ConfigError::invalid(
             key,
             value,
-            &format!("0 (filter off) or a value in (0, {nyquist}) (below half px4.rate_loop_hz)"),
+            &format!("0 (filter off) or a value in [{MIN_FILTER_CUTOFF_HZ}, {nyquist}) (below half px4.rate_loop_hz)"),
         ))
     }
 }
+
+/// The lowest cutoff of the rate loop's gyro filters (Hz): below it the
+/// filter delays the measured rate by more than 0.2 s (a second-order
+/// Butterworth's group delay at DC is sqrt(2) / (2 pi f_c)), so the rate
+/// loop it feeds cannot hold any multicopter upright; the filter is not a
+/// setting but a broken vehicle file.
+const MIN_FILTER_CUTOFF_HZ: f64 = 1.0;
 
 /// The farthest a rotor hub may sit from the centre of mass, per axis (m).
 const MAX_ROTOR_OFFSET_M: f64 = 5.0;
