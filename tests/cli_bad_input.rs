@@ -320,6 +320,9 @@ fn degenerate_study_options_are_rejected() {
         "--torque-observer: found `1e9`, expected a time constant in [0.001, 10] s or `off`",
     );
     let no_paper_files = folder("no_paper_files");
+    let expected = format!("{}: is a folder; expected a trajectory CSV file", no_paper_files.display());
+    rejects(&["traj", "info", no_paper_files.to_str().unwrap()], &expected);
+    rejects(&["fly", "--trajectory", no_paper_files.to_str().unwrap()], &expected);
     rejects(
         &["paper", "--cases", "cpc_fig8_9.9g", "--paper-trajectories", no_paper_files.to_str().unwrap()],
         &format!(

@@ -146,7 +146,10 @@ fn assert_error(text: &str, line: usize, words: &[&str]) {
 fn bad_files_are_errors_naming_file_line_and_key() {
     let with = |line: &str| GOOD.replacen("p_x = 100\n", &format!("p_x = 100\n{line}\n"), 1);
     assert_error(&with("w_q = 1.0"), 7, &["stage_weights.w_q", "not a residual of lol"]);
-    assert_error(&with("f_1 = -1.0"), 7, &["stage_weights.f_1", "weight >= 0"]);
+    assert_error(&with("f_1 = -1.0"), 7, &["stage_weights.f_1", "a weight in [0, 1000000]"]);
+    assert_error(&with("f_1 = 1e9"), 7, &["stage_weights.f_1 = 1000000000", "a weight in [0, 1000000]"]);
+    assert_error(&GOOD.replace("kp_x = 0.06", "kp_x = -1"), 10, &["params.kp_x = -1", "expected a value in [0, 10]"]);
+    assert_error(&GOOD.replace("kp_x = 0.06", "kp_x = 1e9"), 10, &["params.kp_x = 1000000000", "expected a value in [0, 10]"]);
     assert_error(&with("f_1 = \"x\""), 7, &["stage_weights.f_1"]);
     assert_error(&GOOD.replace("kp_x = 0.06", "kp_q = 0.06"), 10, &["params.kp_q", "not a parameter"]);
     assert_error(&GOOD.replace("[0.2, 0.8]", "[0.8, 0.2]"), 13, &["input_bounds.t_c", "lower <= upper"]);

@@ -20,8 +20,10 @@
 //! ```
 //!
 //! Anything not in the file keeps the model's declared (codegen) default.
+//! Weights and parameters must lie in the ranges `--set` enforces
+//! ([`WEIGHT_RANGE`], the parameters' physical ranges).
 
-use crate::models::{visit_model, Model, ModelVisitor, MODEL_NAMES};
+use crate::models::{check_param, check_weight, visit_model, Model, ModelVisitor, MODEL_NAMES, WEIGHT_RANGE};
 
 /// The names and declared defaults of a generated model, for validation and
 /// for reports.
@@ -145,8 +147,12 @@ pub fn parse_config_file(file: &str, text: &str, model: &ModelNames) -> Result<C
                     }
                     match section {
                         "stage_weights" | "terminal_weights" => {
-                            let weight = number(value).filter(|w| *w >= 0.0).ok_or_else(|| {
-                                format!("{here}: {section}.{name} = {value}: expected a finite weight >= 0")
+                            let weight = number(value).filter(|w| check_weight(name, *w).is_ok()).ok_or_else(|| {
+                                format!(
+                                    "{here}: {section}.{name} = {value}: expected a weight in [{}, {}]",
+                                    WEIGHT_RANGE.start(),
+                                    WEIGHT_RANGE.end()
+                                )
                             })?;
                             let list = if section == "stage_weights" { &mut config.stage_weights } else { &mut config.terminal_weights };
                             list.push((name.clone(), weight));
@@ -154,6 +160,7 @@ pub fn parse_config_file(file: &str, text: &str, model: &ModelNames) -> Result<C
                         "params" => {
                             let v = number(value)
                                 .ok_or_else(|| format!("{here}: params.{name} = {value}: expected a finite number"))?;
+                            check_param(name, v).map_err(|e| format!("{here}: params.{e}"))?;
                             config.params.push((name.clone(), v));
                         }
                         _ => {

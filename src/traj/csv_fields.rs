@@ -18,6 +18,10 @@ const BOM: char = '\u{feff}';
 /// column of the first byte that is not UTF-8. A leading byte-order mark is
 /// accepted (and dropped by [`numbered_lines`]).
 pub(crate) fn read_text(path: &Path) -> Result<String, TrajError> {
+    if path.is_dir() {
+        let source = std::io::Error::new(std::io::ErrorKind::InvalidInput, "is a folder; expected a trajectory CSV file");
+        return Err(TrajError::Io { file: path.to_path_buf(), source });
+    }
     let bytes = std::fs::read(path).map_err(|source| TrajError::Io {
         file: path.to_path_buf(),
         source,
