@@ -29,8 +29,9 @@ pub struct AblationArgs {
     /// Only these variants (comma-separated names); default all.
     #[arg(long, value_delimiter = ',')]
     pub variants: Vec<String>,
-    /// Controller configuration: `tuned`, `paper`, `both` (one table each) or a folder.
-    #[arg(long, default_value = "tuned")]
+    /// Controller configuration: `tuned`, `paper`, `both` (one table each, the
+    /// default, like `paper`'s) or a folder.
+    #[arg(long, default_value = "both")]
     pub config: String,
     /// Vehicle file the variants start from (default: the paper's vehicle).
     #[arg(long)]
