@@ -23,3 +23,5 @@ pub mod cli;
 pub mod experiment;
 #[cfg(feature = "cli")]
 pub mod ir;
+#[cfg(feature = "px4")]
+pub mod px4;

@@ -44,6 +44,14 @@ enum Command {
     Tune(cli::tune::TuneArgs),
     /// The study's mean gain with each plant and pipeline element in its simplest form.
     Ablation(cli::ablation::AblationArgs),
+    /// Our plant as PX4 v1.13 SITL's simulator (`--px4 tcpin:127.0.0.1:4560`); PX4 closes the loop.
+    #[cfg(feature = "px4")]
+    Sim(cli::px4_sim::SimArgs),
+    /// Fly PX4 v1.13 SITL with one controller through the offboard bridge, our plant as its simulator.
+    ///
+    /// Exit status as for `fly`: 0 tracked, 2 error, 3 crashed or no tracking result.
+    #[cfg(feature = "px4")]
+    Px4Fly(cli::px4_fly::Px4FlyArgs),
 }
 
 fn main() -> ExitCode {
@@ -59,6 +67,10 @@ fn main() -> ExitCode {
         Command::Robustness(args) => cli::robustness::run(args),
         Command::Tune(args) => cli::tune::run(args),
         Command::Ablation(args) => cli::ablation::run(args),
+        #[cfg(feature = "px4")]
+        Command::Sim(args) => cli::px4_sim::run(args),
+        #[cfg(feature = "px4")]
+        Command::Px4Fly(args) => cli::px4_fly::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

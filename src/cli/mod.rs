@@ -11,6 +11,10 @@ pub mod model;
 pub mod output_paths;
 pub mod paper;
 pub mod protocol_args;
+#[cfg(feature = "px4")]
+pub mod px4_fly;
+#[cfg(feature = "px4")]
+pub mod px4_sim;
 pub mod ranges;
 pub mod robustness;
 pub mod step_response;
