@@ -53,9 +53,17 @@ pub struct Px4FlyArgs {
     /// Record the MAVLink traffic of the first `--record-s` seconds of plant time to this file.
     #[arg(long)]
     pub record: Option<PathBuf>,
-    /// Seconds of plant time to record.
+    /// Seconds of plant time to record on the offboard link (PX4's HEARTBEAT, ODOMETRY,
+    /// COMMAND_ACK, STATUSTEXT and all the bridge sends).
     #[arg(long, default_value_t = 1e9)]
     pub record_s: f64,
+    /// Seconds after PX4 arms during which the simulator link is recorded in full.
+    #[arg(long, default_value_t = 1.0)]
+    pub record_sim_s: f64,
+    /// A link-loss drill: this many seconds after arming the bridge's messages stop reaching
+    /// PX4, and the run ends 3 s later (PX4's own failsafe flying meanwhile).
+    #[arg(long)]
+    pub drop_link_after_s: Option<f64>,
     /// Folder for the flight log, its figures and PX4's working folder.
     #[arg(long, default_value = "results/px4-fly")]
     pub out: PathBuf,
@@ -110,7 +118,8 @@ pub fn fly_through_px4(
     px4_bin: Option<&Path>,
     workdir: &Path,
     addresses: (&str, &str),
-    record: Option<(&Path, f64)>,
+    record: Option<(&Path, f64, f64)>,
+    drop_link_after_s: Option<f64>,
 ) -> Result<(Px4Flight, Option<PathBuf>), CliError> {
     let mut process = px4_bin.map(|bin| Px4Process::start(bin, spec.vehicle, workdir)).transpose()?;
     let simulator = open_within(addresses.0, Duration::from_secs(120))
@@ -120,10 +129,17 @@ pub fn fly_through_px4(
         })?;
     let offboard = Link::open(addresses.1)?;
     let recorder = match record {
-        Some((path, _)) => Some(Recorder::new(std::io::BufWriter::new(std::fs::File::create(path).map_err(|e| format!("--record {}: {e}", path.display()))?))),
+        Some((path, _, _)) => Some(Recorder::new(std::io::BufWriter::new(std::fs::File::create(path).map_err(|e| format!("--record {}: {e}", path.display()))?))),
         None => None,
     };
-    let mut links = Px4Links { simulator: SimEndpoint::new(simulator), offboard, recorder, record_until_s: record.map_or(0.0, |(_, s)| s) };
+    let mut links = Px4Links {
+        simulator: SimEndpoint::new(simulator),
+        offboard,
+        recorder,
+        record_until_s: record.map_or(0.0, |(_, s, _)| s),
+        record_simulator_s: record.map_or(0.0, |(_, _, s)| s),
+        drop_link_after_s,
+    };
     let flight = visit_model(model, FlyPx4 { spec, settings, sitl, links: &mut links })
         .ok_or_else(|| format!("--model: unknown model `{model}`: expected one of {}", MODEL_NAMES.join(", ")))??;
     Ok((flight, process.as_ref().map(|p| p.log_path().to_path_buf())))
@@ -161,7 +177,8 @@ pub fn run(args: Px4FlyArgs) -> Result<(), CliError> {
         args.px4_bin.as_deref(),
         &workdir,
         (&args.sim_listen, &args.offboard),
-        args.record.as_deref().map(|p| (p, args.record_s)),
+        args.record.as_deref().map(|p| (p, args.record_s, args.record_sim_s)),
+        args.drop_link_after_s,
     )?;
     let log = &flight.log;
     let summary = FlightSummary::of(log);
@@ -195,6 +212,7 @@ pub fn run(args: Px4FlyArgs) -> Result<(), CliError> {
     }
     match summary.outcome {
         FlightOutcome::Tracked => Ok(()),
+        _ if args.drop_link_after_s.is_some() => Ok(()),
         outcome => Err(ExitStatusError { status: CRASHED, message: format!("{outcome}: {}", summary.crash.as_deref().unwrap_or("no tracking result")) }.into()),
     }
 }

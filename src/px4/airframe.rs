@@ -61,6 +61,8 @@ pub fn airframe_script(vehicle: &VehicleConfig) -> Result<String, String> {
     set("NAV_DLL_ACT", "0".into());
     set("COM_OF_LOSS_T", "0.5".into());
     set("COM_OBL_ACT", "0".into());
+    // No RC is not a failsafe in OFFBOARD (bit 2 of the RC-loss exceptions).
+    set("COM_RCL_EXCEPT", "4".into());
     set("COM_DISARM_PRFLT", "-1".into());
     // The simulated field has zero declination and is not the world magnetic model's.
     set("EKF2_DECL_TYPE", "0".into());

@@ -23,7 +23,7 @@ use nalgebra::{Vector3, Vector4};
 
 use crate::controller::{Nmpc, NmpcSettings, TorqueObserver};
 use crate::experiment::{Estimator, FeasibleReference, FlightLog, FlightSpec, TickRecord, CONTROL_DT};
-use crate::models::{Model, NREF};
+use crate::models::{Model, NREF, NROTORS};
 use crate::sim::{ThrottleModel, VehicleState};
 use crate::traj::FlatnessParams;
 
@@ -41,11 +41,25 @@ pub struct Px4Links {
     pub simulator: SimEndpoint,
     /// The offboard link (`udpin:...:14540`).
     pub offboard: Link,
-    /// Records the traffic up to `record_until_s` of plant time.
+    /// Records the traffic up to `record_until_s` of plant time: on the
+    /// offboard link all the bridge sends and PX4's HEARTBEAT, COMMAND_ACK,
+    /// STATUSTEXT and ODOMETRY (thinned to 20 Hz); on the simulator link
+    /// everything for `record_simulator_s` after PX4 arms (250 Hz of sensors
+    /// fill a file fast; armed, PX4 answers every sensor sample), the truth
+    /// (HIL_STATE_QUATERNION) at 10 Hz otherwise.
     pub recorder: Option<Recorder<BufWriter<File>>>,
-    /// Plant time after which nothing more is recorded (s).
+    /// Plant time after which nothing more is recorded on the offboard link (s).
     pub record_until_s: f64,
+    /// Seconds after PX4 arms during which the simulator link is recorded in full.
+    pub record_simulator_s: f64,
+    /// A link-loss drill: this long after arming, the bridge's messages stop
+    /// reaching PX4, and the run ends [`DRILL_TAIL_S`] later, PX4's own
+    /// failsafe flying meanwhile.
+    pub drop_link_after_s: Option<f64>,
 }
+
+/// How long a link-loss drill runs on after the link drops (s).
+pub const DRILL_TAIL_S: f64 = 3.0;
 
 /// What a flight through PX4 gives.
 #[derive(Debug)]
@@ -60,6 +74,8 @@ pub struct Px4Flight {
     pub missed_ticks: u64,
 }
 
+/// Longest wall-time wait for PX4's state stream to catch up with the plant at a tick.
+const FRESH_STATE_WAIT: std::time::Duration = std::time::Duration::from_millis(200);
 /// Plant time allowed from start until PX4 is armed in OFFBOARD (EKF2 needs
 /// about 10 s of GPS before it sets its origin).
 const ARMING_TIMEOUT_S: f64 = 90.0;
@@ -112,18 +128,29 @@ pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &Sitl
     };
     let mut x = vec![0.0; M::NX];
     let mut reference = vec![0.0; nodes * NREF];
+    let mut thrusts = [0.0; NROTORS];
+    let rates_at = M::STATE_GROUPS
+        .iter()
+        .find(|g| g.name == "w" && g.len == 3)
+        .ok_or_else(|| format!("{}: no body-rate state group `w`", M::NAME))?
+        .start;
     let mut target = (1u8, 1u8);
     let mut next_tick_s = 0.0;
     let mut flying_ticks = 0usize;
     let mut armed_at_s = f64::NAN;
+    let mut thinning = Thinning::default();
+    let (mut phase, mut reported) = (bridge.phase(), 0);
     loop {
         let now_s = plant.time() + plant.imu_period();
         {
-            let (recorder, until) = (&mut links.recorder, links.record_until_s);
-            links.simulator.exchange(&mut plant, sitl, &mut |from_px4, header, message| record(recorder, until, now_s, Channel::Simulator, from_px4, header, message))?;
+            let simulator_window = (armed_at_s, armed_at_s + links.record_simulator_s);
+            let (recorder, thinning, until) = (&mut links.recorder, &mut thinning, (links.record_until_s, simulator_window));
+            links.simulator.exchange(&mut plant, sitl, &mut |from_px4, header, message| {
+                record(recorder, thinning, until.0, until.1, now_s, Channel::Simulator, from_px4, header, message)
+            })?;
         }
         while let Some((header, message)) = links.offboard.poll()? {
-            record(&mut links.recorder, links.record_until_s, now_s, Channel::Offboard, true, &header, &message)?;
+            record(&mut links.recorder, &mut thinning, links.record_until_s, (f64::NAN, f64::NAN), now_s, Channel::Offboard, true, &header, &message)?;
             if header.component_id == 1 {
                 target = (header.system_id as u8, header.component_id);
             }
@@ -133,6 +160,21 @@ pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &Sitl
             continue;
         }
         next_tick_s += CONTROL_DT;
+        // PX4's MAVLink thread streams on PX4's (the plant's) clock but is not
+        // part of its lockstep: on a loaded machine it falls behind in wall
+        // time. Wait for it (at most FRESH_STATE_WAIT) so the tick reads the
+        // state PX4 has published by now, as it would in real time.
+        let fresh_after_s = now_s - 1.5 / sitl.offboard.state_rate_hz;
+        let waiting_since = Instant::now();
+        while matches!(bridge.phase(), Phase::Flying | Phase::Holding)
+            && bridge.state().is_some_and(|s| (s.sample_us as f64) * 1e-6 < fresh_after_s)
+            && waiting_since.elapsed() < FRESH_STATE_WAIT
+        {
+            if let Some((header, message)) = links.offboard.recv_timeout(std::time::Duration::from_millis(5))? {
+                record(&mut links.recorder, &mut thinning, links.record_until_s, (f64::NAN, f64::NAN), now_s, Channel::Offboard, true, &header, &message)?;
+                bridge.receive(now_s, &incoming(&message));
+            }
+        }
         let command = if bridge.phase() == Phase::Flying || bridge.phase() == Phase::Holding {
             if armed_at_s.is_nan() {
                 armed_at_s = now_s;
@@ -163,6 +205,13 @@ pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &Sitl
             let truth = *plant.state();
             let here = spec.trajectory.sample(t0 + t.max(0.0));
             if i >= settle_ticks {
+                let xs = nmpc.planned_states();
+                for k in 0..nodes {
+                    let u = &us[k.min(nodes - 2) * M::NU..][..M::NU];
+                    M::rotor_thrusts(&xs[k * M::NX..(k + 1) * M::NX], u, nmpc.config().stage_params(k), &mut thrusts).map_err(|e| e.to_string())?;
+                    log.predicted_thrusts.extend_from_slice(&thrusts);
+                    log.predicted_rates.extend_from_slice(&xs[k * M::NX + rates_at..][..3]);
+                }
                 log.ticks.push(TickRecord {
                     t,
                     position: truth.position,
@@ -193,11 +242,26 @@ pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &Sitl
             None
         };
         let requests = bridge.tick(now_s, command.map(|(c, _)| c), command.map_or(0.0, |(_, s)| s));
+        let dropped_at = links.drop_link_after_s.map(|after| armed_at_s + after);
+        if dropped_at.is_some_and(|at| now_s >= at + DRILL_TAIL_S) {
+            break;
+        }
+        if dropped_at.is_some_and(|at| now_s >= at) {
+            continue;
+        }
         let time_boot_ms = (now_s * 1e3) as u32;
         for request in &requests {
             let message = outgoing(request, target, time_boot_ms);
             let header = links.offboard.send(&message)?;
-            record(&mut links.recorder, links.record_until_s, now_s, Channel::Offboard, false, &header, &message)?;
+            record(&mut links.recorder, &mut thinning, links.record_until_s, (f64::NAN, f64::NAN), now_s, Channel::Offboard, false, &header, &message)?;
+        }
+        if bridge.phase() != phase || bridge.events().len() > reported {
+            phase = bridge.phase();
+            for (t, event) in &bridge.events()[reported..] {
+                eprintln!("px4-fly: {t:.2} s: {event}");
+            }
+            reported = bridge.events().len();
+            eprintln!("px4-fly: {now_s:.2} s: bridge {phase:?}");
         }
         match bridge.phase() {
             Phase::Stopped | Phase::Landing => break,
@@ -217,17 +281,47 @@ pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &Sitl
     Ok(Px4Flight { log, events: bridge.events().to_vec(), armed_at_s, missed_ticks: bridge.missed_ticks() })
 }
 
+/// What of the traffic goes into a recording (see [`Px4Links::recorder`]):
+/// ODOMETRY and the truth (HIL_STATE_QUATERNION) thinned to 20 Hz and 10 Hz
+/// outside the simulator link's full window, to keep recordings small.
+#[derive(Debug, Default)]
+struct Thinning {
+    last_odometry_s: f64,
+    last_truth_s: f64,
+}
+
+#[allow(clippy::too_many_arguments)]
 fn record(
     recorder: &mut Option<Recorder<BufWriter<File>>>,
+    thinning: &mut Thinning,
     until_s: f64,
+    simulator_window: (f64, f64),
     now_s: f64,
     channel: Channel,
     from_px4: bool,
     header: &MavHeader,
     message: &MavMessage,
 ) -> Result<(), String> {
-    match recorder {
-        Some(recorder) if now_s <= until_s => recorder.record((now_s * 1e6).round() as u64, channel, from_px4, header, message),
-        _ => Ok(()),
+    let Some(recorder) = recorder else { return Ok(()) };
+    let kept = match (channel, message) {
+        (Channel::Simulator, _) if simulator_window.0 <= now_s && now_s <= simulator_window.1 => true,
+        (Channel::Simulator, MavMessage::HIL_STATE_QUATERNION(_)) if now_s <= until_s && now_s - thinning.last_truth_s >= 0.1 - 1e-9 => {
+            thinning.last_truth_s = now_s;
+            true
+        }
+        (Channel::Simulator, _) => false,
+        (Channel::Offboard, _) if now_s > until_s => false,
+        (Channel::Offboard, _) if !from_px4 => true,
+        (Channel::Offboard, MavMessage::ODOMETRY(_)) if now_s - thinning.last_odometry_s >= 0.05 - 1e-9 => {
+            thinning.last_odometry_s = now_s;
+            true
+        }
+        (Channel::Offboard, MavMessage::HEARTBEAT(_) | MavMessage::COMMAND_ACK(_) | MavMessage::STATUSTEXT(_)) => true,
+        (Channel::Offboard, _) => false,
+    };
+    if kept {
+        recorder.record((now_s * 1e6).round() as u64, channel, from_px4, header, message)
+    } else {
+        Ok(())
     }
 }

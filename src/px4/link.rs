@@ -1,24 +1,37 @@
 //! A MAVLink link over the `mavlink` crate's transports (`udpin:`,
-//! `udpout:`, `tcpin:`, `tcpout:`, `serial:<port>:<baud>`): a reader thread
-//! feeds a channel, so the caller can wait with a timeout or poll; every
-//! message in and out can be recorded.
+//! `udpout:`, `tcpout:`, `serial:<port>:<baud>`) or, for `tcpin:` (PX4's
+//! simulator link), a TCP listener of ours with Nagle's algorithm off: a
+//! lockstep exchange is one small message each way per 4 ms, which Nagle's
+//! algorithm and delayed acknowledgements would hold back by tens of
+//! milliseconds each. A reader thread feeds a channel, so the caller can wait
+//! with a timeout or poll. Messages are encoded and decoded by the crate.
 
+use std::io::Write;
+use std::net::{TcpListener, TcpStream};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
 use std::sync::Arc;
 use std::time::Duration;
 
 use mavlink::dialects::common::MavMessage;
-use mavlink::{MavConnection, MavHeader};
+use mavlink::{MavConnection, MavHeader, MavlinkReader};
 
 /// Our MAVLink system id (an onboard computer beside the autopilot, system 1).
 pub const OUR_SYSTEM_ID: u8 = 1;
 /// Our component id (MAV_COMP_ID_ONBOARD_COMPUTER).
 pub const OUR_COMPONENT_ID: u8 = 191;
 
+/// The transport under a link.
+enum Transport {
+    /// One of the crate's.
+    Crate(Arc<mavlink::Connection<MavMessage>>),
+    /// Our TCP server end, no delay.
+    Tcp(TcpStream, Vec<u8>),
+}
+
 /// One open link.
 pub struct Link {
     address: String,
-    connection: Arc<mavlink::Connection<MavMessage>>,
+    transport: Transport,
     incoming: Receiver<Result<(MavHeader, MavMessage), String>>,
     sequence: u8,
 }
@@ -32,6 +45,9 @@ impl std::fmt::Debug for Link {
 impl Link {
     /// Opens `address` (blocks for `tcpin:` until the peer connects).
     pub fn open(address: &str) -> Result<Self, String> {
+        if let Some(listen) = address.strip_prefix("tcpin:") {
+            return Self::tcp_server(address, listen);
+        }
         let mut connection = mavlink::connect::<MavMessage>(address).map_err(|e| format!("{address}: {e}"))?;
         connection.set_protocol_version(mavlink::MavlinkVersion::V2);
         connection.set_allow_recv_any_version(true);
@@ -54,16 +70,55 @@ impl Link {
                 }
             })
             .map_err(|e| format!("{address}: starting the reader thread: {e}"))?;
-        Ok(Self { address: address.to_string(), connection, incoming, sequence: 0 })
+        Ok(Self { address: address.to_string(), transport: Transport::Crate(connection), incoming, sequence: 0 })
+    }
+
+    /// Accepts one connection on `listen` (`host:port`).
+    fn tcp_server(address: &str, listen: &str) -> Result<Self, String> {
+        let listener = TcpListener::bind(listen).map_err(|e| format!("{address}: {e}"))?;
+        let (stream, _) = listener.accept().map_err(|e| format!("{address}: {e}"))?;
+        stream.set_nodelay(true).map_err(|e| format!("{address}: {e}"))?;
+        let reading = stream.try_clone().map_err(|e| format!("{address}: {e}"))?;
+        let (sender, incoming) = mpsc::channel();
+        let name = address.to_string();
+        std::thread::Builder::new()
+            .name(format!("mavlink {address}"))
+            .spawn(move || {
+                let mut reader = MavlinkReader::new(reading);
+                loop {
+                    match reader.read_any_message::<MavMessage>() {
+                        Ok(item) => {
+                            if sender.send(Ok(item)).is_err() {
+                                return;
+                            }
+                        }
+                        Err(mavlink::error::MessageReadError::Io(e)) => {
+                            let _ = sender.send(Err(format!("{name}: {e}")));
+                            return;
+                        }
+                        Err(_) => continue,
+                    }
+                }
+            })
+            .map_err(|e| format!("{address}: starting the reader thread: {e}"))?;
+        Ok(Self { address: address.to_string(), transport: Transport::Tcp(stream, Vec::with_capacity(300)), incoming, sequence: 0 })
     }
 
     /// Sends `message` as our system and component; returns the header used.
     pub fn send(&mut self, message: &MavMessage) -> Result<MavHeader, String> {
         let header = MavHeader { system_id: OUR_SYSTEM_ID.into(), component_id: OUR_COMPONENT_ID, sequence: self.sequence };
         self.sequence = self.sequence.wrapping_add(1);
-        self.connection
-            .send(&header, message)
-            .map_err(|e| format!("{}: sending {}: {e}", self.address, super::messages::name(message)))?;
+        let failed = |e: String| format!("{}: sending {}: {e}", self.address, super::messages::name(message));
+        match &mut self.transport {
+            Transport::Crate(connection) => {
+                connection.send(&header, message).map_err(|e| failed(e.to_string()))?;
+            }
+            Transport::Tcp(stream, frame) => {
+                frame.clear();
+                mavlink::write_v2_msg(frame, header, message).map_err(|e| failed(e.to_string()))?;
+                stream.write_all(frame).map_err(|e| failed(e.to_string()))?;
+            }
+        }
         Ok(header)
     }
 

@@ -14,22 +14,24 @@ use super::sitl_plant::SitlPlant;
 
 /// Wall-time limit for PX4 to answer one HIL_SENSOR once lockstep runs.
 pub const LOCKSTEP_TIMEOUT: Duration = Duration::from_secs(10);
-/// How long to wait for PX4's first HIL_ACTUATOR_CONTROLS per step (PX4
-/// sends none until its outputs first publish; the plant runs on meanwhile).
-const BEFORE_LOCKSTEP_WAIT: Duration = Duration::from_millis(20);
+/// How long to wait for PX4's HIL_ACTUATOR_CONTROLS per step while it is
+/// disarmed: PX4 then publishes its outputs at a low rate, not one per
+/// sensor sample, so the plant (at rest on its pad) runs on at about real
+/// time; once armed PX4 answers every HIL_SENSOR and the plant waits.
+const DISARMED_WAIT: Duration = Duration::from_millis(4);
 
 /// The simulator end of the link.
 #[derive(Debug)]
 pub struct SimEndpoint {
     link: Link,
-    lockstep: bool,
+    armed: bool,
     motor_outputs: [f64; 4],
 }
 
 impl SimEndpoint {
     /// Serves PX4 on `link`.
     pub fn new(link: Link) -> Self {
-        Self { link, lockstep: false, motor_outputs: [0.0; 4] }
+        Self { link, armed: false, motor_outputs: [0.0; 4] }
     }
 
     /// Steps `plant` one IMU period, sends PX4 its sensors and waits for its
@@ -51,18 +53,18 @@ impl SimEndpoint {
             record(false, &header, message)?;
         }
         loop {
-            let wait = if self.lockstep { LOCKSTEP_TIMEOUT } else { BEFORE_LOCKSTEP_WAIT };
+            let wait = if self.armed { LOCKSTEP_TIMEOUT } else { DISARMED_WAIT };
             match self.link.recv_timeout(wait)? {
                 Some((header, message)) => {
                     record(true, &header, &message)?;
                     if let Some((controls, armed)) = actuator_controls(&message) {
                         plant.set_actuators(&controls, armed)?;
                         self.motor_outputs = [0, 1, 2, 3].map(|i| f64::from(controls[i]));
-                        self.lockstep = true;
+                        self.armed = armed;
                         return Ok(());
                     }
                 }
-                None if self.lockstep => {
+                None if self.armed => {
                     return Err(format!("PX4 sent no HIL_ACTUATOR_CONTROLS for {LOCKSTEP_TIMEOUT:?} at t = {:.3} s", plant.time()))
                 }
                 None => return Ok(()),
