@@ -64,6 +64,9 @@ pub fn airframe_script(vehicle: &VehicleConfig) -> Result<String, String> {
     // No RC is not a failsafe in OFFBOARD (bit 2 of the RC-loss exceptions).
     set("COM_RCL_EXCEPT", "4".into());
     set("COM_DISARM_PRFLT", "-1".into());
+    // The plant's GPS fixes carry no delay (EKF2 assumes 110 ms by default,
+    // which would put its position 110 ms of motion ahead of the truth).
+    set("EKF2_GPS_DELAY", "0".into());
     // The simulated field has zero declination and is not the world magnetic model's.
     set("EKF2_DECL_TYPE", "0".into());
     set("EKF2_MAG_DECL", "0".into());

@@ -166,7 +166,7 @@ pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &Sitl
         // state PX4 has published by now, as it would in real time.
         let fresh_after_s = now_s - 1.5 / sitl.offboard.state_rate_hz;
         let waiting_since = Instant::now();
-        while matches!(bridge.phase(), Phase::Flying | Phase::Holding)
+        while matches!(bridge.phase(), Phase::EnteringOffboard | Phase::Arming | Phase::Flying | Phase::Holding)
             && bridge.state().is_some_and(|s| (s.sample_us as f64) * 1e-6 < fresh_after_s)
             && waiting_since.elapsed() < FRESH_STATE_WAIT
         {
