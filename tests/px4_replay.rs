@@ -95,7 +95,7 @@ fn the_bridge_replayed_on_px4s_messages_arms_and_flies() {
 #[test]
 fn px4s_estimate_converted_to_enu_flu_matches_the_truth_we_sent() {
     // EKF2's ODOMETRY (NED/FRD, relative to its origin, the pad) against the
-    // true state the plant sent in HIL_STATE_QUATERNION at the closest time:
+    // true state the plant sent in HIL_STATE_QUATERNION at the same IMU step:
     // a sign or axis error in the frames would show as metres and radians.
     let records = recording();
     let home = SitlConfig::shipped().home;
@@ -116,7 +116,7 @@ fn px4s_estimate_converted_to_enu_flu_matches_the_truth_we_sent() {
     for r in &records {
         if let MavMessage::ODOMETRY(o) = &r.message {
             let Some(q) = quaternion_from_wxyz(o.q) else { continue };
-            let Some((_, q_true, p_true)) = truth.iter().min_by_key(|(t, _, _)| t.abs_diff(o.time_usec)).filter(|(t, _, _)| t.abs_diff(o.time_usec) < 20_000) else {
+            let Some((_, q_true, p_true)) = truth.iter().min_by_key(|(t, _, _)| t.abs_diff(o.time_usec)).filter(|(t, _, _)| t.abs_diff(o.time_usec) < 2_000) else {
                 continue;
             };
             let estimate = attitude_ned_frd_to_enu_flu(&q);
@@ -127,7 +127,7 @@ fn px4s_estimate_converted_to_enu_flu_matches_the_truth_we_sent() {
             compared += 1;
         }
     }
-    assert!(compared >= 10, "only {compared} estimates had a truth sample within 20 ms");
+    assert!(compared >= 10, "only {compared} estimates had a truth sample of their IMU step");
 }
 
 #[test]
