@@ -103,7 +103,10 @@ mod tests {
         assert_eq!(state.body_rate, Vector3::new(0.0, 0.0, -0.5));
         let m = state.measurement();
         assert!(m[13..].iter().all(|v| v.is_nan()));
-        assert!((m[3] - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12 && (m[6] - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12);
+        // Nose north is a yaw of +90 deg in ENU.
+        let yaw_90 = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2);
+        let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(m[3], m[4], m[5], m[6]));
+        assert!(q.angle_to(&yaw_90) < 1e-9);
     }
 
     #[test]

@@ -271,7 +271,7 @@ mod tests {
         let mag = step.imu.mag_frd.unwrap();
         assert!((mag - Vector3::from(sitl.mag.field_ned_gauss)).norm() < 1e-12, "{mag:?}");
         assert_eq!(plant.state().position, Vector3::new(1.0, 2.0, 3.0));
-        let (_, alt, _) = step.gps.unwrap().lat_lon_alt;
+        let (_, _, alt) = step.gps.unwrap().lat_lon_alt;
         assert!((alt - (sitl.home.altitude_m + 3.0)).abs() < 1e-9);
         let (pressure, pressure_alt, _) = step.imu.baro.unwrap();
         assert!((pressure_alt - alt).abs() < 1e-9 && (pressure - pressure_hpa(alt)).abs() < 1e-12);
@@ -291,7 +291,8 @@ mod tests {
                 let v = plant.state().velocity.z;
                 let dv = (v - last_velocity) * 250.0;
                 let from_imu = -step.imu.accel_frd.z - vehicle.simulation.gravity_m_s2;
-                if climbs > 2 {
+                // Once the rotors have spun up (their time constant ~50 ms, 12 steps).
+                if climbs > 40 {
                     assert!((dv - from_imu).abs() < 0.5, "dv/dt {dv} vs imu {from_imu}");
                 }
                 climbs += 1;
