@@ -26,6 +26,8 @@ enum Command {
     BenchTick(cli::bench_tick::BenchTickArgs),
     /// Identify the lol model's low-level parameters against the plant; writes config/tuning/lol.toml.
     Identify(cli::identify::IdentifyArgs),
+    /// Identify the models' linear drag from training flights; writes config/tuning/drag.toml.
+    IdentifyDrag(cli::identify_drag::IdentifyDragArgs),
     /// Fly one controller on one trajectory in the simulator.
     ///
     /// Exit status: 0 when the trajectory was tracked to its end; 2 for an
@@ -53,6 +55,7 @@ fn main() -> ExitCode {
         Command::StepResponse(args) => cli::step_response::run(args),
         Command::BenchTick(args) => cli::bench_tick::run(args),
         Command::Identify(args) => cli::identify::run(args),
+        Command::IdentifyDrag(args) => cli::identify_drag::run(args),
         Command::Fly(args) => cli::fly::run(args),
         Command::Diagnose(args) => cli::diagnose::run(args),
         Command::Paper(args) => cli::paper::run(args),

@@ -7,6 +7,7 @@ pub mod config_arg;
 pub mod exit_status;
 pub mod fly;
 pub mod identify;
+pub mod identify_drag;
 pub mod model;
 pub mod output_paths;
 pub mod paper;

@@ -2,7 +2,7 @@
 
 use super::ranges::TORQUE_OBSERVER_S;
 use super::CliError;
-use crate::experiment::{FlightProtocol, DEFAULT_REFERENCE_MAX_TILT_DEG, DEFAULT_SETTLE_S};
+use crate::experiment::{FlightProtocol, ReferenceDrag, DEFAULT_REFERENCE_MAX_TILT_DEG, DEFAULT_SETTLE_S};
 
 /// How every flight is flown, the same for every controller.
 #[derive(clap::Args, Debug, Clone)]
@@ -23,6 +23,10 @@ pub struct ProtocolArgs {
     /// projected onto it; `off` leaves it free.
     #[arg(long, default_value_t = DEFAULT_REFERENCE_MAX_TILT_DEG.to_string())]
     pub reference_max_tilt: String,
+    /// The drag the reference's attitude and thrust are computed with: `model`
+    /// (the controller's model drag) or `vehicle` (the vehicle file's body drag).
+    #[arg(long, default_value = "vehicle")]
+    pub reference_drag: String,
 }
 
 impl ProtocolArgs {
@@ -53,6 +57,11 @@ impl ProtocolArgs {
                 _ => return Err(format!("--reference-max-tilt: found `{text}`, expected degrees in (0, 90] or `off`").into()),
             },
         };
-        Ok(FlightProtocol { settle_s: self.settle, torque_observer_s, state_prediction, reference_max_tilt_rad })
+        let reference_drag = match self.reference_drag.as_str() {
+            "model" => ReferenceDrag::Model,
+            "vehicle" => ReferenceDrag::VehicleBody,
+            other => return Err(format!("--reference-drag: found `{other}`, expected `model` or `vehicle`").into()),
+        };
+        Ok(FlightProtocol { settle_s: self.settle, torque_observer_s, state_prediction, reference_max_tilt_rad, reference_drag })
     }
 }

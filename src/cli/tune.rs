@@ -12,7 +12,8 @@ use crate::experiment::{
     config_dir, render_config_file, training_set, tune, Evaluation, Tuning, TuneSpec, LOG10_RANGE, LOG10_STEP,
     INELIGIBLE_RMSE_M,
 };
-use crate::ident::parse_tuning_file;
+use crate::ident::{lol_param_index, parse_tuning_file, px4_mapped_overrides};
+use crate::models::{lol::Lol, Model};
 
 /// Arguments of `lolnmpc tune`.
 #[derive(clap::Args, Debug)]
@@ -32,9 +33,14 @@ pub struct TuneArgs {
     /// The configuration the search starts from.
     #[arg(long, default_value = "paper")]
     pub base: String,
-    /// A parameter file (`[params]`, e.g. `config/tuning/lol.toml` from `lolnmpc identify`) applied to the base.
+    /// Parameter files (`[params]`: `config/tuning/drag.toml` from `lolnmpc identify-drag`,
+    /// `config/tuning/lol.toml` from `lolnmpc identify`) applied to the base in order; repeatable.
     #[arg(long)]
-    pub params: Option<PathBuf>,
+    pub params: Vec<PathBuf>,
+    /// lol only: its low-level parameters read off the vehicle's PX4 rate loop
+    /// (`src/ident/px4_gains.rs`), applied after the parameter files.
+    #[arg(long)]
+    pub px4_gains: bool,
     /// Overrides applied to the base (`w.<residual>=`, `we.<residual>=`, `p.<param>=`, `relax=`).
     #[arg(long = "set")]
     pub overrides: Vec<String>,
@@ -57,10 +63,22 @@ pub fn run(args: TuneArgs) -> Result<(), CliError> {
     let started = Instant::now();
     let vehicle = study_inputs::vehicle(&args.vehicle)?;
     let mut base = Tuning::load(&args.base, &args.model)?;
-    if let Some(path) = &args.params {
+    for path in &args.params {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
         let overrides: Vec<String> =
             parse_tuning_file(&path.display().to_string(), &text)?.iter().map(|(n, v)| format!("p.{n}={v}")).collect();
+        base = base.with_overrides(&overrides)?;
+    }
+    if args.px4_gains {
+        if args.model != Lol::NAME {
+            return Err(format!("--px4-gains: applies to the lol model only, found --model {}", args.model).into());
+        }
+        let mut params = Lol::PARAM_DEFAULTS.to_vec();
+        for (name, value) in &base.params {
+            params[lol_param_index(name)?] = *value;
+        }
+        let overrides: Vec<String> =
+            px4_mapped_overrides(&vehicle, &params)?.into_iter().map(|(n, v)| format!("p.{n}={v:e}")).collect();
         base = base.with_overrides(&overrides)?;
     }
     base = base.with_overrides(&args.overrides)?;
@@ -132,7 +150,7 @@ pub fn run(args: TuneArgs) -> Result<(), CliError> {
         format!(
             "Base: configuration `{}`{}{}; searched: the log10 multipliers of the effort groups {}.",
             args.base,
-            args.params.as_ref().map_or(String::new(), |p| format!(" with the parameters of {}", p.display())),
+            params_description(&args),
             if args.overrides.is_empty() { String::new() } else { format!(" and {}", args.overrides.join(" ")) },
             groups.join("; ")
         ),
@@ -153,11 +171,23 @@ pub fn run(args: TuneArgs) -> Result<(), CliError> {
     }
     std::fs::write(&out, render_config_file(&header, &args.model, &file))?;
     std::fs::create_dir_all(&args.trace_dir)?;
-    let trace_path = args.trace_dir.join(format!("{}_trace.md", args.model));
+    let stem = out.file_stem().map_or(args.model.clone(), |s| s.to_string_lossy().into_owned());
+    let trace_path = args.trace_dir.join(format!("{stem}_trace.md"));
     std::fs::write(&trace_path, &trace)?;
     print!("{trace}");
     eprintln!("wrote {} and {}", out.display(), trace_path.display());
     Ok(())
+}
+
+/// ` with the parameters of <files>[ and PX4's rate loop]` for the header.
+fn params_description(args: &TuneArgs) -> String {
+    let files: Vec<String> = args.params.iter().map(|p| p.display().to_string()).collect();
+    let mut text = if files.is_empty() { String::new() } else { format!(" with the parameters of {}", files.join(", ")) };
+    if args.px4_gains {
+        text.push_str(if files.is_empty() { " with" } else { " and" });
+        text.push_str(" the low-level parameters of the vehicle's PX4 rate loop (--px4-gains)");
+    }
+    text
 }
 
 fn rounded(values: &[f64]) -> Vec<f64> {

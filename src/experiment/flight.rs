@@ -82,6 +82,22 @@ pub struct FlightProtocol {
     /// velocities follow the projected thrust ([`FeasibleReference`]); `None`
     /// leaves the reference as it is (default [`DEFAULT_REFERENCE_MAX_TILT_DEG`]).
     pub reference_max_tilt_rad: Option<f64>,
+    /// Whose drag the reference's flatness (its attitude, body rates and
+    /// thrust) assumes (default [`ReferenceDrag::VehicleBody`]: on the
+    /// training set it tracks better than [`ReferenceDrag::Model`] for both
+    /// controllers, docs/tuning.md).
+    pub reference_drag: ReferenceDrag,
+}
+
+/// The linear drag the flat reference is computed with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReferenceDrag {
+    /// The controller's model drag (`drag_x`, `drag_y`, `drag_z`): the
+    /// reference asks for the thrust and attitude the model predicts the
+    /// reference's accelerations need.
+    Model,
+    /// The vehicle file's body drag only (no rotor drag).
+    VehicleBody,
 }
 
 /// The default hover before the trajectory (s): as on a real vehicle, which
@@ -103,6 +119,7 @@ impl Default for FlightProtocol {
             torque_observer_s: Some(DEFAULT_TORQUE_TIME_CONSTANT_S),
             state_prediction: true,
             reference_max_tilt_rad: Some(DEFAULT_REFERENCE_MAX_TILT_DEG.to_radians()),
+            reference_drag: ReferenceDrag::VehicleBody,
         }
     }
 }
@@ -126,8 +143,27 @@ impl std::fmt::Display for FlightProtocol {
                 tilt.to_degrees()
             ),
             None => write!(f, "; reference used as it is, feasible or not"),
+        }?;
+        match self.reference_drag {
+            ReferenceDrag::Model => write!(f, "; reference attitude and thrust by flatness with the controller's model drag"),
+            ReferenceDrag::VehicleBody => write!(f, "; reference attitude and thrust by flatness with the vehicle's body drag"),
         }
     }
+}
+
+/// The model's linear body drag `drag_x, drag_y, drag_z` in `params` (N s/m):
+/// the drag the reference's flatness uses, so that the thrust and attitude
+/// the reference asks for are the ones the controller's model predicts the
+/// reference's accelerations need.
+fn model_drag<M: Model>(params: &[f64]) -> Result<Vector3<f64>, crate::traj::TrajError> {
+    let mut drag = Vector3::zeros();
+    for (axis, name) in ["drag_x", "drag_y", "drag_z"].iter().enumerate() {
+        let i = M::PARAM_NAMES.iter().position(|n| n == name).ok_or_else(|| {
+            crate::traj::TrajError::invalid(*name, format!("model `{}` has no parameter `{name}`, expected its linear drag", M::NAME))
+        })?;
+        drag[axis] = params[i];
+    }
+    Ok(drag)
 }
 
 /// Flies `spec` with an NMPC for `M` built from `settings`; `Err` for a setup
@@ -142,7 +178,10 @@ pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<Fligh
     let node_times = settings.grid().node_times().to_vec();
     let nodes = node_times.len();
     let flatness = FlatnessParams::new(spec.vehicle.body.mass_kg)
-        .and_then(|f| f.with_drag(Vector3::from(spec.vehicle.body.drag_n_s_m)))
+        .and_then(|f| match spec.protocol.reference_drag {
+            ReferenceDrag::Model => f.with_drag(model_drag::<M>(&params)?),
+            ReferenceDrag::VehicleBody => f.with_drag(Vector3::from(spec.vehicle.body.drag_n_s_m)),
+        })
         .and_then(|f| match spec.protocol.reference_max_tilt_rad {
             Some(tilt) => f.with_max_tilt(tilt),
             None => Ok(f),

@@ -7,6 +7,7 @@ mod ablation;
 mod case;
 mod config_file;
 mod crash;
+mod drag_fit;
 mod estimator;
 mod feasible_reference;
 mod flight;
@@ -28,7 +29,8 @@ mod tuning;
 
 pub use case::{Case, Method, SHAPES, THRUST_LIMITS};
 pub use crash::{Crash, CrashLimits};
-pub use flight::{fly, FlightProtocol, FlightSpec, Perturbation, CONTROL_DT, DEFAULT_REFERENCE_MAX_TILT_DEG, DEFAULT_SETTLE_S};
+pub use drag_fit::{drag_samples, fit_linear_drag, DragFit, DragSample};
+pub use flight::{fly, FlightProtocol, ReferenceDrag, FlightSpec, Perturbation, CONTROL_DT, DEFAULT_REFERENCE_MAX_TILT_DEG, DEFAULT_SETTLE_S};
 pub use log::{status_label, FlightLog, TickRecord, LOG_COLUMNS};
 pub use metrics::{percentile, rate_prediction_rmse, thrust_prediction_rmse, FlightSummary, TimeStats, SATURATION_MARGIN};
 pub use outcome::FlightOutcome;

@@ -24,7 +24,7 @@ use super::tuning::Tuning;
 /// attitude and velocity tracking, and lol's PID integral state.
 pub const TRACKED_GROUPS: [&str; 4] = ["p", "att", "v", "z"];
 /// Range of each group's log10 multiplier of its base weight.
-pub const LOG10_RANGE: (f64, f64) = (-3.0, 1.0);
+pub const LOG10_RANGE: (f64, f64) = (-5.0, 1.0);
 /// Initial simplex step of each log10 multiplier: a decade down.
 pub const LOG10_STEP: f64 = -1.0;
 /// What a crashed flight, a flight that cannot be set up, or a flight
