@@ -2,7 +2,8 @@
 //! shipped file parses, names real parameters, and the `tuned` configuration flies them.
 
 use lolnmpc::experiment::Tuning;
-use lolnmpc::ident::parse_tuning_file;
+use lolnmpc::ident::{lol_param_index, parse_tuning_file, px4_mapped_overrides};
+use lolnmpc::sim::VehicleConfig;
 use lolnmpc::models::{lol::Lol, Model};
 
 #[test]
@@ -57,11 +58,22 @@ fn shipped_lol_file_names_lol_parameters_and_the_tuned_configuration_flies_them(
             "{path}: {name} is not a lol parameter"
         );
     }
-    // The tuning protocol keeps lol's identified low-level parameters (docs/tuning.md).
+    // The tuning protocol flies lol's identified low-level parameters, or
+    // PX4's rate loop mapped from the vehicle file over them (`tune
+    // --px4-gains`), whichever scored better on the training set (docs/tuning.md).
     let tuned = Tuning::load("tuned", "lol").unwrap();
+    let flown = |name: &str| tuned.params.iter().rev().find(|(n, _)| n == name).map(|(_, v)| *v);
+    let mut full = Lol::PARAM_DEFAULTS.to_vec();
+    for (name, value) in &tuned.params {
+        full[lol_param_index(name).unwrap()] = *value;
+    }
+    let px4 = px4_mapped_overrides(&VehicleConfig::paper(), &full).unwrap();
+    let on_px4 = px4.iter().all(|(name, value)| flown(name) == Some(*value));
     for (name, value) in &params {
-        let flown = tuned.params.iter().rev().find(|(n, _)| n == name).map(|(_, v)| *v);
-        assert_eq!(flown, Some(*value), "config/tuning/tuned/lol.toml: {name} is not the identified value");
+        if on_px4 && px4.iter().any(|(n, _)| n == name) {
+            continue;
+        }
+        assert_eq!(flown(name), Some(*value), "config/tuning/tuned/lol.toml: {name} is neither the identified nor the PX4-mapped value");
     }
     assert!(tuned.settings().is_ok());
 }
