@@ -331,3 +331,31 @@ fn degenerate_study_options_are_rejected() {
         ),
     );
 }
+
+#[test]
+fn tune_checks_its_options_and_base_before_flying() {
+    // Were: a full search run on `--set w.nope=1` (every candidate failing) that then overwrote
+    // config/tuning/tuned/lol.toml, an unbounded budget, and unwritable outputs found after the search.
+    let dir = folder("tune");
+    let out = dir.join("lol.toml");
+    let out = out.to_str().unwrap();
+    let trace = dir.to_str().unwrap();
+    let tune = |extra: &[&str]| -> Vec<String> {
+        ["tune", "--model", "lol", "--out", out, "--trace-dir", trace].iter().chain(extra).map(|s| s.to_string()).collect()
+    };
+    let started = Instant::now();
+    for (extra, message) in [
+        (vec!["--set", "w.nope=1"], "--base / --params / --set: the base configuration gives no lol controller: invalid NMPC setting `stage_weight.nope`"),
+        (vec!["--budget", "0"], "invalid value '0' for '--budget <BUDGET>': found 0, expected a whole number in [1, 1000]"),
+        (vec!["--budget", "18446744073709551615"], "expected a whole number in [1, 1000]"),
+        (vec!["--trajectories", "100000"], "invalid value '100000' for '--trajectories <TRAJECTORIES>'"),
+        (vec!["--base", "nope"], "--base / --model: configuration `nope`: no folder"),
+        (vec!["--params", "/nonexistent.toml"], "--params /nonexistent.toml: cannot read the file"),
+    ] {
+        let args = tune(&extra);
+        rejects(&args.iter().map(String::as_str).collect::<Vec<_>>(), message);
+    }
+    rejects(&["tune", "--model", "lol", "--trace-dir", trace, "--out", trace], &format!("--out {trace}: is a folder"));
+    assert!(started.elapsed() < Duration::from_secs(60), "an option was checked only after flying");
+    assert!(!std::path::Path::new(out).exists(), "a rejected tune wrote its configuration");
+}

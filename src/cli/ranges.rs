@@ -110,6 +110,20 @@ pub fn seeds(text: &str) -> Result<u64, String> {
     count_in(text, SEEDS)
 }
 
+/// Evaluations of the search, `tune --budget` (each flies the whole training set).
+pub const TUNE_BUDGET: RangeInclusive<u64> = 1..=1000;
+/// `tune --budget`.
+pub fn tune_budget(text: &str) -> Result<usize, String> {
+    count_in(text, TUNE_BUDGET).map(|n| n as usize)
+}
+
+/// Training trajectories, `tune --trajectories` (and `identify-drag`).
+pub const TRAINING_TRAJECTORIES: RangeInclusive<u64> = 1..=64;
+/// `tune --trajectories`.
+pub fn training_trajectories(text: &str) -> Result<usize, String> {
+    count_in(text, TRAINING_TRAJECTORIES).map(|n| n as usize)
+}
+
 /// The model's thrust per rotor held by `identify --f-max` (N), the range of
 /// the `f_max` parameter.
 pub fn f_max(text: &str) -> Result<f64, String> {

@@ -7,13 +7,14 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use super::protocol_args::ProtocolArgs;
-use super::{study_inputs, CliError};
+use super::{output_paths, ranges, study_inputs, CliError};
+use crate::controller::{Nmpc, NmpcSettings};
 use crate::experiment::{
     config_dir, render_config_file, training_set, tune, Evaluation, Tuning, TuneSpec, LOG10_RANGE, LOG10_STEP,
     INELIGIBLE_RMSE_M,
 };
 use crate::ident::{lol_param_index, parse_tuning_file, px4_mapped_overrides};
-use crate::models::{lol::Lol, Model};
+use crate::models::{lol::Lol, visit_model, Model, ModelVisitor};
 
 /// Arguments of `lolnmpc tune`.
 #[derive(clap::Args, Debug)]
@@ -21,14 +22,14 @@ pub struct TuneArgs {
     /// Controller: any generated model.
     #[arg(long)]
     pub model: String,
-    /// Evaluations of the search (each one flight per training trajectory).
-    #[arg(long, default_value_t = 36)]
+    /// Evaluations of the search (each one flight per training trajectory), in [1, 1000].
+    #[arg(long, default_value_t = 36, value_parser = ranges::tune_budget)]
     pub budget: usize,
     /// Seed of the training set and of every training flight.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Training trajectories (alternately Poly and PMM).
-    #[arg(long, default_value_t = 8)]
+    /// Training trajectories (alternately Poly and PMM), in [1, 64].
+    #[arg(long, default_value_t = 8, value_parser = ranges::training_trajectories)]
     pub trajectories: usize,
     /// The configuration the search starts from.
     #[arg(long, default_value = "paper")]
@@ -62,9 +63,12 @@ pub struct TuneArgs {
 pub fn run(args: TuneArgs) -> Result<(), CliError> {
     let started = Instant::now();
     let vehicle = study_inputs::vehicle(&args.vehicle)?;
-    let mut base = Tuning::load(&args.base, &args.model)?;
+    let out = args.out.clone().unwrap_or_else(|| config_dir("tuned").join(format!("{}.toml", args.model)));
+    output_paths::prepare_dir("--trace-dir", &args.trace_dir)?;
+    output_paths::check_file("--out", &out)?;
+    let mut base = Tuning::load(&args.base, &args.model).map_err(|e| format!("--base / --model: {e}"))?;
     for path in &args.params {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = std::fs::read_to_string(path).map_err(|e| format!("--params {}: cannot read the file: {e}", path.display()))?;
         let overrides: Vec<String> =
             parse_tuning_file(&path.display().to_string(), &text)?.iter().map(|(n, v)| format!("p.{n}={v}")).collect();
         base = base.with_overrides(&overrides)?;
@@ -82,8 +86,10 @@ pub fn run(args: TuneArgs) -> Result<(), CliError> {
         base = base.with_overrides(&overrides)?;
     }
     base = base.with_overrides(&args.overrides)?;
-    base.settings()?;
-    let training = training_set(args.seed, args.trajectories, &vehicle)?;
+    builds_a_controller(&args.model, &base.settings()?)
+        .map_err(|e| format!("--base / --params / --set: the base configuration gives no {} controller: {e}", args.model))?;
+    let training = training_set(args.seed, args.trajectories, &vehicle)
+        .map_err(|e| format!("--trajectories {} (seed {}): {e}", args.trajectories, args.seed))?;
     let protocol = args.protocol.protocol()?;
     let spec = TuneSpec { base, training: &training, seed: args.seed, budget: args.budget, vehicle: &vehicle, protocol };
     let outcome = tune(&spec, &|e: &Evaluation, n| {
@@ -165,12 +171,7 @@ pub fn run(args: TuneArgs) -> Result<(), CliError> {
         format!("Result: {summary}."),
     ];
     let file = outcome.tuned.to_file(header.clone());
-    let out = args.out.clone().unwrap_or_else(|| config_dir("tuned").join(format!("{}.toml", args.model)));
-    if let Some(dir) = out.parent() {
-        std::fs::create_dir_all(dir)?;
-    }
     std::fs::write(&out, render_config_file(&header, &args.model, &file))?;
-    std::fs::create_dir_all(&args.trace_dir)?;
     let stem = out.file_stem().map_or(args.model.clone(), |s| s.to_string_lossy().into_owned());
     let trace_path = args.trace_dir.join(format!("{stem}_trace.md"));
     std::fs::write(&trace_path, &trace)?;
@@ -192,4 +193,18 @@ fn params_description(args: &TuneArgs) -> String {
 
 fn rounded(values: &[f64]) -> Vec<f64> {
     values.iter().map(|v| (v * 1000.0).round() / 1000.0).collect()
+}
+
+/// `Ok` when `settings` build an NMPC for the generated model `model`: the
+/// names of the weights and parameters it sets exist and its bounds are not
+/// empty, checked once before the search instead of failing every candidate.
+fn builds_a_controller(model: &str, settings: &NmpcSettings) -> Result<(), String> {
+    struct Builds<'a>(&'a NmpcSettings);
+    impl ModelVisitor for Builds<'_> {
+        type Output = Result<(), String>;
+        fn visit<M: Model>(self) -> Result<(), String> {
+            Nmpc::<M>::new(self.0).map(|_| ()).map_err(|e| e.to_string())
+        }
+    }
+    visit_model(model, Builds(settings)).ok_or_else(|| format!("unknown model `{model}`"))?
 }
