@@ -319,6 +319,9 @@ fn degenerate_study_options_are_rejected() {
         &["fly", "--torque-observer", "1e9"],
         "--torque-observer: found `1e9`, expected a time constant in [0.001, 10] s or `off`",
     );
+    rejects(&["diagnose", "--window", "1e308"], "expected a number in [0.1, 3600] s");
+    rejects(&["diagnose", "--window", "0.01"], "invalid value '0.01' for '--window <WINDOW>': found 0.01, expected a number in [0.1, 3600] s");
+    rejects(&["diagnose", "--worst", "0"], "invalid value '0' for '--worst <WORST>': found 0, expected a whole number in [1, 1000]");
     let no_paper_files = folder("no_paper_files");
     let expected = format!("{}: is a folder; expected a trajectory CSV file", no_paper_files.display());
     rejects(&["traj", "info", no_paper_files.to_str().unwrap()], &expected);

@@ -18,7 +18,7 @@ mod segments;
 use segments::{segments, Segment};
 
 use super::protocol_args::ProtocolArgs;
-use super::{study_inputs, CliError};
+use super::{ranges, study_inputs, CliError};
 use crate::experiment::{
     case_trajectory, fly_model, rate_prediction_rmse, thrust_prediction_rmse, Case, CrashLimits, FlightLog, FlightSpec,
     Perturbation, TrajectorySource, Tuning,
@@ -60,11 +60,11 @@ pub struct DiagnoseArgs {
     /// Tuning overrides for LoL-NMPC (as `fly --set`).
     #[arg(long = "set-lol")]
     set_lol: Vec<String>,
-    /// Length of the time windows (s).
-    #[arg(long, default_value_t = 2.0)]
+    /// Length of the time windows (s), in [0.1, 3600].
+    #[arg(long, default_value_t = 2.0, value_parser = ranges::diagnose_window)]
     window: f64,
-    /// Windows printed: those where lol's RMSE exceeds standard's the most.
-    #[arg(long, default_value_t = 6)]
+    /// Windows printed: those where lol's RMSE exceeds standard's the most, in [1, 1000].
+    #[arg(long, default_value_t = 6, value_parser = ranges::diagnose_worst)]
     worst: usize,
     /// Folder for the logs and tables.
     #[arg(long, default_value = "results/diagnose")]
@@ -76,9 +76,6 @@ pub struct DiagnoseArgs {
 
 /// Runs `lolnmpc diagnose`.
 pub fn run(args: DiagnoseArgs) -> Result<(), CliError> {
-    if !(args.window.is_finite() && args.window >= 0.1) {
-        return Err(format!("--window {}: expected a window of at least 0.1 s", args.window).into());
-    }
     let vehicle = study_inputs::vehicle(&args.vehicle)?;
     let (trajectory, label) = trajectory(&args.trajectory, &vehicle)?;
     let lol_overrides = [lol_param_overrides(args.lol_params, &vehicle)?, args.set_lol.clone()].concat();

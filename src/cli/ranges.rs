@@ -124,6 +124,21 @@ pub fn training_trajectories(text: &str) -> Result<usize, String> {
     count_in(text, TRAINING_TRAJECTORIES).map(|n| n as usize)
 }
 
+/// The time windows of `diagnose --window` (s): from a few control ticks to
+/// the longest trajectory (`traj::MAX_DURATION_S`).
+pub const DIAGNOSE_WINDOW_S: RangeInclusive<f64> = 0.1..=3600.0;
+/// `diagnose --window`.
+pub fn diagnose_window(text: &str) -> Result<f64, String> {
+    float_in(text, DIAGNOSE_WINDOW_S, " s")
+}
+
+/// The windows `diagnose --worst` prints.
+pub const DIAGNOSE_WORST: RangeInclusive<u64> = 1..=1000;
+/// `diagnose --worst`.
+pub fn diagnose_worst(text: &str) -> Result<usize, String> {
+    count_in(text, DIAGNOSE_WORST).map(|n| n as usize)
+}
+
 /// The model's thrust per rotor held by `identify --f-max` (N), the range of
 /// the `f_max` parameter.
 pub fn f_max(text: &str) -> Result<f64, String> {

@@ -10,7 +10,7 @@ use crate::sim::VehicleConfig;
 /// The vehicle of `--vehicle`: the file where one is given, else the paper's.
 pub fn vehicle(path: &Option<PathBuf>) -> Result<VehicleConfig, CliError> {
     Ok(match path {
-        Some(path) => VehicleConfig::from_file(path)?,
+        Some(path) => VehicleConfig::from_file(path).map_err(|e| format!("--vehicle: {e}"))?,
         None => VehicleConfig::paper(),
     })
 }
