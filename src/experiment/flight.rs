@@ -211,24 +211,7 @@ pub fn fly_reporting<M: Model>(
     let t0 = spec.trajectory.start_time();
     let ticks = (spec.trajectory.duration() / CONTROL_DT).round() as usize;
     let settle_ticks = (settle_s / CONTROL_DT).round() as usize;
-    let mut log = FlightLog {
-        controller: M::NAME.to_string(),
-        trajectory: spec.label.clone(),
-        seed: spec.seed,
-        ticks: Vec::with_capacity(ticks),
-        settle_ticks: settle_ticks as u64,
-        node_times: node_times.clone(),
-        predicted_thrusts: Vec::with_capacity(ticks * nodes * NROTORS),
-        predicted_rates: Vec::with_capacity(ticks * nodes * 3),
-        crash: None,
-        stats: Default::default(),
-        throttle_clipped: 0,
-        open_loop_estimate_ticks: 0,
-        predicted_estimate_ticks: 0,
-        invariant_violations: 0,
-        first_violation: None,
-        reference_duration: spec.trajectory.duration(),
-    };
+    let mut log = FlightLog::started::<M>(&spec.label, spec.seed, ticks, settle_ticks, &node_times, spec.trajectory.duration());
     let mut x = vec![0.0; M::NX];
     let mut reference = vec![0.0; nodes * NREF];
     let mut thrusts = [0.0; NROTORS];

@@ -7,7 +7,7 @@ use std::path::Path;
 use nalgebra::{Vector3, Vector4};
 
 use crate::controller::{TickStats, TickStatus, TickTiming};
-use crate::models::{NCMD, NROTORS};
+use crate::models::{Model, NCMD, NROTORS};
 
 use super::crash::Crash;
 
@@ -92,6 +92,38 @@ f_1,f_2,f_3,f_4,f_pred1_1,f_pred1_2,f_pred1_3,f_pred1_4,motor_1,motor_2,motor_3,
 status,qp_iterations,t_linearise_us,t_assemble_us,t_solve_us,t_total_us";
 
 impl FlightLog {
+    /// The log of a flight of `M` that has not started: `ticks` trajectory
+    /// ticks after `settle_ticks` of hover, the horizon at `node_times`, room
+    /// reserved for every tick's record and prediction.
+    pub fn started<M: Model>(
+        trajectory: &str,
+        seed: u64,
+        ticks: usize,
+        settle_ticks: usize,
+        node_times: &[f64],
+        reference_duration: f64,
+    ) -> Self {
+        let nodes = node_times.len();
+        FlightLog {
+            controller: M::NAME.to_string(),
+            trajectory: trajectory.to_string(),
+            seed,
+            ticks: Vec::with_capacity(ticks),
+            settle_ticks: settle_ticks as u64,
+            node_times: node_times.to_vec(),
+            predicted_thrusts: Vec::with_capacity(ticks * nodes * NROTORS),
+            predicted_rates: Vec::with_capacity(ticks * nodes * 3),
+            crash: None,
+            stats: Default::default(),
+            throttle_clipped: 0,
+            open_loop_estimate_ticks: 0,
+            predicted_estimate_ticks: 0,
+            invariant_violations: 0,
+            first_violation: None,
+            reference_duration,
+        }
+    }
+
     /// Predicted rotor thrusts of tick `i` at node `k`.
     pub fn prediction(&self, i: usize, k: usize) -> &[f64] {
         let start = (i * self.node_times.len() + k) * NROTORS;

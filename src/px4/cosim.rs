@@ -108,24 +108,7 @@ pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &Sitl
     };
     let settle_ticks = (spec.protocol.settle_s / CONTROL_DT).round() as usize;
     let ticks = (spec.trajectory.duration() / CONTROL_DT).round() as usize;
-    let mut log = FlightLog {
-        controller: M::NAME.to_string(),
-        trajectory: spec.label.clone(),
-        seed: spec.seed,
-        ticks: Vec::with_capacity(ticks),
-        settle_ticks: settle_ticks as u64,
-        node_times: node_times.clone(),
-        predicted_thrusts: Vec::new(),
-        predicted_rates: Vec::new(),
-        crash: None,
-        stats: Default::default(),
-        throttle_clipped: 0,
-        open_loop_estimate_ticks: 0,
-        predicted_estimate_ticks: 0,
-        invariant_violations: 0,
-        first_violation: None,
-        reference_duration: spec.trajectory.duration(),
-    };
+    let mut log = FlightLog::started::<M>(&spec.label, spec.seed, ticks, settle_ticks, &node_times, spec.trajectory.duration());
     let mut x = vec![0.0; M::NX];
     let mut reference = vec![0.0; nodes * NREF];
     let mut thrusts = [0.0; NROTORS];
