@@ -22,3 +22,5 @@ pub mod cli;
 pub mod experiment;
 #[cfg(feature = "cli")]
 pub use lolnmpc_ir as ir;
+#[cfg(feature = "px4")]
+pub mod px4;

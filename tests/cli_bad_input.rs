@@ -319,4 +319,46 @@ fn degenerate_study_options_are_rejected() {
         &["fly", "--torque-observer", "1e9"],
         "--torque-observer: found `1e9`, expected a time constant in [0.001, 10] s or `off`",
     );
+    rejects(&["diagnose", "--window", "1e308"], "expected a number in [0.1, 3600] s");
+    rejects(&["diagnose", "--window", "0.01"], "invalid value '0.01' for '--window <WINDOW>': found 0.01, expected a number in [0.1, 3600] s");
+    rejects(&["diagnose", "--worst", "0"], "invalid value '0' for '--worst <WORST>': found 0, expected a whole number in [1, 1000]");
+    let no_paper_files = folder("no_paper_files");
+    let expected = format!("{}: is a folder; expected a trajectory CSV file", no_paper_files.display());
+    rejects(&["traj", "info", no_paper_files.to_str().unwrap()], &expected);
+    rejects(&["fly", "--trajectory", no_paper_files.to_str().unwrap()], &expected);
+    rejects(
+        &["paper", "--cases", "cpc_fig8_9.9g", "--paper-trajectories", no_paper_files.to_str().unwrap()],
+        &format!(
+            "--cases: none of the selected cases (cpc_fig8_9.9g) has a paper file in {} (looked for cpc_fig8_drag_9.9g.csv)",
+            no_paper_files.display()
+        ),
+    );
+}
+
+#[test]
+fn tune_checks_its_options_and_base_before_flying() {
+    // Were: a full search run on `--set w.nope=1` (every candidate failing) that then overwrote
+    // config/tuning/tuned/lol.toml, an unbounded budget, and unwritable outputs found after the search.
+    let dir = folder("tune");
+    let out = dir.join("lol.toml");
+    let out = out.to_str().unwrap();
+    let trace = dir.to_str().unwrap();
+    let tune = |extra: &[&str]| -> Vec<String> {
+        ["tune", "--model", "lol", "--out", out, "--trace-dir", trace].iter().chain(extra).map(|s| s.to_string()).collect()
+    };
+    let started = Instant::now();
+    for (extra, message) in [
+        (vec!["--set", "w.nope=1"], "--base / --params / --set: the base configuration gives no lol controller: invalid NMPC setting `stage_weight.nope`"),
+        (vec!["--budget", "0"], "invalid value '0' for '--budget <BUDGET>': found 0, expected a whole number in [1, 1000]"),
+        (vec!["--budget", "18446744073709551615"], "expected a whole number in [1, 1000]"),
+        (vec!["--trajectories", "100000"], "invalid value '100000' for '--trajectories <TRAJECTORIES>'"),
+        (vec!["--base", "nope"], "--base / --model: configuration `nope`: no folder"),
+        (vec!["--params", "/nonexistent.toml"], "--params /nonexistent.toml: cannot read the file"),
+    ] {
+        let args = tune(&extra);
+        rejects(&args.iter().map(String::as_str).collect::<Vec<_>>(), message);
+    }
+    rejects(&["tune", "--model", "lol", "--trace-dir", trace, "--out", trace], &format!("--out {trace}: is a folder"));
+    assert!(started.elapsed() < Duration::from_secs(60), "an option was checked only after flying");
+    assert!(!std::path::Path::new(out).exists(), "a rejected tune wrote its configuration");
 }

@@ -26,6 +26,8 @@ enum Command {
     BenchTick(cli::bench_tick::BenchTickArgs),
     /// Identify the lol model's low-level parameters against the plant; writes config/tuning/lol.toml.
     Identify(cli::identify::IdentifyArgs),
+    /// Identify the models' linear drag from training flights; writes config/tuning/drag.toml.
+    IdentifyDrag(cli::identify_drag::IdentifyDragArgs),
     /// Fly one controller on one trajectory in the simulator.
     ///
     /// Exit status: 0 when the trajectory was tracked to its end; 2 for an
@@ -44,6 +46,14 @@ enum Command {
     Tune(cli::tune::TuneArgs),
     /// The study's mean gain with each plant and pipeline element in its simplest form.
     Ablation(cli::ablation::AblationArgs),
+    /// Our plant as PX4 v1.13 SITL's simulator (`--px4 tcpin:127.0.0.1:4560`); PX4 closes the loop.
+    #[cfg(feature = "px4")]
+    Sim(cli::px4_sim::SimArgs),
+    /// Fly PX4 v1.13 SITL with one controller through the offboard bridge, our plant as its simulator.
+    ///
+    /// Exit status as for `fly`: 0 tracked, 2 error, 3 crashed or no tracking result.
+    #[cfg(feature = "px4")]
+    Px4Fly(cli::px4_fly::Px4FlyArgs),
 }
 
 fn main() -> ExitCode {
@@ -53,12 +63,17 @@ fn main() -> ExitCode {
         Command::StepResponse(args) => cli::step_response::run(args),
         Command::BenchTick(args) => cli::bench_tick::run(args),
         Command::Identify(args) => cli::identify::run(args),
+        Command::IdentifyDrag(args) => cli::identify_drag::run(args),
         Command::Fly(args) => cli::fly::run(args),
         Command::Diagnose(args) => cli::diagnose::run(args),
         Command::Paper(args) => cli::paper::run(args),
         Command::Robustness(args) => cli::robustness::run(args),
         Command::Tune(args) => cli::tune::run(args),
         Command::Ablation(args) => cli::ablation::run(args),
+        #[cfg(feature = "px4")]
+        Command::Sim(args) => cli::px4_sim::run(args),
+        #[cfg(feature = "px4")]
+        Command::Px4Fly(args) => cli::px4_fly::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
