@@ -342,6 +342,7 @@ fn tile_rows(left: usize) -> usize {
 }
 
 /// The smallest row range holding every range in `r`.
+#[inline]
 fn union(r: &[(usize, usize)]) -> (usize, usize) {
     let lo = r
         .iter()

@@ -54,6 +54,7 @@ impl OcpConfig {
     }
 
     /// Parameters of node `k`.
+    #[inline]
     pub fn stage_params(&self, k: usize) -> &[f64] {
         &self.stage_params[k * self.np..(k + 1) * self.np]
     }

@@ -352,6 +352,7 @@ impl Kkt {
 
     /// `gx += C' v`, `gu += C' v` over every inequality of node `k` (`v` over all inequalities).
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     fn add_transposed(
         qp: &OcpQp,
         rows: &PackedRows,

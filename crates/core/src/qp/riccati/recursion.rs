@@ -75,6 +75,7 @@ pub(crate) struct LqData<'a> {
 }
 
 impl LqData<'_> {
+    #[inline]
     fn stage(&self, k: usize, nx: usize, nu: usize) -> (&[f64], &[f64], &[(usize, usize)]) {
         let nc = nx + nu;
         let block = k * nx * nc..(k + 1) * nx * nc;
