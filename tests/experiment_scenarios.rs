@@ -175,7 +175,7 @@ fn invariant_violations_are_named() {
     );
     assert_eq!(
         check_command(&[10.0, 0.0, 0.0, -3.5], 0.3).unwrap_err(),
-        "body-rate command -3.5 rad/s on axis 2: expected |w| <= 3"
+        "body-rate command -3.5 rad/s on axis 2: expected a rate in [-3, 3]"
     );
 }
 

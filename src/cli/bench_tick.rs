@@ -222,7 +222,7 @@ fn fly<M: Model>(args: &BenchTickArgs, formulation: QpFormulation) -> Result<Val
     let times = cfg.grid.node_times().to_vec();
     let mut window = vec![0.0; times.len() * NREF];
     let (mut x, mut u) = (vec![0.0; nx], vec![0.0; nu]);
-    M::reference(&circle(0.0, &cfg.params, M::PARAM_NAMES, false), &cfg.params, &mut x, &mut u)?;
+    M::reference(&circle::<M>(0.0, &cfg.params, false), &cfg.params, &mut x, &mut u)?;
     let mut next = vec![0.0; nx];
     let q = M::STATE_GROUPS.iter().find(|g| g.name == "q").map(|g| g.start);
     let mut samples: Vec<[Duration; 4]> = Vec::with_capacity(args.ticks);
@@ -231,7 +231,7 @@ fn fly<M: Model>(args: &BenchTickArgs, formulation: QpFormulation) -> Result<Val
     for i in 0..args.warmup + args.ticks {
         let t = i as f64 * PERIOD;
         for (k, tk) in times.iter().enumerate() {
-            window[k * NREF..(k + 1) * NREF].copy_from_slice(&circle(t + tk, &cfg.params, M::PARAM_NAMES, true));
+            window[k * NREF..(k + 1) * NREF].copy_from_slice(&circle::<M>(t + tk, &cfg.params, true));
         }
         if i == args.warmup {
             cpu_start = thread_cpu_seconds();
@@ -242,7 +242,7 @@ fn fly<M: Model>(args: &BenchTickArgs, formulation: QpFormulation) -> Result<Val
             samples.push([tm.total, tm.linearise, tm.assemble, tm.solve]);
             iterations.push(out.iterations);
             not_solved += usize::from(!matches!(out.status, TickStatus::Solved | TickStatus::AlmostSolved));
-            let r = circle(t, &cfg.params, M::PARAM_NAMES, true);
+            let r = circle::<M>(t, &cfg.params, true);
             sq_err += (0..3).map(|j| (x[j] - r[j]).powi(2)).sum::<f64>();
         }
         u.copy_from_slice(&nmpc.planned_inputs()[..nu]);
@@ -320,15 +320,16 @@ fn summary(mut d: Vec<Duration>) -> Value {
     json!({ "median": at(0.5), "p99": at(0.99), "max": at(1.0) })
 }
 
-/// The flat reference (see [`NREF`]) of the circle at time `t`; `moving`
-/// false gives the start point at rest (hover there).
-fn circle(t: f64, params: &[f64], names: &[&str], moving: bool) -> [f64; NREF] {
-    let param = |n: &str| names.iter().position(|m| *m == n).map_or(f64::NAN, |i| params[i]);
+/// The flat reference (see [`NREF`], laid out as `M` declares) of the circle
+/// at time `t`; `moving` false gives the start point at rest (hover there).
+fn circle<M: Model>(t: f64, params: &[f64], moving: bool) -> [f64; NREF] {
+    let param = |n: &str| M::PARAM_NAMES.iter().position(|m| *m == n).map_or(f64::NAN, |i| params[i]);
+    let at = M::REFERENCE;
     let (mass, g) = (param("mass"), param("gravity"));
     let w = SPEED / RADIUS;
     let (s, c) = (w * t).sin_cos();
     let mut r = [0.0; NREF];
-    r[..3].copy_from_slice(&[RADIUS * c, RADIUS * s, HEIGHT]);
+    r[at.p.range()].copy_from_slice(&[RADIUS * c, RADIUS * s, HEIGHT]);
     let (vel, acc) = if moving {
         ([-SPEED * s, SPEED * c, 0.0], [-SPEED * w * c, -SPEED * w * s, 0.0])
     } else {
@@ -341,8 +342,8 @@ fn circle(t: f64, params: &[f64], names: &[&str], moving: bool) -> [f64; NREF] {
     // q = [1 + z_z, -z_y, z_x, 0] normalised rotates e_z onto z.
     let qv = [1.0 + z[2], -z[1], z[0], 0.0];
     let qn = qv.iter().map(|v| v * v).sum::<f64>().sqrt();
-    r[3..7].copy_from_slice(&qv.map(|v| v / qn));
-    r[7..10].copy_from_slice(&vel);
-    r[13..17].fill(mass * norm / 4.0);
+    r[at.q.range()].copy_from_slice(&qv.map(|v| v / qn));
+    r[at.v.range()].copy_from_slice(&vel);
+    r[at.f.range()].fill(mass * norm / 4.0);
     r
 }

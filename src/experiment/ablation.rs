@@ -6,11 +6,11 @@
 
 use std::fmt::Write as _;
 
+use crate::models::{lol, standard};
 use crate::sim::VehicleConfig;
 
 use super::batch::FlightResult;
 use super::case::Case;
-use super::config_file::ModelNames;
 use super::report::{cell, gain_percent};
 
 /// One plant variant.
@@ -38,11 +38,6 @@ impl Variant {
 /// vehicle has no "filter off" setting).
 fn transparent_cutoff_hz(v: &VehicleConfig) -> f64 {
     0.45 * v.px4.rate_loop_hz
-}
-
-/// A parameter's value as the model `model` declares it (codegen).
-fn declared(model: &str, param: &str) -> f64 {
-    ModelNames::of(model).ok().and_then(|n| n.param_default(param)).unwrap_or(f64::NAN)
 }
 
 /// Every variant, the nominal vehicle first.
@@ -76,7 +71,7 @@ pub fn ablation_variants() -> Vec<Variant> {
             name: "symmetric_motors",
             description: "motor asymmetry and ESC offset: one motor time constant both ways (lol's declared k_mot) and the ESC map w_ref = u (idle 0, gain 1)",
             apply: |v| {
-                let tau = declared("lol", "k_mot");
+                let tau = lol::PARAM_DEFAULTS[lol::PARAM_K_MOT];
                 v.propulsion.motor_tau_up_s = tau;
                 v.propulsion.motor_tau_down_s = tau;
                 v.propulsion.esc_idle = 0.0;
@@ -116,12 +111,12 @@ pub fn ablation_variants() -> Vec<Variant> {
             name: "model_geometry",
             description: "arm and f_max mismatch: rotors at the models' declared (+-arm_x, +-arm_y), max thrust the lol model's declared f_max",
             apply: |v| {
-                let (ax, ay) = (declared("standard", "arm_x"), declared("standard", "arm_y"));
+                let (ax, ay) = (standard::PARAM_DEFAULTS[standard::PARAM_ARM_X], standard::PARAM_DEFAULTS[standard::PARAM_ARM_Y]);
                 for rotor in &mut v.rotors {
                     rotor.position_m[0] = ax.copysign(rotor.position_m[0]);
                     rotor.position_m[1] = ay.copysign(rotor.position_m[1]);
                 }
-                v.propulsion.max_thrust_n = declared("lol", "f_max");
+                v.propulsion.max_thrust_n = lol::PARAM_DEFAULTS[lol::PARAM_F_MAX];
             },
         },
     ]

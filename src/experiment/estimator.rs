@@ -19,11 +19,6 @@ use crate::models::{DimensionError, Model};
 
 use super::input_history::InputHistory;
 
-/// The measurement's ESC RPM channels (rotor thrusts, N; see [`crate::models::NMEAS`]).
-const RPM_CHANNELS: Range<usize> = 13..17;
-/// The measurement's rate-integrator channels.
-const INTEGRATOR_CHANNELS: Range<usize> = 17..20;
-
 /// State groups fed by ESC RPM telemetry, in any model that has them.
 pub const ROTOR_GROUPS: &[&str] = &["r", "omega", "f"];
 /// State groups fed by PX4's published rate integrator.
@@ -79,7 +74,7 @@ impl<M: Model> Estimator<M> {
     pub fn estimate(&mut self, measurement: &[f64], params: &[f64], x: &mut [f64]) -> Result<(), DimensionError> {
         M::state_from_measurement(measurement, params, x)?;
         let available = |channels: Range<usize>| measurement.get(channels).is_some_and(|c| c.iter().all(|v| v.is_finite()));
-        let (rpm, integrator) = (available(RPM_CHANNELS), available(INTEGRATOR_CHANNELS));
+        let (rpm, integrator) = (available(M::MEASUREMENT.f_esc.range()), available(M::MEASUREMENT.i_rate.range()));
         let mut filled = false;
         for (range, is_integrator) in &self.groups {
             if (*is_integrator && integrator) || (!is_integrator && rpm) {

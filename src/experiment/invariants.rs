@@ -1,11 +1,10 @@
 //! What must hold of the command on every tick of every flight, whatever the
 //! solver returned: finite, a collective thrust whose throttle lies in
 //! PX4's [0, 1], and body rates within the limits the low-level controller
-//! is flown with.
+//! is flown with: the command bounds the models declare
+//! ([`crate::models::COMMAND`]; the paper's 6 rad/s on roll and pitch, 3 on yaw).
 
-/// Body-rate commands the low-level controller accepts (rad/s, FLU): the
-/// paper's limits, 6 rad/s on roll and pitch, 3 rad/s on yaw.
-pub const RATE_COMMAND_LIMITS: [f64; 3] = [6.0, 6.0, 3.0];
+use crate::models::COMMAND;
 
 /// Slack on the limits (absolute): the controller projects planned values
 /// within `BOUND_TOLERANCE` of a bound onto it, this only absorbs rounding.
@@ -21,9 +20,10 @@ pub fn check_command(command: &[f64; 4], raw_throttle: f64) -> Result<(), String
     if !(raw_throttle.is_finite() && (-SLACK..=1.0 + SLACK).contains(&raw_throttle)) {
         return Err(format!("throttle {raw_throttle} (thrust {} N): expected a value in [0, 1]", command[0]));
     }
-    for (axis, (w, limit)) in command[1..].iter().zip(RATE_COMMAND_LIMITS).enumerate() {
-        if w.abs() > limit + SLACK {
-            return Err(format!("body-rate command {w} rad/s on axis {axis}: expected |w| <= {limit}"));
+    let rates = COMMAND.w_c.range();
+    for (axis, (w, bound)) in command[rates.clone()].iter().zip(&COMMAND.bounds[rates]).enumerate() {
+        if *w < bound.lower - SLACK || *w > bound.upper + SLACK {
+            return Err(format!("body-rate command {w} rad/s on axis {axis}: expected a rate in [{}, {}]", bound.lower, bound.upper));
         }
     }
     Ok(())

@@ -40,7 +40,7 @@ pub use robustness::{robustness_json, robustness_table, RobustnessRow};
 pub use feasible_reference::FeasibleReference;
 pub use estimator::{Estimator, INTEGRATOR_GROUPS, ROTOR_GROUPS};
 pub use input_history::{InputHistory, MAX_PREDICTION_S};
-pub use invariants::{check_command, RATE_COMMAND_LIMITS};
+pub use invariants::check_command;
 pub use trajectories::{
     case_trajectory, paper_files_beside_repo, pmm_speed_cap, TrajectorySource, PAPER_FILES_BESIDE_REPO, REFERENCE_DT,
 };

@@ -1,7 +1,8 @@
 //! The lol model's open-loop prediction for a rate command: its
 //! `Model::step` integrated from a measured state with `u = [t_c, w_c]`.
 
-use crate::models::{lol::Lol, Model, NROTORS};
+use crate::models::lol::{self, Lol};
+use crate::models::{Model, NROTORS};
 
 /// Index of the parameter `name` of the lol model, or an error naming it.
 pub fn lol_param_index(name: &str) -> Result<usize, String> {
@@ -21,7 +22,6 @@ pub struct LolPrediction {
     params: Vec<f64>,
     state: Vec<f64>,
     next: Vec<f64>,
-    rates_at: usize,
     throttle: f64,
 }
 
@@ -31,26 +31,20 @@ impl LolPrediction {
     /// the plant's throttle command holds, sent as `t_c = sqrt(T / (4 f_max))`
     /// (the model's collective thrust is `4 f_max t_c^2`).
     pub fn new(measurement: &[f64], thrust_n: f64, params: &[f64]) -> Result<Self, String> {
-        let f_max = params[lol_param_index("f_max")?];
-        let rates_at = Lol::STATE_GROUPS
-            .iter()
-            .find(|g| g.name == "w")
-            .ok_or("the lol model has no state group w")?
-            .start;
+        let f_max = *params.get(lol::PARAM_F_MAX).ok_or_else(|| format!("lol parameters: found {} values, expected {}", params.len(), Lol::NP))?;
         let mut state = vec![0.0; Lol::NX];
         Lol::state_from_measurement(measurement, params, &mut state).map_err(|e| e.to_string())?;
         Ok(Self {
             params: params.to_vec(),
             next: state.clone(),
             state,
-            rates_at,
             throttle: (thrust_n / (4.0 * f_max)).sqrt(),
         })
     }
 
     /// Predicted body rates now (FLU, rad/s).
     pub fn rates(&self) -> [f64; 3] {
-        let w = &self.state[self.rates_at..self.rates_at + 3];
+        let w = &self.state[lol::GROUP_W];
         [w[0], w[1], w[2]]
     }
 

@@ -14,7 +14,8 @@
 //! torque arm. The motor time constant is the mean of the plant's up and
 //! down lags.
 
-use crate::models::{lol::Lol, Model};
+use crate::models::lol::{self, Lol};
+use crate::models::Model;
 use crate::sim::VehicleConfig;
 
 use super::prediction::lol_param_index;
@@ -25,8 +26,7 @@ pub fn px4_mapped_overrides(vehicle: &VehicleConfig, params: &[f64]) -> Result<V
     if params.len() != Lol::NP {
         return Err(format!("lol parameters: found {} values, expected {}", params.len(), Lol::NP));
     }
-    let get = |name: &str| lol_param_index(name).map(|i| params[i]);
-    let (f_max, arm_x, arm_y, kappa) = (get("f_max")?, get("arm_x")?, get("arm_y")?, get("kappa")?);
+    let [f_max, arm_x, arm_y, kappa] = [lol::PARAM_F_MAX, lol::PARAM_ARM_X, lol::PARAM_ARM_Y, lol::PARAM_KAPPA].map(|i| params[i]);
     let propulsion = &vehicle.propulsion;
     let rotors = vehicle.rotors.len().max(1) as f64;
     let mean_abs = |axis: usize| vehicle.rotors.iter().map(|r| r.position_m[axis].abs()).sum::<f64>() / rotors;

@@ -3,7 +3,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use crate::models::NMEAS;
+use crate::models::{MEASUREMENT, NMEAS};
 
 use super::frames::{attitude_ned_frd_to_enu_flu, frd_to_flu, ned_to_enu, quaternion_from_wxyz};
 
@@ -72,12 +72,12 @@ impl Px4State {
     /// publishes neither ESC RPM nor its rate integrator over MAVLink, so
     /// those channels read NaN and the estimator fills them in open loop.
     pub fn measurement(&self) -> [f64; NMEAS] {
-        let mut m = [f64::NAN; NMEAS];
-        m[0..3].copy_from_slice(self.position.as_slice());
+        let (mut m, at) = ([f64::NAN; NMEAS], MEASUREMENT);
+        m[at.p.range()].copy_from_slice(self.position.as_slice());
         let q = self.attitude.quaternion();
-        m[3..7].copy_from_slice(&[q.w, q.i, q.j, q.k]);
-        m[7..10].copy_from_slice(self.velocity.as_slice());
-        m[10..13].copy_from_slice(self.body_rate.as_slice());
+        m[at.q.range()].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+        m[at.v.range()].copy_from_slice(self.velocity.as_slice());
+        m[at.w.range()].copy_from_slice(self.body_rate.as_slice());
         m
     }
 }

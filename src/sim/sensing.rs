@@ -2,8 +2,9 @@
 //! (body rates true or as PX4's low-passed gyro), aged by a latency and
 //! perturbed by Gaussian noise, rotor thrusts from
 //! sample-and-hold ESC RPM telemetry, and PX4's rate integrator. The result
-//! is the flat measurement vector of [`crate::models::NMEAS`]:
-//! `p(3), q(4, w first), v(3), w(3), f_esc(4) (N), i_rate(3) (FLU)`.
+//! is the flat measurement vector of [`crate::models::NMEAS`], laid out as
+//! the models declare ([`crate::models::MEASUREMENT`]): `p`, `q` (w first),
+//! `v`, `w`, `f_esc` (N), `i_rate` (FLU).
 //!
 //! Sensor faults ([`Faults`]): during a dropout no state sample is published
 //! (the last one stays); lost RPM telemetry and an unpublished integrator
@@ -21,7 +22,7 @@ use super::faults::Faults;
 use super::propulsion::Propulsion;
 use super::schedule::{to_ns, Schedule, NS_PER_S};
 use super::state::VehicleState;
-use crate::models::NMEAS;
+use crate::models::{MEASUREMENT, NMEAS};
 
 /// The true quantities the sensors look at, at one physics step.
 #[derive(Debug, Clone, Copy)]
@@ -118,23 +119,23 @@ impl Sensing {
             BodyRateSource::Px4Filtered => snapshot.px4_rate_flu,
         } + noise(c.rate_noise_rad_s);
         let thrust = self.held_speed.map(|w| self.propulsion.thrust(w));
-        let m = &mut self.measurement;
-        m[0..3].copy_from_slice(position.as_slice());
-        m[3..7].copy_from_slice(&[attitude.w, attitude.i, attitude.j, attitude.k]);
-        m[7..10].copy_from_slice(velocity.as_slice());
-        m[10..13].copy_from_slice(rate.as_slice());
-        m[13..17].copy_from_slice(thrust.as_slice());
-        m[17..20].copy_from_slice(snapshot.integrator_flu.as_slice());
+        let (m, at) = (&mut self.measurement, MEASUREMENT);
+        m[at.p.range()].copy_from_slice(position.as_slice());
+        m[at.q.range()].copy_from_slice(&[attitude.w, attitude.i, attitude.j, attitude.k]);
+        m[at.v.range()].copy_from_slice(velocity.as_slice());
+        m[at.w.range()].copy_from_slice(rate.as_slice());
+        m[at.f_esc.range()].copy_from_slice(thrust.as_slice());
+        m[at.i_rate.range()].copy_from_slice(snapshot.integrator_flu.as_slice());
     }
 
     /// Overwrites the channels the faults make unavailable in the sample just published at `now_s`.
     fn inject_faults(&mut self, now_s: f64) {
-        let m = &mut self.measurement;
+        let (m, at) = (&mut self.measurement, MEASUREMENT);
         if self.faults.rpm_lost_from_s.is_some_and(|t| now_s >= t) {
-            m[13..17].fill(f64::NAN);
+            m[at.f_esc.range()].fill(f64::NAN);
         }
         if !self.faults.integrator_published {
-            m[17..20].fill(f64::NAN);
+            m[at.i_rate.range()].fill(f64::NAN);
         }
         let times = &self.faults.nan_sample_times_s;
         let first_due = self.next_nan_sample;
@@ -142,8 +143,8 @@ impl Sensing {
             self.next_nan_sample += 1;
         }
         if self.next_nan_sample > first_due {
-            m[0..3].fill(f64::NAN);
-            m[7..10].fill(f64::NAN);
+            m[at.p.range()].fill(f64::NAN);
+            m[at.v.range()].fill(f64::NAN);
         }
     }
 

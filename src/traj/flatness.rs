@@ -32,7 +32,7 @@ use super::sample::Sample;
 use super::stats::gravity;
 use super::thrust_cone::project_thrust;
 use super::{TrajError, Trajectory};
-use crate::models::NREF;
+use crate::models::{NREF, REFERENCE};
 
 /// Thrust (N) below which the thrust direction is taken as vertical.
 const MIN_THRUST: f64 = 1e-9;
@@ -116,14 +116,15 @@ pub struct FullState {
 }
 
 impl FullState {
-    /// The flat reference vector `p(3), q(4), v(3), w(3), f(4)` (see [`NREF`]).
+    /// The flat reference vector `p, q, v, w, f` (see [`NREF`]), laid out as
+    /// the models declare ([`REFERENCE`]).
     pub fn to_reference(&self) -> [f64; NREF] {
-        let mut r = [0.0; NREF];
-        r[0..3].copy_from_slice(self.p.as_slice());
-        r[3..7].copy_from_slice(self.q.as_slice());
-        r[7..10].copy_from_slice(self.v.as_slice());
-        r[10..13].copy_from_slice(self.w.as_slice());
-        r[13..17].copy_from_slice(self.f.as_slice());
+        let (mut r, at) = ([0.0; NREF], REFERENCE);
+        r[at.p.range()].copy_from_slice(self.p.as_slice());
+        r[at.q.range()].copy_from_slice(self.q.as_slice());
+        r[at.v.range()].copy_from_slice(self.v.as_slice());
+        r[at.w.range()].copy_from_slice(self.w.as_slice());
+        r[at.f.range()].copy_from_slice(self.f.as_slice());
         r
     }
 }

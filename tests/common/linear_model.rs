@@ -5,7 +5,14 @@
 
 #![allow(dead_code)]
 
-use lolnmpc::models::{Bound, DimensionError, Model, ShapeVisitor, Sparsity, StageShape, StateGroup};
+use lolnmpc::models::{
+    Bound, CommandLayout, DimensionError, MeasurementLayout, Model, ReferenceLayout, ShapeVisitor, Span, Sparsity, StageShape, StateGroup,
+};
+
+/// `start..start + len` as a [`Span`].
+const fn span(start: usize, len: usize) -> Span {
+    Span { start, len }
+}
 
 /// Continuous state matrix (row-major, for readability).
 pub const AC: [[f64; 3]; 3] = [[0.0, 1.0, 0.0], [-2.0, -0.5, 1.0], [0.0, 0.0, -3.0]];
@@ -88,6 +95,16 @@ macro_rules! linear_model {
             // The step's sensitivities, dense.
             const STEP_SENS_A_SPARSITY: Sparsity = Sparsity { rows: 3, cols: 3, colind: &[0, 3, 6, 9], row: &[0, 1, 2, 0, 1, 2, 0, 1, 2] };
             const STEP_SENS_B_SPARSITY: Sparsity = Sparsity { rows: 3, cols: 2, colind: &[0, 3, 6], row: &[0, 1, 2, 0, 1, 2] };
+            // The paper models' layouts; `reference` and `state_from_measurement` read `p` only.
+            const REFERENCE: ReferenceLayout = ReferenceLayout { p: span(0, 3), q: span(3, 4), v: span(7, 3), w: span(10, 3), f: span(13, 4) };
+            const MEASUREMENT: MeasurementLayout =
+                MeasurementLayout { p: span(0, 3), q: span(3, 4), v: span(7, 3), w: span(10, 3), f_esc: span(13, 4), i_rate: span(17, 3) };
+            const COMMAND: CommandLayout = CommandLayout {
+                collective: span(0, 1),
+                w_c: span(1, 3),
+                bounds: [Bound { lower: f64::NEG_INFINITY, upper: f64::INFINITY }; 4],
+            };
+            const DIST_TORQUE_PARAMS: Option<[usize; 3]> = None;
 
             fn dynamics(x: &[f64], u: &[f64], _p: &[f64], out: &mut [f64]) -> Result<(), DimensionError> {
                 check("dynamics", "x", x, 3)?;

@@ -29,6 +29,7 @@ mod literal;
 mod render;
 mod view;
 mod view_consts;
+mod view_contract;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -101,16 +102,23 @@ impl Config {
                 println!("cargo:rerun-if-changed={}", path.display());
             }
             let (view, name) = render_model(&path, &out)?;
+            let layouts = view_contract::LAYOUTS
+                .iter()
+                .map(|layout| view.consts.iter().find(|c| c.name == *layout).map_or_else(String::new, |c| c.value.clone()))
+                .collect();
             entries.push(render::ModelEntry {
                 name_literal: literal::string(&name),
                 type_name: view.type_name,
                 description: view.description,
                 file: path.display().to_string(),
+                layouts,
                 name,
             });
         }
         if self.registry {
-            let registry = render::ModelsTemplate { schema_version: ir::SCHEMA_VERSION, source: dir.display().to_string(), models: &entries }
+            shared_layouts(&entries)?;
+            let shared = entries.first().map(|entry| entry.name.as_str());
+            let registry = render::ModelsTemplate { schema_version: ir::SCHEMA_VERSION, source: dir.display().to_string(), models: &entries, shared }
                 .render()
                 .map_err(|e| Error::new(format!("rendering models.rs: {e}")))?;
             let target = out.join("models.rs");
@@ -155,6 +163,25 @@ fn render_model(path: &Path, out: &Path) -> Result<(view::ModelView, String), Er
     let target = out.join(format!("{}.rs", model.model));
     render::write_if_changed(&target, &text).map_err(|e| Error::new(format!("writing {}: {e}", target.display())))?;
     Ok((view, model.model))
+}
+
+/// Checks that every model of a registry declares the same layouts, which the
+/// registry re-exports for the code that serves all of them (the simulator's
+/// measurement, the trajectories' reference); the error names the first
+/// model that differs, the layout, and the model it differs from.
+fn shared_layouts(entries: &[render::ModelEntry]) -> Result<(), Error> {
+    let Some(first) = entries.first() else { return Ok(()) };
+    for entry in &entries[1..] {
+        for ((layout, ours), theirs) in view_contract::LAYOUTS.iter().zip(&entry.layouts).zip(&first.layouts) {
+            if ours != theirs {
+                return Err(Error::new(format!(
+                    "{}: {layout} is `{ours}`, but {} declares `{theirs}`: every model of one registry needs the same reference, measurement and command layout",
+                    entry.file, first.file
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// `<dir>/*.ir.json`, sorted by name.

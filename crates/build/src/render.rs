@@ -26,6 +26,9 @@ pub struct ModelEntry {
     pub description: String,
     /// The IR file it was rendered from, as labelled in messages.
     pub file: String,
+    /// The values of its layout constants (`view_contract::LAYOUTS`), which
+    /// every model of one registry must share.
+    pub layouts: Vec<String>,
 }
 
 /// `templates/models.rs.j2`: the module list and the registry.
@@ -36,6 +39,9 @@ pub struct ModelsTemplate<'a> {
     pub schema_version: u64,
     /// The models, sorted by name.
     pub models: &'a [ModelEntry],
+    /// The model whose layouts the registry re-exports as the ones all its
+    /// models share (the first; none for an empty registry).
+    pub shared: Option<&'a str>,
     /// Where the models' IR files were read from, for the header.
     pub source: String,
 }

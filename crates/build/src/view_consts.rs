@@ -1,5 +1,6 @@
 //! The `pub const` items of a generated model module: dimensions, names,
-//! units, defaults, weights, bounds, Jacobian sparsity and index constants.
+//! units, defaults, weights, bounds, Jacobian sparsity, the contract layouts
+//! (`view_contract.rs`) and index constants.
 
 use std::collections::HashMap;
 
@@ -79,6 +80,7 @@ pub fn consts(ir: &ModelIr, file: &str) -> Result<Vec<ConstView>, IrError> {
         item("Structural sparsity of `step_sens`'s `a` (NX x NX).", "STEP_SENS_A_SPARSITY", "Sparsity", sparsity(ir, file, "step_sens", "a")?),
         item("Structural sparsity of `step_sens`'s `b` (NX x NU).", "STEP_SENS_B_SPARSITY", "Sparsity", sparsity(ir, file, "step_sens", "b")?),
     ];
+    items.extend(crate::view_contract::contract_consts(ir, file)?);
     let mut fields: HashMap<String, String> = items.iter().map(|c| (c.name.clone(), String::new())).collect();
     let mut indexed = Vec::new();
     for (i, state) in ir.states.iter().enumerate() {

@@ -85,3 +85,36 @@ fn an_unset_ir_dir_is_misuse() {
     let error = Config::new().out_dir(scratch("unset")).compile().expect_err("refused").to_string();
     assert!(error.contains("Config::ir_dir"), "{error}");
 }
+
+/// The emitter fixture's IR with `edit` applied to its text, as `<model>.ir.json` in `dir`.
+fn edited_fixture(dir: &Path, model: &str, edit: impl Fn(String) -> String) {
+    let text = read(&manifest_dir().join("tests/fixtures/emitter_ops.ir.json"));
+    let text = edit(text.replace("\"model\": \"emitter_ops\"", &format!("\"model\": \"{model}\"")));
+    std::fs::write(dir.join(format!("{model}.ir.json")), text).expect("fixture");
+}
+
+#[test]
+fn a_model_without_a_group_the_runtime_fills_is_named() {
+    let dir = scratch("no_f_esc");
+    // A measurement whose ESC channels are called `rpm`: valid IR, but the simulator fills `f_esc`.
+    edited_fixture(&dir, "renamed", |text| text.replace("\"f_esc\"", "\"rpm\""));
+    let error = Config::new().ir_dir(&dir).out_dir(dir.join("out")).rerun_if_changed(false).compile().expect_err("refused").to_string();
+    for part in ["renamed.ir.json", "measurement.groups", "no group `f_esc`", "p, q, v, w, f_esc, i_rate"] {
+        assert!(error.contains(part), "missing {part:?} in: {error}");
+    }
+}
+
+#[test]
+fn models_of_one_registry_must_share_their_layouts() {
+    let dir = scratch("two_layouts");
+    edited_fixture(&dir, "first", |text| text);
+    // The same model with a body-rate limit on one command component.
+    let limited = "{\"name\": \"c1\", \"unit\": \"1\", \"lower\": -6.0, \"upper\": 6.0}";
+    edited_fixture(&dir, "second", |text| text.replace("{\"name\": \"c1\", \"unit\": \"1\", \"lower\": null, \"upper\": null}", limited));
+    let error = Config::new().ir_dir(&dir).out_dir(dir.join("out")).rerun_if_changed(false).compile().expect_err("refused").to_string();
+    for part in ["second.ir.json", "COMMAND", "first.ir.json", "same reference, measurement and command layout"] {
+        assert!(error.contains(part), "missing {part:?} in: {error}");
+    }
+    // Each renders on its own (no registry to share).
+    Config::new().ir_dir(&dir).out_dir(dir.join("alone")).registry(false).rerun_if_changed(false).compile().expect("renders");
+}

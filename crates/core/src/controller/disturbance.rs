@@ -23,16 +23,9 @@
 //! as it is; so does the first sample after a gap longer than
 //! [`MAX_SAMPLE_GAP_S`]; the next usable pair of samples resumes it.
 
-use std::ops::Range;
-
-use crate::model::{DimensionError, Model, NMEAS, NROTORS};
+use crate::model::{DimensionError, MeasurementLayout, Model, NMEAS, NROTORS};
 
 use super::NmpcError;
-
-/// The measurement's body-rate channels (FLU, rad/s; see [`NMEAS`]).
-const RATE_CHANNELS: Range<usize> = 10..13;
-/// The measurement's ESC-thrust channels (N, declared rotor order).
-const THRUST_CHANNELS: Range<usize> = 13..17;
 
 /// The default low-pass time constant (s).
 pub const DEFAULT_TORQUE_TIME_CONSTANT_S: f64 = 0.1;
@@ -49,6 +42,8 @@ const QUAD_X: [(f64, f64, f64); NROTORS] = [(1.0, -1.0, 1.0), (-1.0, 1.0, 1.0), 
 /// The observer: the model's rigid-body parameters, the previous sample and the estimate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TorqueObserver {
+    /// Where the body rates (`w`) and the ESC thrusts (`f_esc`) sit in the measurement.
+    layout: MeasurementLayout,
     inertia: [f64; 3],
     arm_x: f64,
     arm_y: f64,
@@ -82,6 +77,7 @@ impl TorqueObserver {
             })
         };
         Ok(Self {
+            layout: M::MEASUREMENT,
             inertia: [value("inertia_x")?, value("inertia_y")?, value("inertia_z")?],
             arm_x: value("arm_x")?,
             arm_y: value("arm_y")?,
@@ -104,7 +100,7 @@ impl TorqueObserver {
                 found: measurement.len(),
             });
         }
-        let Some(sample) = sample_of(measurement, time_s) else {
+        let Some(sample) = sample_of(&self.layout, measurement, time_s) else {
             self.previous = None;
             return Ok(self.estimate);
         };
@@ -151,11 +147,11 @@ impl TorqueObserver {
 }
 
 /// The rates and thrusts of a measurement (NMEAS), if they and the time are all finite.
-fn sample_of(measurement: &[f64], time_s: f64) -> Option<Sample> {
+fn sample_of(layout: &MeasurementLayout, measurement: &[f64], time_s: f64) -> Option<Sample> {
     if !time_s.is_finite() {
         return None;
     }
-    let rates: [f64; 3] = measurement[RATE_CHANNELS].try_into().ok()?;
-    let thrusts: [f64; NROTORS] = measurement[THRUST_CHANNELS].try_into().ok()?;
+    let rates: [f64; 3] = measurement.get(layout.w.range())?.try_into().ok()?;
+    let thrusts: [f64; NROTORS] = measurement.get(layout.f_esc.range())?.try_into().ok()?;
     (rates.iter().chain(&thrusts).all(|v| v.is_finite())).then_some(Sample { time_s, rates, thrusts })
 }

@@ -35,8 +35,6 @@ pub struct Nmpc<M: Model, B: QpBackend = ClarabelBackend> {
     /// The collective thrust range of the command (N), from the input bounds.
     pub(crate) collective: Bound,
     pub(crate) stats: TickStats,
-    /// Indices of the `dist_torque_{x,y,z}` parameters, if the model has them.
-    pub(crate) torque_params: Option<[usize; 3]>,
     pub(crate) model: PhantomData<M>,
 }
 
@@ -75,7 +73,6 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
             safe_command,
             collective,
             stats: TickStats::default(),
-            torque_params: torque_param_indices::<M>(),
             model: PhantomData,
             cfg,
         })
@@ -140,7 +137,7 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
     /// at every node, from the next tick on. An error, changing nothing, for
     /// a model without these parameters or a non-finite value.
     pub fn set_external_torque(&mut self, torque: [f64; 3]) -> Result<(), NmpcError> {
-        let Some(indices) = self.torque_params else {
+        let Some(indices) = M::DIST_TORQUE_PARAMS else {
             return Err(NmpcError::setting(
                 "external_torque",
                 format!("model `{}`", M::NAME),
@@ -162,12 +159,6 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
 
     /// The external body torque the model currently assumes (N m), if it has one.
     pub fn external_torque(&self) -> Option<[f64; 3]> {
-        self.torque_params.map(|indices| indices.map(|i| self.cfg.params[i]))
+        M::DIST_TORQUE_PARAMS.map(|indices| indices.map(|i| self.cfg.params[i]))
     }
-}
-
-/// Indices of `dist_torque_{x,y,z}` among `M`'s parameters.
-fn torque_param_indices<M: Model>() -> Option<[usize; 3]> {
-    let index = |name: &str| M::PARAM_NAMES.iter().position(|n| *n == name);
-    Some([index("dist_torque_x")?, index("dist_torque_y")?, index("dist_torque_z")?])
 }

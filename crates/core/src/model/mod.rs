@@ -22,6 +22,7 @@
 //! generated models run it on 256-bit AVX registers where the CPU has them.
 
 mod by_name;
+mod contract;
 #[doc(hidden)]
 pub mod cpu;
 mod dimension_error;
@@ -33,6 +34,7 @@ mod param_ranges;
 mod registry;
 
 pub use by_name::{evaluate, Arguments, Output, FUNCTION_NAMES};
+pub use contract::{CommandLayout, MeasurementLayout, ReferenceLayout, Span};
 pub use dimension_error::DimensionError;
 /// For the generated code.
 #[doc(hidden)]
@@ -118,6 +120,20 @@ pub trait Model: StageShape + Send + Sync + 'static {
     const STEP_SENS_A_SPARSITY: Sparsity;
     /// Structural sparsity of [`Model::step_sens`]'s `b` (NX x NU).
     const STEP_SENS_B_SPARSITY: Sparsity;
+    /// Where position, attitude, velocity, body rates and rotor thrusts sit
+    /// in the flat reference [`Model::reference`] reads.
+    const REFERENCE: ReferenceLayout;
+    /// Where position, attitude, velocity, body rates, the ESC thrusts and
+    /// the rate integrator sit in the measurement
+    /// [`Model::state_from_measurement`] reads.
+    const MEASUREMENT: MeasurementLayout;
+    /// Where collective thrust and body rates sit in the command
+    /// [`Model::command`] writes, and what the vehicle accepts of them.
+    const COMMAND: CommandLayout;
+    /// Indices of the parameters `dist_torque_x`, `dist_torque_y`,
+    /// `dist_torque_z` (the external body torque the controller's observer
+    /// sets), if the model declares all three.
+    const DIST_TORQUE_PARAMS: Option<[usize; 3]>;
 
     /// Continuous dynamics `xdot = f(x, u, p)`.
     fn dynamics(x: &[f64], u: &[f64], p: &[f64], xdot: &mut [f64]) -> Result<(), DimensionError>;
