@@ -55,6 +55,21 @@ pub struct PaperArgs {
     /// there are several).
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
+    /// The PX4 leg: also fly the Poly and PMM cases (or every `--cases` case) with every
+    /// controller through PX4 v1.13 SITL (`<build>/bin/px4` of `make px4_sitl_default`),
+    /// one PX4 at a time, and put its table beside our plant's; the leg is skipped,
+    /// saying so, where PATH holds no SITL build.
+    #[cfg(feature = "px4")]
+    #[arg(long, value_name = "PATH")]
+    pub px4_bin: Option<PathBuf>,
+    /// Seeds per case of the PX4 leg (the study's first ones), in [1, 100].
+    #[cfg(feature = "px4")]
+    #[arg(long, default_value_t = 1, value_parser = ranges::seeds)]
+    pub px4_seeds: u64,
+    /// The configuration the PX4 leg flies, one of `--config`'s.
+    #[cfg(feature = "px4")]
+    #[arg(long, default_value = "tuned")]
+    pub px4_config: String,
     /// The hover before the trajectory and the torque observer.
     #[command(flatten)]
     pub protocol: ProtocolArgs,
@@ -88,8 +103,12 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
         let paper = paper_files_study(&args, &ours)?;
         studies.push((config.clone(), ours, paper));
     }
+    #[cfg(feature = "px4")]
+    let px4 = px4_leg(&args, &studies, &cases, &vehicle, protocol, scenario)?;
     let flights = |spec: &StudySpec| spec.cases.len() * spec.controllers.len() * spec.seeds as usize;
     let total: usize = studies.iter().map(|(_, ours, paper)| flights(ours) + paper.as_ref().map_or(0, |p| flights(&p.spec))).sum();
+    #[cfg(feature = "px4")]
+    let total = total + px4.as_ref().ok().map_or(0, |(leg, _)| leg.flights());
     output_paths::prepare_dir("--out", &args.out)?;
     let bar = ProgressBar::new(total as u64);
     bar.set_style(
@@ -108,6 +127,11 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
         offset += paper.as_ref().map_or(0, |p| flights(&p.spec));
         flown.push((results, paper_results));
     }
+    #[cfg(feature = "px4")]
+    let px4 = match px4 {
+        Ok((leg, index)) => Ok((leg.fly(&|done| bar.set_position((offset + done) as u64))?, leg, index)),
+        Err(skipped) => Err(skipped),
+    };
     bar.finish_and_clear();
 
     let first_paper = studies[0].2.as_ref();
@@ -155,11 +179,34 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
         summaries.insert(config.clone(), summary);
         every_flight.push((config.clone(), all));
     }
+    #[cfg(feature = "px4")]
+    match &px4 {
+        Ok((flown_px4, leg, index)) => {
+            report.push_str(&leg.report(flown_px4, &flown[*index].0, &models));
+            let px4_cases: Vec<Case> = leg.cases.iter().map(|&(_, c)| c).collect();
+            let mut px4_summary = summary_json(&flown_px4.results);
+            px4_summary["configuration"] = leg.config.clone().into();
+            px4_summary["table"] = table_json(&flown_px4.results, &px4_cases, &models);
+            px4_summary["failures"] = flown_px4.failures.clone().into();
+            summaries.insert("px4".into(), px4_summary);
+            every_flight.push(("px4".into(), flown_px4.results.clone()));
+        }
+        Err(skipped) => report.push_str(&format!("## Through PX4 v1.13 SITL\n\nNot flown: {skipped}.\n\n")),
+    }
     report.push_str(MISMATCHES);
     print!("{report}");
     std::fs::create_dir_all(&args.out)?;
     std::fs::write(args.out.join("report.md"), &report)?;
-    let summary = if several { serde_json::Value::Object(summaries) } else { summaries.into_iter().next().map(|(_, s)| s).unwrap_or_default() };
+    let summary = if several {
+        serde_json::Value::Object(summaries)
+    } else {
+        let mut summaries = summaries.into_iter();
+        let mut summary = summaries.next().map(|(_, s)| s).unwrap_or_default();
+        if let Some((px4, leg)) = summaries.next() {
+            summary[px4] = leg;
+        }
+        summary
+    };
     std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&summary)?)?;
     let started = std::time::Instant::now();
     for ((config, ours, paper), (results, paper_results)) in studies.iter().zip(&flown) {
@@ -169,6 +216,11 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
             write_case_plots(&plots.join("paper_files"), paper_results, &p.spec.cases, &models)?;
         }
         write_study_plots(&plots, results, &models, &ours.vehicle)?;
+    }
+    #[cfg(feature = "px4")]
+    if let Ok((flown_px4, leg, _)) = &px4 {
+        let cases: Vec<Case> = leg.cases.iter().map(|&(_, c)| c).collect();
+        write_case_plots(&args.out.join("plots").join("px4"), &flown_px4.results, &cases, &models)?;
     }
     eprintln!(
         "wrote {}/report.md, summary.json{}, flights/ and plots/ (plots took {:.2} s)",
@@ -183,6 +235,49 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
     } else {
         Err(broken.join("\n").into())
     }
+}
+
+/// The PX4 leg `args` ask for, with the index of its configuration among the
+/// studies; `Err` says why it is not flown (no `--px4-bin`, or no SITL build there).
+#[cfg(feature = "px4")]
+fn px4_leg(
+    args: &PaperArgs,
+    studies: &[(String, StudySpec, Option<PaperFilesStudy>)],
+    cases: &[Case],
+    vehicle: &VehicleConfig,
+    protocol: crate::experiment::FlightProtocol,
+    scenario: Scenario,
+) -> Result<Result<(super::paper_px4::Px4Leg, usize), String>, CliError> {
+    use super::paper_px4::{default_cases, unavailable, Px4Leg};
+    let Some(px4_bin) = &args.px4_bin else {
+        return Ok(Err("`--px4-bin PATH` (a PX4 v1.13 SITL build's bin/px4) flies it".into()));
+    };
+    let Some(index) = studies.iter().position(|(config, _, _)| config == &args.px4_config) else {
+        let configs: Vec<&str> = studies.iter().map(|(c, _, _)| c.as_str()).collect();
+        return Err(format!("--px4-config: `{}` is not one of the study's configurations ({}); expected one of --config's", args.px4_config, configs.join(", ")).into());
+    };
+    if scenario != Scenario::Nominal {
+        return Err(format!("--px4-bin: the PX4 leg flies the nominal plant only; found --scenario {scenario}, expected nominal (or no --px4-bin)").into());
+    }
+    if let Some(why) = unavailable(px4_bin) {
+        eprintln!("paper: {why}");
+        return Ok(Err(why));
+    }
+    let several = studies.len() > 1;
+    let flights = if several { args.out.join("flights").join(&args.px4_config) } else { args.out.join("flights") };
+    Ok(Ok((
+        Px4Leg {
+            px4_bin: px4_bin.clone(),
+            cases: default_cases(cases, &args.cases),
+            controllers: studies[index].1.controllers.clone(),
+            config: args.px4_config.clone(),
+            seeds: args.px4_seeds,
+            vehicle: vehicle.clone(),
+            protocol,
+            out: flights.join("px4"),
+        },
+        index,
+    )))
 }
 
 /// The study on the paper's own files: the requested cases whose file the folder holds.

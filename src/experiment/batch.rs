@@ -11,6 +11,7 @@ use crate::traj::Trajectory;
 use super::case::Case;
 use super::crash::CrashLimits;
 use super::flight::{FlightSpec, Perturbation, FlightProtocol};
+use super::log::FlightLog;
 use super::metrics::FlightSummary;
 use super::run::fly_model;
 use super::scenario::Scenario;
@@ -61,6 +62,23 @@ pub struct FlightResult {
     pub node_times: Vec<f64>,
 }
 
+impl FlightResult {
+    /// The result of `log`, a flight of `controller` on `case` with `seed`;
+    /// `reference` (the first seed's) gives the reference path for plots.
+    pub fn of(case: Case, controller: &str, seed: u64, log: &FlightLog, reference: Option<&Trajectory>) -> Self {
+        FlightResult {
+            case,
+            controller: controller.to_string(),
+            seed,
+            summary: FlightSummary::of(log),
+            tick_times_us: log.ticks.iter().map(|t| t.timing.total.as_secs_f64() * 1e6).collect(),
+            path: log.ticks.iter().map(|t| [t.position.x, t.position.y, t.position.z]).collect(),
+            reference_path: reference.map_or_else(Vec::new, |r| r.samples().iter().map(|x| [x.p.x, x.p.y, x.p.z]).collect()),
+            node_times: log.node_times.clone(),
+        }
+    }
+}
+
 /// The seed of flight `index` of case `case_index`: distinct per case and per
 /// index, shared by every controller.
 pub fn flight_seed(case_index: usize, index: u64) -> u64 {
@@ -107,20 +125,7 @@ pub fn run_study(spec: &StudySpec, progress: &(dyn Fn(usize, usize) + Sync)) -> 
                 log.write_csv(&path).map_err(|e| format!("{}: {e}", path.display()))?;
             }
             progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-            Ok(FlightResult {
-                case,
-                controller: model.clone(),
-                seed,
-                summary: FlightSummary::of(&log),
-                tick_times_us: log.ticks.iter().map(|t| t.timing.total.as_secs_f64() * 1e6).collect(),
-                path: log.ticks.iter().map(|t| [t.position.x, t.position.y, t.position.z]).collect(),
-                reference_path: if s == 0 {
-                    trajectories[c].samples().iter().map(|x| [x.p.x, x.p.y, x.p.z]).collect()
-                } else {
-                    Vec::new()
-                },
-                node_times: log.node_times.clone(),
-            })
+            Ok(FlightResult::of(case, model, seed, &log, (s == 0).then_some(&trajectories[c])))
         })
         .collect::<Result<Vec<_>, String>>()?;
     Ok(results)

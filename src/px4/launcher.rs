@@ -23,15 +23,8 @@ impl Px4Process {
     /// Starts `px4_bin` (`<build>/bin/px4` of `make px4_sitl_default`) for
     /// `vehicle` in `workdir` (created; its previous contents are replaced).
     pub fn start(px4_bin: &Path, vehicle: &VehicleConfig, workdir: &Path) -> Result<Self, String> {
-        let build = px4_bin.parent().and_then(Path::parent).ok_or_else(|| format!("--px4-bin {}: expected <build>/bin/px4", px4_bin.display()))?;
+        let build = sitl_build(px4_bin)?;
         let romfs = build.join("etc");
-        if !px4_bin.is_file() || !romfs.join("init.d-posix/rcS").is_file() {
-            return Err(format!(
-                "--px4-bin {}: not a PX4 SITL build (expected the binary and {} beside it)",
-                px4_bin.display(),
-                romfs.join("init.d-posix/rcS").display()
-            ));
-        }
         if workdir.exists() {
             std::fs::remove_dir_all(workdir).map_err(|e| format!("{}: {e}", workdir.display()))?;
         }
@@ -75,6 +68,17 @@ impl Px4Process {
     pub fn exited(&mut self) -> Option<String> {
         self.child.try_wait().ok().flatten().map(|status| status.to_string())
     }
+}
+
+/// The build folder of `px4_bin` (`<build>/bin/px4`), checked to hold a PX4
+/// SITL build: the binary and the ROMFS start script beside it.
+pub fn sitl_build(px4_bin: &Path) -> Result<&Path, String> {
+    let build = px4_bin.parent().and_then(Path::parent).ok_or_else(|| format!("--px4-bin {}: expected <build>/bin/px4", px4_bin.display()))?;
+    let rcs = build.join("etc/init.d-posix/rcS");
+    if !px4_bin.is_file() || !rcs.is_file() {
+        return Err(format!("--px4-bin {}: not a PX4 SITL build (expected the binary and {} beside it)", px4_bin.display(), rcs.display()));
+    }
+    Ok(build)
 }
 
 impl Drop for Px4Process {
