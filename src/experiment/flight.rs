@@ -2,21 +2,19 @@
 //! trajectory in the simulator, at 100 Hz, with seeded noise and initial
 //! perturbation.
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-use crate::controller::{Nmpc, NmpcSettings, TorqueObserver, DEFAULT_TORQUE_TIME_CONSTANT_S};
-use crate::models::{Model, NREF, NROTORS};
-use crate::sim::{Faults, Simulator, ThrottleModel, VehicleConfig, VehicleState};
-use crate::traj::{FlatnessParams, Trajectory};
+use crate::controller::{NmpcSettings, DEFAULT_TORQUE_TIME_CONSTANT_S};
+use crate::models::Model;
+use crate::sim::{Faults, Simulator, VehicleConfig, VehicleState};
+use crate::traj::Trajectory;
 
+use super::control_loop::{ControlLoop, PlantTick};
 use super::crash::CrashLimits;
-use super::estimator::Estimator;
-use super::feasible_reference::FeasibleReference;
-use super::invariants::check_command;
-use super::log::{FlightLog, TickRecord};
+use super::log::FlightLog;
 
 /// The control period (s): the paper's 100 Hz.
 pub const CONTROL_DT: f64 = 0.01;
@@ -151,21 +149,6 @@ impl std::fmt::Display for FlightProtocol {
     }
 }
 
-/// The model's linear body drag `drag_x, drag_y, drag_z` in `params` (N s/m):
-/// the drag the reference's flatness uses, so that the thrust and attitude
-/// the reference asks for are the ones the controller's model predicts the
-/// reference's accelerations need.
-fn model_drag<M: Model>(params: &[f64]) -> Result<Vector3<f64>, crate::traj::TrajError> {
-    let mut drag = Vector3::zeros();
-    for (axis, name) in ["drag_x", "drag_y", "drag_z"].iter().enumerate() {
-        let i = M::PARAM_NAMES.iter().position(|n| n == name).ok_or_else(|| {
-            crate::traj::TrajError::invalid(*name, format!("model `{}` has no parameter `{name}`, expected its linear drag", M::NAME))
-        })?;
-        drag[axis] = params[i];
-    }
-    Ok(drag)
-}
-
 /// Flies `spec` with an NMPC for `M` built from `settings`; `Err` for a setup
 /// that cannot fly (bad settings or vehicle), never for what happens in flight.
 pub fn fly<M: Model>(spec: &FlightSpec, settings: &NmpcSettings) -> Result<FlightLog, String> {
@@ -180,111 +163,21 @@ pub fn fly_reporting<M: Model>(
     settings: &NmpcSettings,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<FlightLog, String> {
-    let settle_s = spec.protocol.settle_s;
-    if !(settle_s.is_finite() && (0.0..=60.0).contains(&settle_s)) {
-        return Err(format!("settle_s: found {settle_s}, expected a time in [0, 60] s"));
-    }
-    let mut nmpc = Nmpc::<M>::new(settings).map_err(|e| format!("{}: controller settings: {e}", M::NAME))?;
-    let params = nmpc.config().params.clone();
-    let node_times = settings.grid().node_times().to_vec();
-    let nodes = node_times.len();
-    let flatness = FlatnessParams::new(spec.vehicle.body.mass_kg)
-        .and_then(|f| match spec.protocol.reference_drag {
-            ReferenceDrag::Model => f.with_drag(model_drag::<M>(&params)?),
-            ReferenceDrag::VehicleBody => f.with_drag(Vector3::from(spec.vehicle.body.drag_n_s_m)),
-        })
-        .and_then(|f| match spec.protocol.reference_max_tilt_rad {
-            Some(tilt) => f.with_max_tilt(tilt),
-            None => Ok(f),
-        })
-        .map_err(|e| format!("flatness parameters: {e}"))?;
-    let windows = FeasibleReference::new(spec.trajectory, flatness);
-    let throttle_model = ThrottleModel::new(spec.vehicle);
-    let mut sim =
-        Simulator::with_faults(spec.vehicle, &spec.faults.delayed(settle_s), spec.seed, initial_state(spec)?).map_err(|e| e.to_string())?;
-    let mut estimator = Estimator::<M>::default();
-    let mut observer = match spec.protocol.torque_observer_s {
-        Some(tc) => Some(TorqueObserver::new::<M>(&params, tc).map_err(|e| format!("{}: {e}", M::NAME))?),
-        None => None,
-    };
-
-    let t0 = spec.trajectory.start_time();
-    let ticks = (spec.trajectory.duration() / CONTROL_DT).round() as usize;
-    let settle_ticks = (settle_s / CONTROL_DT).round() as usize;
-    let mut log = FlightLog::started::<M>(&spec.label, spec.seed, ticks, settle_ticks, &node_times, spec.trajectory.duration());
-    let mut x = vec![0.0; M::NX];
-    let mut reference = vec![0.0; nodes * NREF];
-    let mut thrusts = [0.0; NROTORS];
-    let rates_at = M::STATE_GROUPS
-        .iter()
-        .find(|g| g.name == "w" && g.len == 3)
-        .ok_or_else(|| format!("{}: no body-rate state group `w`", M::NAME))?
-        .start;
-    for i in 0..settle_ticks + ticks {
-        let t = (i as f64 - settle_ticks as f64) * CONTROL_DT;
-        estimator.estimate(sim.measurement(), &params, &mut x).map_err(|e| e.to_string())?;
-        if spec.protocol.state_prediction {
-            estimator.predict(&mut x, sim.measurement_time(), sim.time(), &nmpc.config().params).map_err(|e| e.to_string())?;
-        }
-        if let Some(observer) = &mut observer {
-            let torque = observer.update(sim.measurement(), sim.measurement_time()).map_err(|e| e.to_string())?;
-            nmpc.set_external_torque(torque).map_err(|e| e.to_string())?;
-        }
-        windows.window(t0 + t, &node_times, &mut reference);
-        let out = nmpc.tick(&x, &reference, if i == 0 { 0.0 } else { CONTROL_DT }).map_err(|e| e.to_string())?;
-        let [thrust, wx, wy, wz] = out.command;
-        let raw_throttle = throttle_model.throttle(thrust.max(0.0));
-        if let Err(violation) = check_command(&out.command, raw_throttle) {
-            log.invariant_violations += 1;
-            log.first_violation.get_or_insert_with(|| format!("tick {i} (t = {t:.2} s): {violation}"));
-        }
-        let throttle = raw_throttle.clamp(0.0, 1.0);
-        if throttle != raw_throttle || !raw_throttle.is_finite() {
-            log.throttle_clipped += 1;
-        }
-        let throttle = if throttle.is_finite() { throttle } else { 0.0 };
-        sim.set_command(throttle, [wx, wy, wz]).map_err(|e| format!("tick {i}: {e}"))?;
-
-        let (xs, us) = (nmpc.planned_states(), nmpc.planned_inputs());
-        estimator.applied(sim.time(), &x, &us[..M::NU], nmpc.config().stage_params(0), CONTROL_DT).map_err(|e| e.to_string())?;
-        let state = *sim.true_state();
-        let here = spec.trajectory.sample(t0 + t);
-        if i >= settle_ticks {
-            for k in 0..nodes {
-                let u = &us[k.min(nodes - 2) * M::NU..][..M::NU];
-                M::rotor_thrusts(&xs[k * M::NX..(k + 1) * M::NX], u, nmpc.config().stage_params(k), &mut thrusts)
-                    .map_err(|e| e.to_string())?;
-                log.predicted_thrusts.extend_from_slice(&thrusts);
-                log.predicted_rates.extend_from_slice(&xs[k * M::NX + rates_at..][..3]);
-            }
-            log.ticks.push(TickRecord {
-                t,
-                position: state.position,
-                attitude: Vector4::new(state.attitude.w, state.attitude.i, state.attitude.j, state.attitude.k),
-                velocity: state.velocity,
-                body_rate: state.body_rate,
-                reference_position: here.p,
-                reference_velocity: here.v,
-                command: out.command,
-                throttle,
-                rotor_thrusts: sim.rotor_thrusts(),
-                motor_outputs: sim.motor_outputs(),
-                status: out.status,
-                iterations: out.iterations,
-                timing: out.timing,
-            });
-        }
-        if let Some(crash) = spec.crash.check(&state, &here.p) {
-            log.crash = Some(crash);
+    let mut control = ControlLoop::<M>::new(spec, settings)?;
+    let mut sim = Simulator::with_faults(spec.vehicle, &spec.faults.delayed(spec.protocol.settle_s), spec.seed, initial_state(spec)?)
+        .map_err(|e| e.to_string())?;
+    let total = control.total_ticks();
+    for i in 0..total {
+        let command = control.command(i, sim.measurement(), sim.measurement_time(), sim.time())?;
+        sim.set_command(command.throttle, command.rates).map_err(|e| format!("tick {i}: {e}"))?;
+        let plant = PlantTick { truth: *sim.true_state(), rotor_thrusts: sim.rotor_thrusts(), motor_outputs: sim.motor_outputs() };
+        if control.record(i, &command, &plant)?.is_some() {
             break;
         }
         sim.advance(CONTROL_DT).map_err(|e| format!("tick {i}: {e}"))?;
-        progress(i + 1, settle_ticks + ticks);
+        progress(i + 1, total);
     }
-    log.stats = *nmpc.stats();
-    log.open_loop_estimate_ticks = estimator.open_loop_ticks();
-    log.predicted_estimate_ticks = estimator.predicted_ticks();
-    Ok(log)
+    Ok(control.finish())
 }
 
 /// Hover at the reference's first position and heading, offset by the seeded perturbation.

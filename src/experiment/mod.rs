@@ -5,6 +5,7 @@
 mod batch;
 mod ablation;
 mod case;
+mod control_loop;
 mod config_file;
 mod crash;
 mod drag_fit;
@@ -28,6 +29,7 @@ mod tune;
 mod tuning;
 
 pub use case::{Case, Method, SHAPES, THRUST_LIMITS};
+pub use control_loop::{ControlLoop, PlantTick, TickCommand};
 pub use crash::{Crash, CrashLimits};
 pub use drag_fit::{drag_samples, fit_linear_drag, DragFit, DragSample};
 pub use flight::{fly, FlightProtocol, ReferenceDrag, FlightSpec, Perturbation, CONTROL_DT, DEFAULT_REFERENCE_MAX_TILT_DEG, DEFAULT_SETTLE_S};

@@ -19,13 +19,11 @@ use std::time::Instant;
 
 use mavlink::dialects::common::MavMessage;
 use mavlink::MavHeader;
-use nalgebra::{Vector3, Vector4};
 
-use crate::controller::{Nmpc, NmpcSettings, TorqueObserver};
-use crate::experiment::{Estimator, FeasibleReference, FlightLog, FlightSpec, TickRecord, CONTROL_DT};
-use crate::models::{Model, NREF, NROTORS};
-use crate::sim::{ThrottleModel, VehicleState};
-use crate::traj::FlatnessParams;
+use crate::controller::NmpcSettings;
+use crate::experiment::{ControlLoop, FlightLog, FlightSpec, PlantTick, CONTROL_DT};
+use crate::models::Model;
+use crate::sim::VehicleState;
 
 use super::config::SitlConfig;
 use super::link::Link;
@@ -72,10 +70,15 @@ pub struct Px4Flight {
     pub armed_at_s: f64,
     /// Ticks the bridge missed.
     pub missed_ticks: u64,
+    /// Age of PX4's state (EKF2's sample time to the tick) at every flying tick (s).
+    pub state_ages_s: Vec<f64>,
 }
 
 /// Longest wall-time wait for PX4's state stream to catch up with the plant at a tick.
 const FRESH_STATE_WAIT: std::time::Duration = std::time::Duration::from_millis(200);
+/// Wall time without a message from PX4 after which its stream has sent all it
+/// will send before the plant steps on (a waiting tick stops waiting).
+const STREAM_QUIET: std::time::Duration = std::time::Duration::from_millis(20);
 /// Plant time allowed from start until PX4 is armed in OFFBOARD (EKF2 needs
 /// about 10 s of GPS before it sets its origin).
 const ARMING_TIMEOUT_S: f64 = 90.0;
@@ -83,41 +86,13 @@ const ARMING_TIMEOUT_S: f64 = 90.0;
 /// Flies `spec` through PX4 with an NMPC for `M` from `settings`.
 pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &SitlConfig, links: &mut Px4Links) -> Result<Px4Flight, String> {
     let vehicle = spec.vehicle;
-    let mut nmpc = Nmpc::<M>::new(settings).map_err(|e| format!("{}: controller settings: {e}", M::NAME))?;
-    let params = nmpc.config().params.clone();
-    let node_times = settings.grid().node_times().to_vec();
-    let nodes = node_times.len();
-    let flatness = FlatnessParams::new(vehicle.body.mass_kg)
-        .and_then(|f| f.with_drag(Vector3::from(vehicle.body.drag_n_s_m)))
-        .and_then(|f| match spec.protocol.reference_max_tilt_rad {
-            Some(tilt) => f.with_max_tilt(tilt),
-            None => Ok(f),
-        })
-        .map_err(|e| format!("flatness parameters: {e}"))?;
-    let windows = FeasibleReference::new(spec.trajectory, flatness);
-    let throttle_model = ThrottleModel::new(vehicle);
-    let t0 = spec.trajectory.start_time();
-    let start = spec.trajectory.sample(t0);
+    let mut control = ControlLoop::<M>::new(spec, settings)?;
+    let start = spec.trajectory.sample(spec.trajectory.start_time());
     let pad = VehicleState::hover(vehicle, start.p, start.heading);
     let mut plant = super::SitlPlant::new(vehicle, sitl, pad, spec.seed)?;
     let mut bridge = OffboardBridge::new(sitl.offboard, VehicleState::hover_throttle(vehicle), start.p)?;
-    let mut estimator = Estimator::<M>::default();
-    let mut observer = match spec.protocol.torque_observer_s {
-        Some(tc) => Some(TorqueObserver::new::<M>(&params, tc).map_err(|e| format!("{}: {e}", M::NAME))?),
-        None => None,
-    };
-    let settle_ticks = (spec.protocol.settle_s / CONTROL_DT).round() as usize;
-    let ticks = (spec.trajectory.duration() / CONTROL_DT).round() as usize;
-    let mut log = FlightLog::started::<M>(&spec.label, spec.seed, ticks, settle_ticks, &node_times, spec.trajectory.duration());
-    let mut x = vec![0.0; M::NX];
-    let mut reference = vec![0.0; nodes * NREF];
-    let mut thrusts = [0.0; NROTORS];
-    let rates_at = M::STATE_GROUPS
-        .iter()
-        .find(|g| g.name == "w" && g.len == 3)
-        .ok_or_else(|| format!("{}: no body-rate state group `w`", M::NAME))?
-        .start;
     let mut target = (1u8, 1u8);
+    let mut state_ages_s = Vec::new();
     let mut next_tick_s = 0.0;
     let mut flying_ticks = 0usize;
     let mut armed_at_s = f64::NAN;
@@ -145,15 +120,21 @@ pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &Sitl
         next_tick_s += CONTROL_DT;
         // PX4's MAVLink thread streams on PX4's (the plant's) clock but is not
         // part of its lockstep: on a loaded machine it falls behind in wall
-        // time. Wait for it (at most FRESH_STATE_WAIT) so the tick reads the
-        // state PX4 has published by now, as it would in real time.
+        // time. Wait for it so the tick reads the state PX4 has published by
+        // now, as it would in real time, while it is still sending: once it
+        // is quiet for STREAM_QUIET it has sent what it had for this step
+        // (its sleeps run on PX4's clock, which waits for the plant), and the
+        // tick takes the state it has, older, carried to now by the estimator.
         let fresh_after_s = now_s - 1.5 / sitl.offboard.state_rate_hz;
         let waiting_since = Instant::now();
+        let mut last_message = Instant::now();
         while matches!(bridge.phase(), Phase::EnteringOffboard | Phase::Arming | Phase::Flying | Phase::Holding)
             && bridge.state().is_some_and(|s| (s.sample_us as f64) * 1e-6 < fresh_after_s)
             && waiting_since.elapsed() < FRESH_STATE_WAIT
+            && last_message.elapsed() < STREAM_QUIET
         {
             if let Some((header, message)) = links.offboard.recv_timeout(std::time::Duration::from_millis(5))? {
+                last_message = Instant::now();
                 record(&mut links.recorder, &mut thinning, links.record_until_s, (f64::NAN, f64::NAN), now_s, Channel::Offboard, true, &header, &message)?;
                 bridge.receive(now_s, &incoming(&message));
             }
@@ -163,64 +144,19 @@ pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &Sitl
                 armed_at_s = now_s;
             }
             let Some(state) = bridge.state().copied() else { return Err("flying without a state".into()) };
-            let measurement = state.measurement();
-            estimator.estimate(&measurement, &params, &mut x).map_err(|e| e.to_string())?;
-            let sample_s = state.sample_us as f64 * 1e-6;
-            if spec.protocol.state_prediction {
-                estimator.predict(&mut x, sample_s, now_s, &params).map_err(|e| e.to_string())?;
-            }
-            if let Some(observer) = &mut observer {
-                let torque = observer.update(&measurement, sample_s).map_err(|e| e.to_string())?;
-                nmpc.set_external_torque(torque).map_err(|e| e.to_string())?;
-            }
             let i = flying_ticks;
-            let t = (i as f64 - settle_ticks as f64) * CONTROL_DT;
-            windows.window(t0 + t.max(0.0), &node_times, &mut reference);
-            let started = Instant::now();
-            let out = nmpc.tick(&x, &reference, if i == 0 { 0.0 } else { CONTROL_DT }).map_err(|e| e.to_string())?;
-            let solve_s = started.elapsed().as_secs_f64();
-            let [thrust, wx, wy, wz] = out.command;
-            let raw_throttle = throttle_model.throttle(thrust.max(0.0));
-            let throttle = if raw_throttle.is_finite() { raw_throttle.clamp(0.0, 1.0) } else { 0.0 };
-            log.throttle_clipped += u64::from(throttle != raw_throttle);
-            let us = nmpc.planned_inputs();
-            estimator.applied(now_s, &x, &us[..M::NU], nmpc.config().stage_params(0), CONTROL_DT).map_err(|e| e.to_string())?;
-            let truth = *plant.state();
-            let here = spec.trajectory.sample(t0 + t.max(0.0));
-            if i >= settle_ticks {
-                let xs = nmpc.planned_states();
-                for k in 0..nodes {
-                    let u = &us[k.min(nodes - 2) * M::NU..][..M::NU];
-                    M::rotor_thrusts(&xs[k * M::NX..(k + 1) * M::NX], u, nmpc.config().stage_params(k), &mut thrusts).map_err(|e| e.to_string())?;
-                    log.predicted_thrusts.extend_from_slice(&thrusts);
-                    log.predicted_rates.extend_from_slice(&xs[k * M::NX + rates_at..][..3]);
-                }
-                log.ticks.push(TickRecord {
-                    t,
-                    position: truth.position,
-                    attitude: Vector4::new(truth.attitude.w, truth.attitude.i, truth.attitude.j, truth.attitude.k),
-                    velocity: truth.velocity,
-                    body_rate: truth.body_rate,
-                    reference_position: here.p,
-                    reference_velocity: here.v,
-                    command: out.command,
-                    throttle,
-                    rotor_thrusts: plant.rotor_thrusts(),
-                    motor_outputs: links.simulator.motor_outputs(),
-                    status: out.status,
-                    iterations: out.iterations,
-                    timing: out.timing,
-                });
-            }
-            if let Some(crash) = spec.crash.check(&truth, &here.p) {
-                log.crash = Some(crash);
+            let sample_s = state.sample_us as f64 * 1e-6;
+            state_ages_s.push(now_s - sample_s);
+            let command = control.command(i, &state.measurement(), sample_s, now_s)?;
+            let truth = PlantTick { truth: *plant.state(), rotor_thrusts: plant.rotor_thrusts(), motor_outputs: links.simulator.motor_outputs() };
+            if control.record(i, &command, &truth)?.is_some() {
                 break;
             }
             flying_ticks += 1;
-            if flying_ticks >= settle_ticks + ticks {
+            if flying_ticks >= control.total_ticks() {
                 break;
             }
-            Some(((throttle, [wx, wy, wz]), solve_s))
+            Some(((command.throttle, command.rates), command.solve_s))
         } else {
             None
         };
@@ -255,13 +191,10 @@ pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &Sitl
             _ => {}
         }
     }
-    log.stats = *nmpc.stats();
-    log.open_loop_estimate_ticks = estimator.open_loop_ticks();
-    log.predicted_estimate_ticks = estimator.predicted_ticks();
     if let Some(recorder) = &mut links.recorder {
         recorder.flush()?;
     }
-    Ok(Px4Flight { log, events: bridge.events().to_vec(), armed_at_s, missed_ticks: bridge.missed_ticks() })
+    Ok(Px4Flight { log: control.finish(), events: bridge.events().to_vec(), armed_at_s, missed_ticks: bridge.missed_ticks(), state_ages_s })
 }
 
 /// What of the traffic goes into a recording (see [`Px4Links::recorder`]):
