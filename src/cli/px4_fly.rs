@@ -11,9 +11,10 @@ use super::protocol_args::ProtocolArgs;
 use super::{study_inputs, CliError};
 use crate::controller::NmpcSettings;
 use crate::experiment::plots::{plot_flight_error, plot_paths, ErrorSeries, FlownPath};
-use crate::experiment::{case_trajectory, Case, CrashLimits, FlightOutcome, FlightSpec, FlightSummary, Perturbation, TrajectorySource, Tuning};
+use crate::experiment::{case_trajectory, percentile, Case, CrashLimits, FlightOutcome, FlightSpec, FlightSummary, Perturbation, TrajectorySource, Tuning};
 use crate::models::{visit_model, Model, ModelVisitor, MODEL_NAMES};
 use crate::px4::recording::Recorder;
+use crate::px4::cosim::DRILL_TAIL_S;
 use crate::px4::{fly_px4, Link, Px4Flight, Px4Links, Px4Process, SimEndpoint, SitlConfig};
 use crate::sim::{Faults, VehicleConfig};
 use crate::traj::{read_trajectory, Trajectory};
@@ -145,6 +146,21 @@ pub fn fly_through_px4(
     Ok((flight, process.as_ref().map(|p| p.log_path().to_path_buf())))
 }
 
+/// What a link-loss drill did, in place of a tracking outcome (the run ends
+/// [`DRILL_TAIL_S`] after the drop, so it is no tracking result): when the
+/// bridge's messages stopped, how the flight ended and what PX4 did meanwhile.
+fn drill_outcome(after_s: f64, flight: &Px4Flight, last_tick_t: Option<f64>) -> String {
+    let dropped_at = flight.armed_at_s + after_s;
+    let crash = flight.log.crash.as_ref().map_or(String::new(), |c| format!("; the vehicle crashed: {c}"));
+    let px4: Vec<String> =
+        flight.events.iter().filter(|(t, _)| *t >= dropped_at).map(|(t, e)| format!("{:.2} s after the drop: {e}", t - dropped_at)).collect();
+    format!(
+        "outcome         link-loss drill (not scored): the bridge's messages stopped reaching PX4 at {dropped_at:.2} s of plant time          ({after_s} s after arming) and the run ended {DRILL_TAIL_S} s later{}{crash}; {}",
+        last_tick_t.map_or(String::new(), |t| format!(", {t:.2} s into the trajectory")),
+        if px4.is_empty() { "the bridge saw no change from PX4 (its failsafe is PX4's to report)".to_string() } else { px4.join("; ") }
+    )
+}
+
 /// Runs `lolnmpc px4-fly`.
 pub fn run(args: Px4FlyArgs) -> Result<(), CliError> {
     let vehicle = study_inputs::vehicle(&args.vehicle)?;
@@ -194,13 +210,24 @@ pub fn run(args: Px4FlyArgs) -> Result<(), CliError> {
     println!("trajectory {label}: {:.2} s, through PX4 v1.13 SITL (EKF2, rate controller, mixer)", log.reference_duration);
     println!("protocol        {protocol}");
     println!("armed in OFFBOARD at t = {:.2} s of plant time", flight.armed_at_s);
-    println!("outcome         {}", summary.outcome);
-    if summary.outcome.has_tracking_result() {
-        println!("rmse position   {:.4} m", summary.rmse_position_m);
+    match args.drop_link_after_s {
+        Some(after) => println!("{}", drill_outcome(after, &flight, log.ticks.last().map(|t| t.t))),
+        None => {
+            println!("outcome         {}", summary.outcome);
+            if summary.outcome.has_tracking_result() {
+                println!("rmse position   {:.4} m", summary.rmse_position_m);
+            }
+        }
     }
     println!("max speed       {:.2} m/s", summary.max_speed_m_s);
     println!("crashed         {}", summary.crash.as_deref().unwrap_or("no"));
     println!("missed ticks    {}", flight.missed_ticks);
+    let mut ages = flight.state_ages_s.clone();
+    ages.sort_by(f64::total_cmp);
+    if !ages.is_empty() {
+        let ms = |q: f64| 1e3 * percentile(&ages, q);
+        println!("state age (ms)  median {:.1}  p95 {:.1}  max {:.1} (PX4's ODOMETRY sample to the tick)", ms(0.5), ms(0.95), ms(1.0));
+    }
     println!("tick time (us)  median {:.0}  p99 {:.0}  max {:.0}", summary.tick_time.median_us, summary.tick_time.p99_us, summary.tick_time.max_us);
     for (t, event) in &flight.events {
         println!("bridge event    {t:.2} s: {event}");
