@@ -58,6 +58,8 @@ pub struct ControlLoop<'a, M: Model> {
     throttle_model: ThrottleModel,
     node_times: Vec<f64>,
     x: Vec<f64>,
+    /// The input of the last command that reached the vehicle (NU; empty before the first).
+    last_sent: Vec<f64>,
     reference: Vec<f64>,
     thrusts: [f64; NROTORS],
     rates_at: usize,
@@ -110,6 +112,7 @@ impl<'a, M: Model> ControlLoop<'a, M> {
             reference: vec![0.0; node_times.len() * NREF],
             node_times,
             x: vec![0.0; M::NX],
+            last_sent: Vec::with_capacity(M::NU),
             thrusts: [0.0; NROTORS],
             rates_at,
             t0: spec.trajectory.start_time(),
@@ -132,6 +135,7 @@ impl<'a, M: Model> ControlLoop<'a, M> {
     /// Tick `i` at plant time `now_s` on `measurement`, sampled at `sample_s`:
     /// the estimate, the observer, the reference window, the RTI tick and the
     /// throttle; the command's invariants and throttle clipping go into the log.
+    /// [`ControlLoop::applied`] must follow, once the command was or was not sent.
     pub fn command(&mut self, i: usize, measurement: &[f64; NMEAS], sample_s: f64, now_s: f64) -> Result<TickCommand, String> {
         let t = self.tick_time(i);
         self.estimator.estimate(measurement, &self.params, &mut self.x).map_err(|e| e.to_string())?;
@@ -157,11 +161,23 @@ impl<'a, M: Model> ControlLoop<'a, M> {
             self.log.throttle_clipped += 1;
         }
         let throttle = if throttle.is_finite() { throttle } else { 0.0 };
-        let us = self.nmpc.planned_inputs();
-        self.estimator
-            .applied(now_s, &self.x, &us[..M::NU], self.nmpc.config().stage_params(0), CONTROL_DT)
-            .map_err(|e| e.to_string())?;
         Ok(TickCommand { out, throttle, rates: [wx, wy, wz], solve_s })
+    }
+
+    /// Tells the estimator what the last [`ControlLoop::command`] (at `now_s`)
+    /// left applied: its own input when `sent`; when the tick's command never
+    /// reached the vehicle (a missed deadline: PX4 keeps its last setpoint),
+    /// the last input that was sent, so that the open-loop estimates of the
+    /// low-level states follow what the vehicle flies.
+    pub fn applied(&mut self, now_s: f64, sent: bool) -> Result<(), String> {
+        let planned = &self.nmpc.planned_inputs()[..M::NU];
+        if sent || self.last_sent.is_empty() {
+            self.last_sent.clear();
+            self.last_sent.extend_from_slice(planned);
+        }
+        self.estimator
+            .applied(now_s, &self.x, &self.last_sent, self.nmpc.config().stage_params(0), CONTROL_DT)
+            .map_err(|e| e.to_string())
     }
 
     /// Logs tick `i` (from the trajectory's start on: the plan's rotor thrusts

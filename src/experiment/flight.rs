@@ -170,6 +170,7 @@ pub fn fly_reporting<M: Model>(
     for i in 0..total {
         let command = control.command(i, sim.measurement(), sim.measurement_time(), sim.time())?;
         sim.set_command(command.throttle, command.rates).map_err(|e| format!("tick {i}: {e}"))?;
+        control.applied(sim.time(), true)?;
         let plant = PlantTick { truth: *sim.true_state(), rotor_thrusts: sim.rotor_thrusts(), motor_outputs: sim.motor_outputs() };
         if control.record(i, &command, &plant)?.is_some() {
             break;

@@ -29,7 +29,7 @@ use super::config::SitlConfig;
 use super::link::Link;
 use super::messages::{incoming, outgoing};
 use super::sim_endpoint::SimEndpoint;
-use super::offboard::{OffboardBridge, Phase};
+use super::offboard::{OffboardBridge, Outgoing, Phase};
 use super::recording::{Channel, Recorder};
 
 /// The two links to a running PX4 SITL and an optional recording of them.
@@ -161,6 +161,9 @@ pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &Sitl
             None
         };
         let requests = bridge.tick(now_s, command.map(|(c, _)| c), command.map_or(0.0, |(_, s)| s));
+        if command.is_some() {
+            control.applied(now_s, requests.iter().any(|r| matches!(r, Outgoing::Rates { .. })))?;
+        }
         let dropped_at = links.drop_link_after_s.map(|after| armed_at_s + after);
         if dropped_at.is_some_and(|at| now_s >= at + DRILL_TAIL_S) {
             break;
