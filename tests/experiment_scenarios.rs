@@ -61,7 +61,8 @@ fn every_scenario_flies_without_invariant_violations() {
             match (scenario, model) {
                 // Telemetry lost from 1 s after the trajectory's start on: every later tick estimates r.
                 (Scenario::RpmLost, "lol") => assert!(open_loop >= 900, "{what}: {open_loop}"),
-                (Scenario::IntegratorUnpublished, "lol") => {
+                // Neither the integrator nor (from the start) the RPM: every tick estimates both.
+                (Scenario::IntegratorUnpublished | Scenario::Px4Mavlink, "lol") => {
                     assert_eq!(open_loop, log.settle_ticks + log.ticks.len() as u64, "{what}")
                 }
                 _ => assert_eq!(open_loop, 0, "{what}"),
@@ -187,7 +188,7 @@ fn scenario_names_round_trip_and_unknown_names_are_listed() {
     assert_eq!(
         Scenario::from_name("windy").unwrap_err(),
         "unknown scenario `windy`: expected one of nominal, mass_plus_20, mass_minus_10, motor_85, cog_offset_2cm, \
-         gusts_5ms, latency_30ms, dropouts_100ms, rpm_lost, integrator_unpublished, nan_estimate, sensing_noise"
+         gusts_5ms, latency_30ms, dropouts_100ms, rpm_lost, integrator_unpublished, nan_estimate, sensing_noise, px4_mavlink"
     );
 }
 

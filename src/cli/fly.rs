@@ -42,7 +42,7 @@ pub struct FlyArgs {
     pub overrides: Vec<String>,
     /// Fault scenario (`lolnmpc robustness --list` describes them): nominal,
     /// mass_plus_20, mass_minus_10, motor_85, cog_offset_2cm, gusts_5ms,
-    /// latency_30ms, dropouts_100ms, rpm_lost, integrator_unpublished, nan_estimate, sensing_noise.
+    /// latency_30ms, dropouts_100ms, rpm_lost, integrator_unpublished, nan_estimate, sensing_noise, px4_mavlink.
     #[arg(long, default_value = "nominal")]
     pub scenario: String,
     /// Folder for the flight log (CSV) and its figures (`<log>_path.png`, `<log>_error.png`).

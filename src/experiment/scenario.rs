@@ -36,11 +36,13 @@ pub enum Scenario {
     NanEstimate,
     /// Gaussian noise on every state and telemetry channel.
     SensingNoise,
+    /// What PX4 v1.13 sends over MAVLink: neither ESC RPM nor the rate integrator.
+    Px4Mavlink,
 }
 
 impl Scenario {
     /// Every scenario, nominal first.
-    pub const ALL: [Scenario; 12] = [
+    pub const ALL: [Scenario; 13] = [
         Scenario::Nominal,
         Scenario::MassPlus20,
         Scenario::MassMinus10,
@@ -53,6 +55,7 @@ impl Scenario {
         Scenario::IntegratorUnpublished,
         Scenario::NanEstimate,
         Scenario::SensingNoise,
+        Scenario::Px4Mavlink,
     ];
 
     /// The scenario's name on the command line and in reports.
@@ -70,6 +73,7 @@ impl Scenario {
             Scenario::IntegratorUnpublished => "integrator_unpublished",
             Scenario::NanEstimate => "nan_estimate",
             Scenario::SensingNoise => "sensing_noise",
+            Scenario::Px4Mavlink => "px4_mavlink",
         }
     }
 
@@ -88,6 +92,7 @@ impl Scenario {
             Scenario::IntegratorUnpublished => "PX4's rate integrator is never published (reads NaN); lol starts its z at 0 and estimates it open loop",
             Scenario::NanEstimate => "three state samples, at seeded times in [1, 10) s, have NaN position and velocity",
             Scenario::SensingNoise => "seeded Gaussian noise (std) on every sample: position 1 cm, attitude 0.005 rad, velocity 3 cm/s, body rates 0.02 rad/s, normalised rotor speed 0.01 (a motion-capture-fused PX4 estimate)",
+            Scenario::Px4Mavlink => "what PX4 v1.13 sends over MAVLink: no ESC RPM and no rate integrator from the start; models with rotor states estimate them open loop, lol its z too",
         }
     }
 
@@ -134,6 +139,10 @@ impl Scenario {
             }
             Scenario::RpmLost => faults.rpm_lost_from_s = Some(1.0),
             Scenario::IntegratorUnpublished => faults.integrator_published = false,
+            Scenario::Px4Mavlink => {
+                faults.rpm_lost_from_s = Some(0.0);
+                faults.integrator_published = false;
+            }
             Scenario::NanEstimate => faults.nan_sample_times_s = (0..3).map(|_| rng.gen_range(1.0..10.0)).collect(),
             Scenario::SensingNoise => {
                 let sensing = &mut vehicle.sensing;
