@@ -54,6 +54,12 @@ enum Command {
     /// Exit status as for `fly`: 0 tracked, 2 error, 3 crashed or no tracking result.
     #[cfg(feature = "px4")]
     Px4Fly(cli::px4_fly::Px4FlyArgs),
+    /// Fly a PX4 v1.13 vehicle (or SITL in real time) with the NMPC over MAVLink, in real time;
+    /// arms only with `--arm`.
+    ///
+    /// Exit status: 0 when the trajectory was flown to its end, 2 otherwise (the cause printed).
+    #[cfg(feature = "px4")]
+    Px4Offboard(cli::px4_offboard::Px4OffboardArgs),
 }
 
 fn main() -> ExitCode {
@@ -74,6 +80,8 @@ fn main() -> ExitCode {
         Command::Sim(args) => cli::px4_sim::run(args),
         #[cfg(feature = "px4")]
         Command::Px4Fly(args) => cli::px4_fly::run(args),
+        #[cfg(feature = "px4")]
+        Command::Px4Offboard(args) => cli::px4_offboard::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

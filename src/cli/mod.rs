@@ -17,6 +17,8 @@ pub mod px4_fly;
 #[cfg(feature = "px4")]
 pub mod paper_px4;
 #[cfg(feature = "px4")]
+pub mod px4_offboard;
+#[cfg(feature = "px4")]
 pub mod px4_sim;
 pub mod ranges;
 pub mod robustness;

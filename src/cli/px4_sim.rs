@@ -32,6 +32,10 @@ pub struct SimArgs {
     /// Stop after this much plant time (s); default: until PX4 closes the link.
     #[arg(long)]
     pub duration_s: Option<f64>,
+    /// Run the plant in real time (each IMU step waits for the wall clock), for a controller
+    /// that flies PX4 on the wall clock (`lolnmpc px4-offboard`); otherwise as fast as PX4 answers.
+    #[arg(long)]
+    pub real_time: bool,
 }
 
 /// Runs `lolnmpc sim --px4`.
@@ -47,7 +51,14 @@ pub fn run(args: SimArgs) -> Result<(), CliError> {
     let mut endpoint = SimEndpoint::new(Link::open(&args.px4)?);
     println!("PX4 connected; serving HIL_SENSOR at {} Hz, HIL_GPS at {} Hz", sitl.imu.rate_hz, sitl.gps.rate_hz);
     let mut next_report = 1.0;
+    let clock = std::time::Instant::now();
     loop {
+        if args.real_time {
+            let ahead = plant.time() - clock.elapsed().as_secs_f64();
+            if ahead > 0.0 {
+                std::thread::sleep(std::time::Duration::from_secs_f64(ahead));
+            }
+        }
         if let Err(error) = endpoint.exchange(&mut plant, &sitl, &mut |_, _, _| Ok(())) {
             println!("stopped at t = {:.3} s: {error}", plant.time());
             return Ok(());

@@ -1,6 +1,7 @@
 //! PX4 itself, over MAVLink (feature `px4`): the offboard bridge that flies a
 //! PX4 vehicle with the RTI tick, our plant as PX4 SITL's simulator, and both
-//! together in lockstep (`lolnmpc px4-fly`).
+//! together in lockstep (`lolnmpc px4-fly`), and the bridge in real time on a
+//! real link (`lolnmpc px4-offboard`).
 //!
 //! MAVLink comes from the `mavlink` crate (rust-mavlink, `common` dialect);
 //! [`messages`] is the only file that builds or reads a message and
@@ -17,6 +18,7 @@ pub mod link;
 pub mod messages;
 pub mod offboard;
 pub mod px4_state;
+pub mod realtime;
 pub mod recording;
 pub mod sim_endpoint;
 pub mod sitl_plant;

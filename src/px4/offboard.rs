@@ -126,6 +126,7 @@ pub struct OffboardBridge {
     missed_in_row: u32,
     missed_total: u64,
     hold_since_s: f64,
+    arming_allowed: bool,
     events: Vec<(f64, String)>,
 }
 
@@ -153,8 +154,25 @@ impl OffboardBridge {
             missed_in_row: 0,
             missed_total: 0,
             hold_since_s: 0.0,
+            arming_allowed: true,
             events: Vec::new(),
         })
+    }
+
+    /// The bridge without arming: it checks the link, PX4's state and the
+    /// setpoint stream, then stops before asking for OFFBOARD.
+    pub fn without_arming(mut self) -> Self {
+        self.arming_allowed = false;
+        self
+    }
+
+    /// Ends a flight for `reason`: hold (level, hover throttle) for
+    /// `hold_s`, then land, as the fallback does.
+    pub fn end(&mut self, now_s: f64, reason: String) {
+        if self.phase == Phase::Flying {
+            self.fail(now_s, Phase::Holding, format!("hold: {reason}"));
+            self.hold_since_s = now_s;
+        }
     }
 
     /// Takes in one message from PX4 received at `now_s`.
@@ -224,7 +242,15 @@ impl OffboardBridge {
                 out.push(self.hold_setpoint());
                 self.setpoints_sent += 1;
                 if self.setpoints_sent >= self.config.setpoints_before_offboard {
-                    self.phase = Phase::EnteringOffboard;
+                    if self.arming_allowed {
+                        self.phase = Phase::EnteringOffboard;
+                    } else {
+                        let cause = match self.unusable_state(now_s) {
+                            Some(reason) => format!("refusing to arm: {reason}"),
+                            None => "not arming: `--arm` not given (the link, PX4's state and the setpoint stream are checked)".to_string(),
+                        };
+                        self.fail(now_s, Phase::Stopped, cause);
+                    }
                 }
             }
             Phase::EnteringOffboard => {
