@@ -3,9 +3,10 @@
 //! `pmm_fig8_slanted_drag_3.5g`, a thrust vector pointing down), flown closed
 //! loop in the simulator by both controllers under the default protocol (its
 //! reference tilt limit). Neither crashes (without the limit standard flips,
-//! 122 deg), lol stays below 90 deg of tilt (standard overshoots to 96 deg:
-//! the 90 deg goal is met by lol only), and both are back within
-//! `RECOVERED_ERROR_M` of the track `RECOVERY_S` after the stretch. The
+//! 122 deg), both stay below 90 deg of tilt (without the models' tilt
+//! residual standard overshot the reference to 97 deg, lol to 89.9 deg), and
+//! both are back within `RECOVERED_ERROR_M` of the track `RECOVERY_S` after
+//! the stretch. The
 //! reference windows obey the rigid-body dynamics across the stretch, and a
 //! feasible trajectory's windows are its flat references exactly.
 #![cfg(feature = "cli")]
@@ -25,6 +26,8 @@ const RECOVERY_S: f64 = 1.5;
 /// How long (s) it must then stay there: the window ends before the
 /// trajectory's own end, where the reference stops.
 const HOLD_S: f64 = 1.0;
+/// The tilt (deg) both controllers stay below: past it no thrust holds the height.
+const UPRIGHT_DEG: f64 = 90.0;
 /// The infeasible stretch (s): a_z = -35 m/s^2.
 const STRETCH: (f64, f64) = (4.7, 4.9);
 
@@ -174,8 +177,7 @@ fn both_controllers_lag_the_stretch_without_flipping_and_recover() {
         let recovered = STRETCH.1 + RECOVERY_S..=STRETCH.1 + RECOVERY_S + HOLD_S;
         let after = log.ticks.iter().filter(|t| recovered.contains(&t.t)).map(error).fold(0.0, f64::max);
         println!("{model}: max tilt {max_tilt:.1} deg, peak error {peak:.3} m, error from {RECOVERY_S} s after the stretch {after:.3} m");
-        let tilt_limit = if model == "lol" { 90.0 } else { CrashLimits::default().max_tilt_rad.to_degrees() };
-        assert!(max_tilt < tilt_limit, "{model}: tilt {max_tilt:.1} deg, below {tilt_limit} expected");
+        assert!(max_tilt < UPRIGHT_DEG, "{model}: tilt {max_tilt:.1} deg, below {UPRIGHT_DEG} expected");
         assert!(log.ticks.last().unwrap().t > 7.9, "{model}: the flight ended early");
         assert!(after < RECOVERED_ERROR_M, "{model}: error {after:.3} m, at most {RECOVERED_ERROR_M} m expected");
     }

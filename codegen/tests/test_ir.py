@@ -41,9 +41,11 @@ def test_dims_match_the_name_lists(documents):
 
 
 def test_the_paper_dimensions(documents):
+    # The paper's, plus the tilt residual (stage and terminal) and its three
+    # parameters, max_tilt, tilt_margin and tilt_lookahead (rigid_body.py).
     contract = {"nref": 17, "nmeas": 20, "ncmd": 4, "nrotors": 4}
-    assert documents["standard"]["dims"] == {"nx": 13, "nu": 4, "np": 16, "ny": 16, "nye": 12, "nh": 0, **contract}
-    assert documents["lol"]["dims"] == {"nx": 20, "nu": 4, "np": 31, "ny": 23, "nye": 19, "nh": 4, **contract}
+    assert documents["standard"]["dims"] == {"nx": 13, "nu": 4, "np": 19, "ny": 17, "nye": 13, "nh": 0, **contract}
+    assert documents["lol"]["dims"] == {"nx": 20, "nu": 4, "np": 34, "ny": 24, "nye": 20, "nh": 4, **contract}
 
 
 def test_the_contract_maps_follow_the_models_equations(documents):

@@ -48,6 +48,11 @@ const RANGES: &[(&str, f64, f64, &str)] = &[
     ("kd_", 0.0, 1.0, "1/(rad/s^2)"),
     // PX4 torque into the model's rotor speeds: ~0.6-0.9 for the paper's vehicle.
     ("torque_gain_", 0.01, 100.0, "1"),
+    // The tilt residual's limit: upright (0) to inverted (pi).
+    ("max_tilt", 0.0, std::f64::consts::PI, "rad"),
+    ("tilt_margin", 0.0, std::f64::consts::PI, "rad"),
+    // How far ahead the tilt residual looks: none to a second.
+    ("tilt_lookahead", 0.0, 1.0, "s"),
 ];
 
 /// The physical range of parameter `name`, if it is a known parameter.

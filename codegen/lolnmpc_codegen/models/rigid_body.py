@@ -4,6 +4,8 @@ measurement and command layouts and the hover reference, declared once over
 ``declare.ModelBuilder``. A model adds its own states, inputs, parameters,
 residuals and maps."""
 
+import math
+
 import casadi as ca
 
 from .. import quaternion
@@ -36,6 +38,9 @@ RIGID_BODY_PARAMETERS = (
     Parameter("dist_torque_x", "N m", 0.0, "external body torque about body x (a disturbance estimate, updated per tick)"),
     Parameter("dist_torque_y", "N m", 0.0, "external body torque about body y (a disturbance estimate, updated per tick)"),
     Parameter("dist_torque_z", "N m", 0.0, "external body torque about body z (a disturbance estimate, updated per tick)"),
+    Parameter("max_tilt", "rad", 1.4835, "largest tilt (body z from world up) the tilt residual leaves free, 85 deg (more where the reference tilts more)"),
+    Parameter("tilt_margin", "rad", 0.0873, "largest tilt beyond the reference's the tilt residual leaves free where the reference exceeds max_tilt (5 deg)"),
+    Parameter("tilt_lookahead", "s", 0.2, "how far ahead (s) the tilt residual extrapolates a roll toward more tilt at the current body rates"),
 )
 
 F_MAX = 17.0
@@ -57,6 +62,10 @@ TRACKING_WEIGHTS = {
     "w": (2.0, 2.0, 2.0),
 }
 """The paper's state weights (PARAMETERS.md section 3), shared by every model."""
+
+TILT_WEIGHT = 10000.0
+"""Weight on the tilt residual (the upright component of body z below what the
+limit or the reference allows); zero wherever the limit holds."""
 
 ROTOR_THRUST_WEIGHT = 0.2
 """Weight on each rotor thrust residual (N), the paper's motor thrust weight."""
@@ -131,6 +140,41 @@ class RigidBodyBuilder(ModelBuilder):
         }
         for name in ("p", "att", "v", "w"):
             self.residual(name, errors[name], TRACKING_WEIGHTS[name], XYZ, terminal=True)
+        self.residual("tilt", self.tilt_excess(), TILT_WEIGHT, terminal=True)
+
+    def tilt_excess(self):
+        """How far body z's world-up component b = 1 - 2 (q_x^2 + q_y^2) (the
+        cosine of the tilt), looked ahead, falls below the cosine of the tilt
+        allowed: a soft upright constraint, zero (with a zero Jacobian) wherever
+        the limit holds.
+
+        Looked ahead: b + tilt_lookahead min(0, db/dt), with db/dt = e3' R (w x e3),
+        extrapolates a roll toward more tilt (never away from it) by about the
+        low-level rate loop's response time, so the residual brakes the roll
+        before the limit; a controller whose model has no rate loop (standard)
+        plans to stop a roll at once, and the vehicle overshoots by the loop's
+        lag.
+
+        Allowed: max_tilt, or where the reference's own looked-ahead tilt
+        exceeds it (CPC solutions fly inverted), the reference's plus its excess
+        over max_tilt, at most tilt_margin more: the residual keeps the
+        vehicle from overshooting the reference's roll, not from following it.
+        A penalty, not a path constraint, so that a state tipped beyond the
+        limit (node 0 is the measurement) never makes the QP infeasible.
+        """
+        p = self.p
+
+        def upright_ahead(q, w):
+            rotation = quaternion.rotation_matrix(q)
+            rate = rotation[2, 0] * w[1] - rotation[2, 1] * w[0]
+            return rotation[2, 2] + p["tilt_lookahead"] * ca.fmin(0, rate)
+
+        vehicle = upright_ahead(self.x["q"], self.x["w"])
+        reference = upright_ahead(self.states_of(self.xref, "q"), self.states_of(self.xref, "w"))
+        reference_tilt = ca.acos(ca.fmin(1, ca.fmax(-1, reference)))
+        beyond = ca.fmax(0, reference_tilt - p["max_tilt"])
+        allowed = ca.fmin(math.pi, ca.fmax(p["max_tilt"], reference_tilt + ca.fmin(p["tilt_margin"], beyond)))
+        return ca.fmax(0, ca.cos(allowed) - vehicle)
 
     def rigid_body_reference_map(self, xref_tail, uref):
         """xref = the reference's rigid-body part followed by ``xref_tail``; uref."""
