@@ -50,8 +50,9 @@ pub struct Px4LegResults {
     pub failures: Vec<String>,
 }
 
-/// The leg's default cases: the Poly and PMM cases among the study's (CPC
-/// references ask for more than PX4's stock limits were measured to fly).
+/// The leg's cases: every requested one (`--cases`, CPC included), else the
+/// Poly and PMM cases among the study's (the ones measured through PX4;
+/// of the CPC cases only cpc_fig8_3.5g has been flown through it).
 pub fn default_cases(study: &[Case], requested: &[String]) -> Vec<(usize, Case)> {
     study.iter().copied().enumerate().filter(|(_, c)| !requested.is_empty() || c.method != Method::Cpc).collect()
 }
@@ -75,6 +76,7 @@ impl Px4Leg {
         std::fs::create_dir_all(&self.out).map_err(|e| format!("{}: {e}", self.out.display()))?;
         let mut out = Px4LegResults::default();
         let mut done = 0;
+        let mut offboard = None;
         for &(index, case) in &self.cases {
             let trajectory = case_trajectory(&case, &TrajectorySource::generated(), &self.vehicle)?;
             for tuning in &self.controllers {
@@ -93,7 +95,7 @@ impl Px4Leg {
                     };
                     let stem = format!("{}_{}_px4_seed{seed}", case.name(), tuning.model);
                     let workdir = self.out.join(format!("{stem}_px4"));
-                    match fly_through_px4(&tuning.model, &spec, &settings, &sitl, Some(&self.px4_bin), &workdir, ADDRESSES, None, None) {
+                    match fly_through_px4(&tuning.model, &spec, &settings, &sitl, Some(&self.px4_bin), &workdir, ADDRESSES, &mut offboard, None, None) {
                         Ok((flight, _)) => {
                             let path = self.out.join(format!("{stem}.csv"));
                             flight.log.write_csv(&path).map_err(|e| format!("{}: {e}", path.display()))?;

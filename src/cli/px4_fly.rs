@@ -110,6 +110,10 @@ fn open_within(address: &str, timeout: Duration) -> Result<Link, String> {
 
 /// Flies one model on one reference through PX4 (started from `px4_bin` in
 /// `workdir` when given); the flight, and PX4's console log when started here.
+/// The offboard link is opened into `offboard_slot` if it holds none and left
+/// there for the next flight: the crate's UDP link keeps its port bound
+/// after it is dropped (its reader thread waits for a message that never
+/// comes), so flights one after another in one process share one.
 #[allow(clippy::too_many_arguments)]
 pub fn fly_through_px4(
     model: &str,
@@ -119,6 +123,7 @@ pub fn fly_through_px4(
     px4_bin: Option<&Path>,
     workdir: &Path,
     addresses: (&str, &str),
+    offboard_slot: &mut Option<Link>,
     record: Option<(&Path, f64, f64)>,
     drop_link_after_s: Option<f64>,
 ) -> Result<(Px4Flight, Option<PathBuf>), CliError> {
@@ -128,7 +133,14 @@ pub fn fly_through_px4(
             Some(p) => format!("{e} (PX4 exited: {}; see {})", p.exited().unwrap_or_else(|| "no".into()), p.log_path().display()),
             None => e,
         })?;
-    let offboard = Link::open(addresses.1)?;
+    let offboard = match offboard_slot.take() {
+        Some(link) => {
+            // What the previous flight's PX4 sent after its end.
+            while link.poll()?.is_some() {}
+            link
+        }
+        None => Link::open(addresses.1)?,
+    };
     let recorder = match record {
         Some((path, _, _)) => Some(Recorder::new(std::io::BufWriter::new(std::fs::File::create(path).map_err(|e| format!("--record {}: {e}", path.display()))?))),
         None => None,
@@ -141,8 +153,9 @@ pub fn fly_through_px4(
         record_simulator_s: record.map_or(0.0, |(_, _, s)| s),
         drop_link_after_s,
     };
-    let flight = visit_model(model, FlyPx4 { spec, settings, sitl, links: &mut links })
-        .ok_or_else(|| format!("--model: unknown model `{model}`: expected one of {}", MODEL_NAMES.join(", ")))??;
+    let flight = visit_model(model, FlyPx4 { spec, settings, sitl, links: &mut links });
+    *offboard_slot = Some(links.offboard);
+    let flight = flight.ok_or_else(|| format!("--model: unknown model `{model}`: expected one of {}", MODEL_NAMES.join(", ")))??;
     Ok((flight, process.as_ref().map(|p| p.log_path().to_path_buf())))
 }
 
@@ -193,6 +206,7 @@ pub fn run(args: Px4FlyArgs) -> Result<(), CliError> {
         args.px4_bin.as_deref(),
         &workdir,
         (&args.sim_listen, &args.offboard),
+        &mut None,
         args.record.as_deref().map(|p| (p, args.record_s, args.record_sim_s)),
         args.drop_link_after_s,
     )?;
