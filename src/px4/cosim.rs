@@ -156,11 +156,16 @@ pub fn fly_px4<M: Model>(spec: &FlightSpec, settings: &NmpcSettings, sitl: &Sitl
             if flying_ticks >= control.total_ticks() {
                 break;
             }
-            Some(((command.throttle, command.rates), command.solve_s))
+            Some((command.throttle, command.rates))
         } else {
             None
         };
-        let requests = bridge.tick(now_s, command.map(|(c, _)| c), command.map_or(0.0, |(_, s)| s));
+        // Lockstep: the plant, and PX4's clock with it, stand still while the
+        // controller solves, so a solve costs no plant time and the bridge's
+        // real-time deadline is not judged on this machine's wall clock (it
+        // would count the machine's load against the slower tick; px4-offboard
+        // judges it). The wall time of every solve stays in the flight log.
+        let requests = bridge.tick(now_s, command, 0.0);
         if command.is_some() {
             control.applied(now_s, requests.iter().any(|r| matches!(r, Outgoing::Rates { .. })))?;
         }
