@@ -20,6 +20,9 @@ fn paper_stage_weight(name: &str) -> f64 {
         "z_x" | "z_y" | "z_z" => 0.02,
         "f_1" | "f_2" | "f_3" | "f_4" | "collective" => 0.2,
         "w_c_x" | "w_c_y" | "w_c_z" => 12.0,
+        // Not in the paper: every model's soft upright constraint at its
+        // declared weight (docs/flips.md).
+        "tilt" => 1e4,
         other => panic!("no paper weight for {other}"),
     }
 }
@@ -106,10 +109,11 @@ fn tuned_configuration_differs_from_paper_only_in_searched_weights_and_stated_pa
 fn search_groups_are_each_controllers_effort_terms() {
     let names = |model| search_groups(model).unwrap().into_iter().map(|g| g.name).collect::<Vec<_>>();
     // PARAMETERS.md section 3, cost residual: p, e_att, v, w, z, f, collective, w_c; the
-    // standard NMPC's: p, e_att, v, w, f. The tracked p, att, v and z are not searched.
+    // standard NMPC's: p, e_att, v, w, f. The tracked p, att, v and z are not searched,
+    // nor the tilt residual (a soft constraint).
     assert_eq!(names("standard"), ["w", "f"]);
     assert_eq!(names("lol"), ["w", "f", "collective", "w_c"]);
-    assert_eq!(TRACKED_GROUPS, ["p", "att", "v", "z"]);
+    assert_eq!(TRACKED_GROUPS, ["p", "att", "v", "z", "tilt"]);
 }
 
 const GOOD: &str = "# header line\nmodel = \"lol\"\nintegral_relaxation = 3\n\n[stage_weights]\np_x = 100\nw_c_x = 1.5\n\n[params]\nkp_x = 0.06\n\n[input_bounds]\nt_c = [0.2, 0.8]\n\n[state_bounds]\nz_x = [\"-inf\", \"inf\"]\n";

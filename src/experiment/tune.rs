@@ -21,8 +21,9 @@ use super::training::TrainingTrajectory;
 use super::tuning::Tuning;
 
 /// Residual groups the search leaves at the base configuration: position,
-/// attitude and velocity tracking, and lol's PID integral state.
-pub const TRACKED_GROUPS: [&str; 4] = ["p", "att", "v", "z"];
+/// attitude and velocity tracking, lol's PID integral state, and the tilt
+/// residual (a soft upright constraint, not an effort term).
+pub const TRACKED_GROUPS: [&str; 5] = ["p", "att", "v", "z", "tilt"];
 /// Range of each group's log10 multiplier of its base weight.
 pub const LOG10_RANGE: (f64, f64) = (-5.0, 1.0);
 /// Initial simplex step of each log10 multiplier: a decade down.
