@@ -51,7 +51,8 @@ def test_the_paper_dimensions(documents):
 def test_the_contract_maps_follow_the_models_equations(documents):
     # lol: f_esc sets the rotor speeds (r = sqrt(f / f_max)), i_rate the
     # integrator (z = I / ki); the reference's f feeds the thrust and
-    # collective rows, its w the rate, tilt (its look-ahead) and rate-command rows.
+    # collective rows, its w the rate, tilt (its look-ahead) and rate-command rows,
+    # its q the attitude and tilt rows.
     lol = documents["lol"]
     assert lol["measurement"]["sets"] == [
         {"group": "p", "states": ["p"]},
@@ -64,7 +65,7 @@ def test_the_contract_maps_follow_the_models_equations(documents):
     feeds = {feed["group"]: feed for feed in lol["reference"]["feeds"]}
     assert feeds["f"] == {"group": "f", "residual": ["f", "collective"], "terminal_residual": ["f"]}
     assert feeds["w"] == {"group": "w", "residual": ["w", "tilt", "w_c"], "terminal_residual": ["w", "tilt"]}
-    assert feeds["q"]["residual"] == ["att"]
+    assert feeds["q"]["residual"] == ["att", "tilt"]
     # standard: no state takes the ESC thrusts or the integrator; f feeds the input rows only.
     standard = documents["standard"]
     assert {s["group"]: s["states"] for s in standard["measurement"]["sets"]}["f_esc"] == []
