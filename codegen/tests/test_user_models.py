@@ -154,7 +154,7 @@ def test_a_users_rigid_body_model_has_the_paper_standard_models_dynamics(generat
     for point in generated["soft_quad"]["points"]:
         expected = functions["standard"]["dynamics"](point["x"], point["u"], point["p"])
         np.testing.assert_array_equal(point["outputs"]["dynamics"]["xdot"], np.array(expected).ravel(), err_msg=point["label"])
-    assert generated["soft_quad"]["points"][0]["outputs"]["residual"]["y"][12:] == [0.0] * 4
+    assert generated["soft_quad"]["points"][0]["outputs"]["residual"]["y"][-4:] == [0.0] * 4
 
 
 def test_the_source_hash_covers_the_users_file(generated, tmp_path):
