@@ -54,6 +54,13 @@ struct Names;
 impl ModelVisitor for Names {
     type Output = ModelNames;
     fn visit<M: Model>(self) -> ModelNames {
+        ModelNames::of_model::<M>()
+    }
+}
+
+impl ModelNames {
+    /// The names of model type `M`, registered or not (a user's own model).
+    pub fn of_model<M: Model>() -> Self {
         ModelNames {
             name: M::NAME,
             residuals: M::RESIDUAL_NAMES,
@@ -66,9 +73,7 @@ impl ModelVisitor for Names {
             states: M::STATE_NAMES,
         }
     }
-}
 
-impl ModelNames {
     /// The names of the generated model `model`, or an error listing the models.
     pub fn of(model: &str) -> Result<Self, String> {
         visit_model(model, Names)

@@ -9,7 +9,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::controller::{NmpcSettings, NmpcSettingsBuilder};
-use crate::models::{check_param, check_weight};
+use crate::models::{check_param, check_weight, Model};
 
 use super::config_file::{parse_config_file, ConfigFile, ModelNames};
 
@@ -64,7 +64,17 @@ impl Tuning {
     /// gives the model's declared defaults (and says so in [`Self::describe`]);
     /// a missing folder or a bad file is an error naming it.
     pub fn load(config: &str, model: &str) -> Result<Self, String> {
-        let names = ModelNames::of(model)?;
+        Self::load_names(config, ModelNames::of(model)?)
+    }
+
+    /// [`Tuning::load`] for model type `M`, which need not be one of the
+    /// registered models: a user's own model reads `<config>/<M::NAME>.toml`.
+    pub fn load_for<M: Model>(config: &str) -> Result<Self, String> {
+        Self::load_names(config, ModelNames::of_model::<M>())
+    }
+
+    fn load_names(config: &str, names: ModelNames) -> Result<Self, String> {
+        let model = names.name;
         let dir = config_dir(config);
         if !dir.is_dir() {
             return Err(format!(
