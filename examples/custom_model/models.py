@@ -34,8 +34,10 @@ DGYRO_CUTOFF = Parameter(
     "dgyro_cutoff_hz", "Hz", 30.0, "cutoff of the first-order low-pass on the rate derivative (PX4 IMU_DGYRO_CUTOFF, config/vehicle/paper.toml)"
 )
 
+AXES = {"kd_x": "roll", "kd_y": "pitch", "kd_z": "yaw"}
+
 LOL_D_PARAMETERS = tuple(
-    dataclasses.replace(p, default=KD_DEFAULTS[p.name], description=p.description.split(" (0:")[0] + ", on the filtered derivative")
+    dataclasses.replace(p, default=KD_DEFAULTS[p.name], description=f"model rate D gain on the low-passed body-rate derivative, {AXES[p.name]}")
     if p.name in KD_DEFAULTS
     else p
     for p in LOL_PARAMETERS
