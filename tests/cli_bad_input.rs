@@ -279,8 +279,10 @@ fn a_crash_exits_3_and_says_when_it_happened() {
         "{}",
         run.stderr
     );
-    // A body drag of 100 N s/m in the model: it flies, then flips during the trajectory.
-    let run = run_within(300, &["fly", "--set", "p.drag_x=100", "--out", out]);
+    // A body drag of 100 N s/m in the model and its tilt residual off: it
+    // flies, then flips during the trajectory (with the residual it lags
+    // 0.9 m instead).
+    let run = run_within(300, &["fly", "--set", "p.drag_x=100", "--set", "w.tilt=0", "--set", "we.tilt=0", "--out", out]);
     assert_eq!(run.status, 3, "{}{}", run.stdout, run.stderr);
     assert!(run.stdout.contains("outcome         crashed during the trajectory\n"), "{}", run.stdout);
     assert!(run.stderr.starts_with("lolnmpc: crashed during the trajectory: "), "{}", run.stderr);

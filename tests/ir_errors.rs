@@ -84,7 +84,7 @@ fn dims_inconsistent_with_the_name_lists_are_named() {
     let error = error_after(|ir| ir["dims"]["nx"] = json!(12));
     assert_message(&error, "dims.nx", &["the length of `states` (13)", "found 12"]);
     let error = error_after(|ir| drop(ir["params"].as_array_mut().unwrap().pop()));
-    assert_message(&error, "dims.np", &["the length of `params` (15)", "found 16"]);
+    assert_message(&error, "dims.np", &["the length of `params` (18)", "found 19"]);
     let error = error_after(|ir| ir["state_groups"][1]["len"] = json!(40));
     assert_message(&error, "state_groups[1]", &["inside the 13 states", "len 40"]);
     let error = error_after(|ir| ir["states"][1]["name"] = json!("p x"));
@@ -110,8 +110,8 @@ fn contract_groups_must_tile_their_vector() {
     // The measurement's f_esc group moved one channel: it no longer follows w.
     let error = error_after(|ir| ir["measurement"]["groups"][4]["start"] = json!(14));
     assert_message(&error, "measurement.groups[4]", &["starting at 13", "start 14, len 4"]);
-    let error = error_after(|ir| ir["residual_groups"][4]["len"] = json!(3));
-    assert_message(&error, "residual_groups", &["covering all 16 components", "covering 15"]);
+    let error = error_after(|ir| ir["residual_groups"][5]["len"] = json!(3));
+    assert_message(&error, "residual_groups", &["covering all 17 components", "covering 16"]);
     let error = error_after(|ir| ir["input_groups"][0]["name"] = json!("1f"));
     assert_message(&error, "input_groups[0].name", &["an identifier"]);
     let error = error_after(|ir| ir["command"]["groups"] = json!([{"name": "collective", "start": 0, "len": 1}, {"name": "w_c", "start": 1, "len": 0}]));
