@@ -15,7 +15,7 @@ use std::hint::black_box;
 use std::path::Path;
 use std::process::ExitCode;
 
-use lolnmpc::models::{visit_model, Model, ModelVisitor, FUNCTION_NAMES, NCMD, NROTORS};
+use lolnmpc::models::{visit_model, Model, ModelVisitor, FUNCTION_NAMES};
 use serde_json::Value;
 
 /// Output buffers of every function, allocated once.
@@ -34,6 +34,10 @@ struct Outputs {
     hu: Vec<f64>,
     cmd: Vec<f64>,
     f: Vec<f64>,
+    lbu: Vec<f64>,
+    ubu: Vec<f64>,
+    lbh: Vec<f64>,
+    ubh: Vec<f64>,
 }
 
 /// Calls `function` of the visited model `calls` times.
@@ -73,8 +77,12 @@ impl ModelVisitor for Calls<'_> {
             h: vec![0.0; nh],
             hx: vec![0.0; nh * nx],
             hu: vec![0.0; nh * nu],
-            cmd: vec![0.0; NCMD],
-            f: vec![0.0; NROTORS],
+            cmd: vec![0.0; M::NCMD],
+            f: vec![0.0; M::NROTORS],
+            lbu: vec![0.0; nu],
+            ubu: vec![0.0; nu],
+            lbh: vec![0.0; nh],
+            ubh: vec![0.0; nh],
         };
         let x = black_box(&x[..]);
         for _ in 0..self.calls {
@@ -92,6 +100,7 @@ impl ModelVisitor for Calls<'_> {
                 "rotor_thrusts" => M::rotor_thrusts(x, &u, &p, &mut o.f),
                 "reference" => M::reference(black_box(&r), &p, &mut o.x, &mut o.u),
                 "state_from_measurement" => M::state_from_measurement(black_box(&meas), &p, &mut o.x),
+                "bounds" => M::bounds(&p, &mut o.lbu, &mut o.ubu, &mut o.lbh, &mut o.ubh),
                 other => unreachable!("`{other}` was checked against FUNCTION_NAMES"),
             };
             result.map_err(|e| e.to_string())?;

@@ -10,7 +10,7 @@ use common::linear_model::{reference_window, BoundedLinear};
 use lolnmpc::controller::{Failure, Nmpc, NmpcSettings, TickOutput, TickStatus};
 use lolnmpc::models::lol::Lol;
 use lolnmpc::models::standard::Standard;
-use lolnmpc::models::{Model, NREF};
+use lolnmpc::models::Model;
 use lolnmpc::qp::{QpStatus, SolverSettings};
 
 const N: usize = 8;
@@ -23,14 +23,15 @@ fn refs() -> Vec<f64> {
     reference_window(N + 1, [1.0, 0.0, 0.0])
 }
 
-/// The command of `BoundedLinear` is `[m (g + u0), x1 at node 1, u1, 0]`: in
-/// bounds means `|u0| <= 1`, `|x1| <= 0.8`, `|u1| <= 2`.
-fn assert_command_ok(out: &TickOutput) {
+/// The command of `BoundedLinear` is `[m (g + u0), x1 at node 1, u1]` (three
+/// values: not the quadrotor's four): in bounds means `|u0| <= 1`,
+/// `|x1| <= 0.8`, `|u1| <= 2`.
+fn assert_command_ok(out: &TickOutput<[f64; 3]>) {
     let (m, g) = (BoundedLinear::PARAM_DEFAULTS[0], BoundedLinear::PARAM_DEFAULTS[1]);
     let c = out.command;
     assert!(c.iter().all(|v| v.is_finite()), "{out:?}");
     assert!(c[0] >= m * (g - 1.0) - 1e-9 && c[0] <= m * (g + 1.0) + 1e-9, "{out:?}");
-    assert!(c[1].abs() <= 0.8 + 1e-9 && c[2].abs() <= 2.0 + 1e-9 && c[3] == 0.0, "{out:?}");
+    assert!(c[1].abs() <= 0.8 + 1e-9 && c[2].abs() <= 2.0 + 1e-9, "{out:?}");
 }
 
 #[test]
@@ -38,7 +39,7 @@ fn nan_state_without_a_plan_sends_the_safe_command() {
     let mut c = nmpc(NmpcSettings::builder());
     let out = c.tick(&[f64::NAN, 0.0, 0.0], &refs(), 0.01).unwrap();
     assert_eq!(out.status, TickStatus::SafeCommand(Failure::NonFiniteInput));
-    assert_eq!(out.command, [1.5 * 9.8, 0.0, 0.0, 0.0]);
+    assert_eq!(out.command, [1.5 * 9.8, 0.0, 0.0]);
     assert_eq!(out.command, c.safe_command());
     assert!(!c.has_plan());
 }
@@ -146,12 +147,12 @@ fn absurd_params_keep_the_command_in_bounds<M: Model>(overrides: &[(&str, f64)])
     let (lower, upper) = declared_collective_range::<M>(f_max);
     let x = hover_state::<M>([0.0, 0.0, 1.0]);
     let r: Vec<f64> = (0..=nmpc.config().horizon()).flat_map(|_| hover_reference::<M>([0.0, 0.0, 1.0])).collect();
-    assert_eq!(r.len() % NREF, 0);
+    assert_eq!(r.len() % M::NREF, 0);
     let tolerance = 1e-9 * (1.0 + upper);
     let mut statuses = Vec::new();
     for _ in 0..30 {
         let out = nmpc.tick(&x, &r, 0.01).unwrap();
-        let c = out.command;
+        let c = out.command.as_ref();
         assert!(c.iter().all(|v| v.is_finite()), "{} {overrides:?}: {out:?}", M::NAME);
         assert!(c[0] >= lower - tolerance && c[0] <= upper + tolerance, "{} {overrides:?}: collective outside [{lower}, {upper}]: {out:?}", M::NAME);
         assert!(c[1].abs() <= 6.0 + 1e-9 && c[2].abs() <= 6.0 + 1e-9 && c[3].abs() <= 3.0 + 1e-9, "{} {overrides:?}: {out:?}", M::NAME);

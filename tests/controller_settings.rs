@@ -53,7 +53,7 @@ fn unknown_names_are_rejected_by_the_model() {
     assert_eq!(build(b().state_bound("wx", 0.0, 1.0)).as_deref(), Some("state_bound.wx"));
     assert_eq!(build(b().constraint_bound(1, 0.0, 1.0)).as_deref(), Some("constraint_bound[1]"));
     assert_eq!(build(b().param("ki_x", 0.0)).as_deref(), Some("param.ki_x"));
-    // No ki_* parameters and no z group: the relaxation cannot apply.
+    // No rate integrator (`ki_x`, ..., group `z`): the relaxation cannot apply.
     assert_eq!(build(b().integral_relaxation(3)).as_deref(), Some("integral_relaxation"));
 }
 
@@ -80,6 +80,6 @@ fn overrides_reach_the_resolved_problem() {
     assert_eq!(cfg.node_state_bounds[5][0].0, 0);
     assert_eq!(cfg.constraint_bounds[0].upper, 0.1);
     assert_eq!(cfg.params, vec![2.0, 9.8]);
-    assert_eq!(c.safe_command(), [2.0 * 9.8, 0.0, 0.0, 0.0]);
+    assert_eq!(c.safe_command(), [2.0 * 9.8, 0.0, 0.0]);
     assert!(cfg.substeps.iter().all(|&s| s == 3));
 }

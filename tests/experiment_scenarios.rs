@@ -10,11 +10,11 @@
 
 use lolnmpc::experiment::{
     case_trajectory, check_command, fly_model, Case, CrashLimits, Estimator, FlightLog, FlightProtocol, FlightSpec, Perturbation,
-    Scenario, TrajectorySource, Tuning, INTEGRATOR_GROUPS, ROTOR_GROUPS,
+    Scenario, TrajectorySource, Tuning,
 };
 use lolnmpc::models::lol::Lol;
 use lolnmpc::models::standard::Standard;
-use lolnmpc::models::{visit_model, Model, ModelVisitor, MODEL_NAMES, NMEAS};
+use lolnmpc::models::{visit_model, Model, ModelVisitor, StateGroup, MODEL_NAMES, NMEAS};
 use lolnmpc::sim::VehicleConfig;
 use lolnmpc::traj::Trajectory;
 
@@ -147,11 +147,9 @@ struct UncoveredGroups;
 impl ModelVisitor for UncoveredGroups {
     type Output = Vec<&'static str>;
     fn visit<M: Model>(self) -> Self::Output {
-        M::STATE_GROUPS
-            .iter()
-            .map(|g| g.name)
-            .filter(|n| !["p", "q", "v", "w"].contains(n) && !ROTOR_GROUPS.contains(n) && !INTEGRATOR_GROUPS.contains(n))
-            .collect()
+        let telemetry = M::TELEMETRY_STATES;
+        let covered = |g: &StateGroup| telemetry.esc.iter().chain(telemetry.rate_integrator).any(|s| (s.start, s.len) == (g.start, g.len));
+        M::STATE_GROUPS.iter().filter(|g| !["p", "q", "v", "w"].contains(&g.name) && !covered(g)).map(|g| g.name).collect()
     }
 }
 
@@ -159,7 +157,7 @@ impl ModelVisitor for UncoveredGroups {
 fn every_low_level_state_group_has_a_telemetry_source() {
     for name in MODEL_NAMES {
         let uncovered = visit_model(name, UncoveredGroups).unwrap();
-        assert!(uncovered.is_empty(), "{name}: groups {uncovered:?} are in neither ROTOR_GROUPS nor INTEGRATOR_GROUPS");
+        assert!(uncovered.is_empty(), "{name}: groups {uncovered:?} are set by neither the ESC thrusts nor the rate integrator");
     }
 }
 

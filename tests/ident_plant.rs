@@ -11,7 +11,7 @@ fn identification_on_the_plant_reduces_the_fit_error() {
         .into_iter()
         .map(|e| record(&vehicle, 0, e).unwrap())
         .collect();
-    let paper = LowLevelParams::paper().unwrap();
+    let paper = LowLevelParams::paper();
     let result = identify(&recordings, paper, [true, true, false, false, true]).unwrap();
     assert_eq!(result.start_error, fit_error(&recordings, &paper).unwrap());
     assert!(

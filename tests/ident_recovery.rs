@@ -20,7 +20,7 @@ fn hover_measurement(thrust_n: f64, i_rate: [f64; 3]) -> [f64; NMEAS] {
 
 /// Recordings of the lol model with `truth` for a small experiment set.
 fn model_recordings(truth: &LowLevelParams) -> Vec<Recording> {
-    let params = truth.model_params().unwrap();
+    let params = truth.model_params();
     let mut recordings = Vec::new();
     for thrust_n in [12.0, 30.0] {
         for (axis, magnitude) in [(0, 3.0), (1, -2.0), (2, 1.5)] {
@@ -53,7 +53,7 @@ fn model_recordings(truth: &LowLevelParams) -> Vec<Recording> {
 
 #[test]
 fn fit_recovers_the_generating_parameters() {
-    let paper = LowLevelParams::paper().unwrap();
+    let paper = LowLevelParams::paper();
     let truth = LowLevelParams {
         kp_xy: 0.03,
         kp_z: 0.2,
@@ -87,7 +87,7 @@ fn fit_recovers_the_generating_parameters() {
 
 #[test]
 fn held_parameters_stay_and_the_free_ones_are_recovered() {
-    let paper = LowLevelParams::paper().unwrap();
+    let paper = LowLevelParams::paper();
     let truth = LowLevelParams {
         kp_xy: 0.025,
         kp_z: 0.1,
@@ -125,7 +125,7 @@ fn held_parameters_stay_and_the_free_ones_are_recovered() {
 fn zero_command_from_trimmed_hover_predicts_hover() {
     // No rate command, no integrator: the mixer holds t_c on every rotor, so
     // each rotor keeps T/4 and the rates stay zero (hand-derived trim).
-    let paper = LowLevelParams::paper().unwrap();
+    let paper = LowLevelParams::paper();
     let excitation = Excitation {
         axis: 0,
         magnitude: 1.0,
@@ -139,7 +139,7 @@ fn zero_command_from_trimmed_hover_predicts_hover() {
         rates: Vec::new(),
         thrusts: Vec::new(),
     };
-    let (rates, thrusts) = predict(&recording, &paper.model_params().unwrap()).unwrap();
+    let (rates, thrusts) = predict(&recording, &paper.model_params()).unwrap();
     for (w, f) in rates.iter().zip(&thrusts) {
         assert!(w.iter().all(|v| v.abs() < 1e-12), "{w:?}");
         assert!(f.iter().all(|v| (v - 5.0).abs() < 1e-9), "{f:?}");

@@ -1,5 +1,7 @@
 //! The contract constants on `Model` (`REFERENCE`, `MEASUREMENT`, `COMMAND`,
-//! `DIST_TORQUE_PARAMS`) against the codegen's own record in
+//! the lengths `NREF`, `NMEAS`, `NCMD`, `NROTORS`, the parameter roles
+//! `DIST_TORQUE_PARAMS`, `HOVER_PARAMS`, `RIGID_BODY_PARAMS`,
+//! `RATE_INTEGRATOR`, and `TELEMETRY_STATES`) against the codegen's own record in
 //! `generated/<model>.ir.json` (read here as plain JSON, not through the
 //! loader the renderer uses), and against what the CasADi-generated maps do:
 //! values written into a measurement or a reference through the layout come
@@ -58,6 +60,33 @@ impl ModelVisitor for AgainstIr {
             _ => None,
         };
         assert_eq!(M::DIST_TORQUE_PARAMS, expected, "{name}: DIST_TORQUE_PARAMS");
+        let index = |n: &str| params.iter().position(|p| *p == n).unwrap_or_else(|| panic!("{name}: no parameter `{n}` in the IR"));
+        let hover = M::HOVER_PARAMS.unwrap_or_else(|m| panic!("{m}"));
+        assert_eq!((hover.mass, hover.gravity), (index("mass"), index("gravity")), "{name}: HOVER_PARAMS");
+        let body = M::RIGID_BODY_PARAMS.unwrap_or_else(|m| panic!("{m}"));
+        assert_eq!(body.inertia, ["inertia_x", "inertia_y", "inertia_z"].map(index), "{name}: RIGID_BODY_PARAMS.inertia");
+        assert_eq!(body.drag, ["drag_x", "drag_y", "drag_z"].map(index), "{name}: RIGID_BODY_PARAMS.drag");
+        assert_eq!([body.arm_x, body.arm_y, body.kappa], ["arm_x", "arm_y", "kappa"].map(index), "{name}: RIGID_BODY_PARAMS");
+        let gains = ["ki_x", "ki_y", "ki_z"].map(|n| params.iter().position(|p| *p == n));
+        let z = doc["state_groups"].as_array().expect("state groups").iter().any(|g| g["name"] == "z");
+        match (M::RATE_INTEGRATOR, gains, z) {
+            (Ok(i), [Some(x), Some(y), Some(w)], true) => {
+                assert_eq!(i.gains, [x, y, w], "{name}: RATE_INTEGRATOR.gains");
+                assert_eq!(i.states, group(&doc, &["state_groups"], "z"), "{name}: RATE_INTEGRATOR.states");
+            }
+            (Err(missing), _, _) if !(z && gains.iter().all(Option::is_some)) => assert_eq!(missing.model, name),
+            (found, _, _) => panic!("{name}: RATE_INTEGRATOR {found:?}, IR gains {gains:?}, group z {z}"),
+        }
+        let sets = doc["measurement"]["sets"].as_array().expect("measurement sets");
+        let set_by = |channel: &str| -> Vec<Span> {
+            let set = sets.iter().find(|s| s["group"] == channel).unwrap_or_else(|| panic!("{name}: no set of `{channel}`"));
+            set["states"].as_array().expect("states").iter().map(|s| group(&doc, &["state_groups"], s.as_str().expect("a name"))).collect()
+        };
+        assert_eq!(M::TELEMETRY_STATES.esc, set_by("f_esc"), "{name}: TELEMETRY_STATES.esc");
+        assert_eq!(M::TELEMETRY_STATES.rate_integrator, set_by("i_rate"), "{name}: TELEMETRY_STATES.rate_integrator");
+        let dims = &doc["dims"];
+        let dim = |key: &str| usize::try_from(dims[key].as_u64().expect("a dimension")).expect("fits");
+        assert_eq!([M::NREF, M::NMEAS, M::NCMD, M::NROTORS], ["nref", "nmeas", "ncmd", "nrotors"].map(dim), "{name}: lengths");
         // What the registry re-exports for the code serving every model is each model's.
         assert_eq!(models::REFERENCE, r, "{name}: registry REFERENCE");
         assert_eq!(models::MEASUREMENT, m, "{name}: registry MEASUREMENT");

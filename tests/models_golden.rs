@@ -77,7 +77,9 @@ fn every_function_agrees_with_casadi_at_every_golden_point() {
 }
 
 /// The function list of every model: the IR, the IR schema's signature
-/// table, the golden file and the by-name evaluator all carry the same 14.
+/// table (`SIGNATURES`, the one list), the golden file and the by-name
+/// evaluator all carry the same functions, and each `Model` method writes the
+/// outputs its signature names, in the sizes the IR's dimensions give.
 struct FunctionList;
 
 impl ModelVisitor for FunctionList {
@@ -86,18 +88,25 @@ impl ModelVisitor for FunctionList {
     fn visit<M: Model>(self) {
         let ir = load_ir(&generated(&format!("{}.ir.json", M::NAME))).expect("valid IR");
         let ir_names: Vec<&str> = ir.functions.iter().map(|f| f.name.as_str()).collect();
-        assert_eq!(ir_names, FUNCTION_NAMES, "{}: IR functions", M::NAME);
+        let listed: Vec<&str> = SIGNATURES.iter().map(|s| s.name).collect();
+        assert_eq!(ir_names, listed, "{}: IR functions", M::NAME);
         let golden = golden(M::NAME);
         assert!(golden.points.len() >= 20, "{}: {} golden points, the schema promises at least 20", M::NAME, golden.points.len());
         for point in &golden.points {
             let mut golden_names: Vec<&str> = point.outputs.keys().map(String::as_str).collect();
-            let mut all = FUNCTION_NAMES.to_vec();
+            let mut all = listed.clone();
             golden_names.sort_unstable();
             all.sort_unstable();
             assert_eq!(golden_names, all, "{} `{}`: golden functions", M::NAME, point.label);
-            for function in FUNCTION_NAMES {
-                assert!(evaluate::<M>(function, &point.arguments()).expect("golden sizes").is_some(), "{function}");
+            for signature in SIGNATURES {
+                let outputs = evaluate::<M>(signature.name, &point.arguments()).expect("golden sizes");
+                let outputs = outputs.unwrap_or_else(|| panic!("{}: evaluate does not know `{}`", M::NAME, signature.name));
+                let found: Vec<(&str, usize)> = outputs.iter().map(|(name, values)| (*name, values.len())).collect();
+                let expected: Vec<(&str, usize)> =
+                    signature.outputs.iter().map(|(name, rows, cols)| (*name, rows.resolve(&ir.dims) * cols.resolve(&ir.dims))).collect();
+                assert_eq!(found, expected, "{}::{}: the Model method's outputs against the signature", M::NAME, signature.name);
             }
+            assert!(evaluate::<M>("no_such_function", &point.arguments()).expect("golden sizes").is_none(), "{}: evaluates an unlisted function", M::NAME);
         }
     }
 }

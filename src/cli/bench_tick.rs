@@ -222,7 +222,9 @@ fn fly<M: Model>(args: &BenchTickArgs, formulation: QpFormulation) -> Result<Val
     let times = cfg.grid.node_times().to_vec();
     let mut window = vec![0.0; times.len() * NREF];
     let (mut x, mut u) = (vec![0.0; nx], vec![0.0; nu]);
-    M::reference(&circle::<M>(0.0, &cfg.params, false), &cfg.params, &mut x, &mut u)?;
+    let hover = M::HOVER_PARAMS.map_err(|missing| format!("bench-tick needs the hover thrust: {missing}"))?;
+    let weight = (cfg.params[hover.mass], cfg.params[hover.gravity]);
+    M::reference(&circle::<M>(0.0, weight, false), &cfg.params, &mut x, &mut u)?;
     let mut next = vec![0.0; nx];
     let q = M::STATE_GROUPS.iter().find(|g| g.name == "q").map(|g| g.start);
     let mut samples: Vec<[Duration; 4]> = Vec::with_capacity(args.ticks);
@@ -231,7 +233,7 @@ fn fly<M: Model>(args: &BenchTickArgs, formulation: QpFormulation) -> Result<Val
     for i in 0..args.warmup + args.ticks {
         let t = i as f64 * PERIOD;
         for (k, tk) in times.iter().enumerate() {
-            window[k * NREF..(k + 1) * NREF].copy_from_slice(&circle::<M>(t + tk, &cfg.params, true));
+            window[k * NREF..(k + 1) * NREF].copy_from_slice(&circle::<M>(t + tk, weight, true));
         }
         if i == args.warmup {
             cpu_start = thread_cpu_seconds();
@@ -242,7 +244,7 @@ fn fly<M: Model>(args: &BenchTickArgs, formulation: QpFormulation) -> Result<Val
             samples.push([tm.total, tm.linearise, tm.assemble, tm.solve]);
             iterations.push(out.iterations);
             not_solved += usize::from(!matches!(out.status, TickStatus::Solved | TickStatus::AlmostSolved));
-            let r = circle::<M>(t, &cfg.params, true);
+            let r = circle::<M>(t, weight, true);
             sq_err += (0..3).map(|j| (x[j] - r[j]).powi(2)).sum::<f64>();
         }
         u.copy_from_slice(&nmpc.planned_inputs()[..nu]);
@@ -321,11 +323,10 @@ fn summary(mut d: Vec<Duration>) -> Value {
 }
 
 /// The flat reference (see [`NREF`], laid out as `M` declares) of the circle
-/// at time `t`; `moving` false gives the start point at rest (hover there).
-fn circle<M: Model>(t: f64, params: &[f64], moving: bool) -> [f64; NREF] {
-    let param = |n: &str| M::PARAM_NAMES.iter().position(|m| *m == n).map_or(f64::NAN, |i| params[i]);
+/// at time `t` for a vehicle of `(mass, gravity)`; `moving` false gives the
+/// start point at rest (hover there).
+fn circle<M: Model>(t: f64, (mass, g): (f64, f64), moving: bool) -> [f64; NREF] {
     let at = M::REFERENCE;
-    let (mass, g) = (param("mass"), param("gravity"));
     let w = SPEED / RADIUS;
     let (s, c) = (w * t).sin_cos();
     let mut r = [0.0; NREF];
@@ -344,6 +345,6 @@ fn circle<M: Model>(t: f64, params: &[f64], moving: bool) -> [f64; NREF] {
     let qn = qv.iter().map(|v| v * v).sum::<f64>().sqrt();
     r[at.q.range()].copy_from_slice(&qv.map(|v| v / qn));
     r[at.v.range()].copy_from_slice(&vel);
-    r[at.f.range()].fill(mass * norm / 4.0);
+    r[at.f.range()].fill(mass * norm / at.f.len as f64);
     r
 }

@@ -24,7 +24,8 @@ use crate::experiment::{
     Perturbation, TrajectorySource, Tuning,
 };
 use crate::ident::{lol_param_index, px4_mapped_overrides};
-use crate::models::{lol::Lol, Model};
+use crate::models::lol::{self, Lol};
+use crate::models::Model;
 use crate::sim::VehicleConfig;
 use crate::traj::{read_trajectory, Trajectory};
 
@@ -140,8 +141,9 @@ fn lol_param_overrides(choice: LolParams, vehicle: &VehicleConfig) -> Result<Vec
             Lol::PARAM_NAMES
                 .iter()
                 .zip(Lol::PARAM_DEFAULTS)
-                .filter(|(name, _)| is_low_level(name))
-                .map(|(name, value)| (*name, *value))
+                .enumerate()
+                .filter(|(index, _)| LOW_LEVEL.contains(index))
+                .map(|(_, (name, value))| (*name, *value))
                 .collect(),
         ),
         LolParams::Px4 => {
@@ -154,10 +156,23 @@ fn lol_param_overrides(choice: LolParams, vehicle: &VehicleConfig) -> Result<Vec
     })
 }
 
-/// Whether `name` is one of lol's low-level parameters (rate loop, mixer, motors).
-fn is_low_level(name: &str) -> bool {
-    ["kp_", "ki_", "kd_", "torque_gain_"].iter().any(|p| name.starts_with(p)) || matches!(name, "k_mot" | "f_max")
-}
+/// lol's low-level parameters (rate loop, mixer, motors).
+const LOW_LEVEL: [usize; 14] = [
+    lol::PARAM_KP_X,
+    lol::PARAM_KP_Y,
+    lol::PARAM_KP_Z,
+    lol::PARAM_KI_X,
+    lol::PARAM_KI_Y,
+    lol::PARAM_KI_Z,
+    lol::PARAM_KD_X,
+    lol::PARAM_KD_Y,
+    lol::PARAM_KD_Z,
+    lol::PARAM_TORQUE_GAIN_X,
+    lol::PARAM_TORQUE_GAIN_Y,
+    lol::PARAM_TORQUE_GAIN_Z,
+    lol::PARAM_K_MOT,
+    lol::PARAM_F_MAX,
+];
 
 fn position_rmse(log: &FlightLog) -> f64 {
     let n = log.ticks.len().max(1) as f64;

@@ -52,7 +52,7 @@ fn step_metrics(
             .map(|(k, w)| ((k + 1) as f64 * SAMPLE_DT, w[axis]))
             .collect()
     };
-    let (model_rates, _) = predict(recording, &params.model_params()?)?;
+    let (model_rates, _) = predict(recording, &params.model_params())?;
     Ok((
         StepMetrics::of(&series(&recording.rates), magnitude),
         StepMetrics::of(&series(&model_rates), magnitude),
@@ -94,7 +94,7 @@ pub fn run(args: IdentifyArgs) -> Result<(), CliError> {
         std::fs::create_dir_all(dir).map_err(|e| format!("--output {}: cannot create its folder: {e}", args.output.display()))?;
     }
     output_paths::check_file("--output", &args.output)?;
-    let mut start = LowLevelParams::paper()?;
+    let mut start = LowLevelParams::paper();
     if let Some(f_max) = args.f_max {
         start.f_max = f_max;
     }

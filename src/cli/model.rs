@@ -6,7 +6,8 @@ use std::io::Read;
 use serde_json::{Map, Value};
 
 use super::CliError;
-use crate::models::{evaluate, visit_model, Arguments, Model, ModelVisitor, FUNCTION_NAMES, MODELS, MODEL_NAMES, NMEAS, NREF};
+use crate::ir::SIGNATURES;
+use crate::models::{evaluate, visit_model, Arguments, Model, ModelVisitor, MODELS, MODEL_NAMES, NMEAS, NREF};
 
 /// Arguments of this subcommand.
 #[derive(clap::Args, Debug)]
@@ -114,7 +115,7 @@ impl ModelVisitor for Eval<'_> {
             }
         }
         let mut functions = Vec::new();
-        for function in FUNCTION_NAMES {
+        for function in SIGNATURES.iter().map(|s| s.name) {
             let skipped = (function == "reference" && r.is_none()) || (function == "state_from_measurement" && meas.is_none());
             let rendered = if skipped {
                 "null".to_string()

@@ -28,7 +28,8 @@ use super::{output_paths, ranges, CliError};
 use crate::experiment::plots::{plot_step_response, StepSeries};
 use crate::experiment::Tuning;
 use crate::ident::{lol_param_index, px4_mapped_overrides, LolPrediction};
-use crate::models::{lol::Lol, Model};
+use crate::models::lol::{self, Lol};
+use crate::models::Model;
 use crate::sim::{Simulator, ThrottleModel, VehicleConfig, VehicleState};
 
 /// Sample interval of the CSV and of the model integration (s).
@@ -96,8 +97,8 @@ pub(crate) fn param_sets(config: &VehicleConfig) -> Result<Vec<ParamSet>, CliErr
         px4[lol_param_index(name)?] = value;
     }
     let mut px4_no_d = px4.clone();
-    for name in ["kd_x", "kd_y", "kd_z"] {
-        px4_no_d[lol_param_index(name)?] = 0.0;
+    for index in [lol::PARAM_KD_X, lol::PARAM_KD_Y, lol::PARAM_KD_Z] {
+        px4_no_d[index] = 0.0;
     }
     Ok(vec![
         ParamSet { label: "paper", source: "the paper's NMPC: codegen defaults (PI, no D, torque gains 1)", params: paper },

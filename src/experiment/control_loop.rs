@@ -11,7 +11,7 @@ use std::time::Instant;
 use nalgebra::{Vector3, Vector4};
 
 use crate::controller::{Nmpc, NmpcSettings, TickOutput, TorqueObserver};
-use crate::models::{Model, NMEAS, NREF, NROTORS};
+use crate::models::{Model, NCMD, NMEAS, NREF, NROTORS};
 use crate::sim::{ThrottleModel, VehicleState};
 use crate::traj::{FlatnessParams, TrajError};
 
@@ -21,12 +21,13 @@ use super::feasible_reference::FeasibleReference;
 use super::flight::{FlightSpec, ReferenceDrag, CONTROL_DT};
 use super::invariants::check_command;
 use super::log::{FlightLog, TickRecord};
+use super::vehicle_layout::{check_vehicle_layout, vehicle_command};
 
 /// What one tick commands.
 #[derive(Debug, Clone, Copy)]
 pub struct TickCommand {
     /// The controller's output (its command: collective thrust (N) and body rates (rad/s)).
-    pub out: TickOutput,
+    pub out: TickOutput<[f64; NCMD]>,
     /// The throttle the thrust curve gives for the collective, clamped to [0, 1], finite.
     pub throttle: f64,
     /// Body rates commanded (rad/s, FLU).
@@ -71,7 +72,9 @@ pub struct ControlLoop<'a, M: Model> {
 
 impl<'a, M: Model> ControlLoop<'a, M> {
     /// The controller for `spec` from `settings`; `Err` for a setup that cannot fly.
+    /// A model whose layout is not the quadrotor layers' ([`check_vehicle_layout`]) is refused.
     pub fn new(spec: &'a FlightSpec<'a>, settings: &NmpcSettings) -> Result<Self, String> {
+        check_vehicle_layout::<M>()?;
         let settle_s = spec.protocol.settle_s;
         if !(settle_s.is_finite() && (0.0..=60.0).contains(&settle_s)) {
             return Err(format!("settle_s: found {settle_s}, expected a time in [0, 60] s"));
@@ -148,8 +151,9 @@ impl<'a, M: Model> ControlLoop<'a, M> {
         }
         self.windows.window(self.t0 + t, &self.node_times, &mut self.reference);
         let started = Instant::now();
-        let out = self.nmpc.tick(&self.x, &self.reference, if i == 0 { 0.0 } else { CONTROL_DT }).map_err(|e| e.to_string())?;
+        let tick = self.nmpc.tick(&self.x, &self.reference, if i == 0 { 0.0 } else { CONTROL_DT }).map_err(|e| e.to_string())?;
         let solve_s = started.elapsed().as_secs_f64();
+        let out = TickOutput { command: vehicle_command(tick.command.as_ref())?, status: tick.status, iterations: tick.iterations, timing: tick.timing };
         let [thrust, wx, wy, wz] = out.command;
         let raw_throttle = self.throttle_model.throttle(thrust.max(0.0));
         if let Err(violation) = check_command(&out.command, raw_throttle) {
@@ -231,17 +235,12 @@ impl<'a, M: Model> ControlLoop<'a, M> {
     }
 }
 
-/// The model's linear body drag `drag_x, drag_y, drag_z` in `params` (N s/m):
+/// The model's linear body drag `drag_x, drag_y, drag_z` in `params` (N s/m,
+/// `M::RIGID_BODY_PARAMS`):
 /// the drag the reference's flatness uses, so that the thrust and attitude
 /// the reference asks for are the ones the controller's model predicts the
 /// reference's accelerations need.
 fn model_drag<M: Model>(params: &[f64]) -> Result<Vector3<f64>, TrajError> {
-    let mut drag = Vector3::zeros();
-    for (axis, name) in ["drag_x", "drag_y", "drag_z"].iter().enumerate() {
-        let i = M::PARAM_NAMES.iter().position(|n| n == name).ok_or_else(|| {
-            TrajError::invalid(*name, format!("model `{}` has no parameter `{name}`, expected its linear drag", M::NAME))
-        })?;
-        drag[axis] = params[i];
-    }
-    Ok(drag)
+    let body = M::RIGID_BODY_PARAMS.map_err(|missing| TrajError::invalid("drag", format!("{missing}, expected its linear drag `drag_x`, `drag_y`, `drag_z`")))?;
+    Ok(Vector3::from(body.drag.map(|i| params[i])))
 }

@@ -19,15 +19,12 @@ use crate::models::{DimensionError, Model};
 
 use super::input_history::InputHistory;
 
-/// State groups fed by ESC RPM telemetry, in any model that has them.
-pub const ROTOR_GROUPS: &[&str] = &["r", "omega", "f"];
-/// State groups fed by PX4's published rate integrator.
-pub const INTEGRATOR_GROUPS: &[&str] = &["z"];
-
 /// Open-loop fill-in of the low-level states for model `M`.
 #[derive(Debug, Clone)]
 pub struct Estimator<M: Model> {
-    /// `(range, is_integrator)` of every low-level group of `M`.
+    /// `(range, is_integrator)` of every low-level group of `M`: the state
+    /// groups its measurement's ESC thrusts and rate integrator set
+    /// (`M::TELEMETRY_STATES`, from the IR).
     groups: Vec<(Range<usize>, bool)>,
     /// The open-loop prediction of this tick's state, once there is one.
     predicted: Option<Vec<f64>>,
@@ -42,19 +39,9 @@ pub struct Estimator<M: Model> {
 
 impl<M: Model> Default for Estimator<M> {
     fn default() -> Self {
-        let groups = M::STATE_GROUPS
-            .iter()
-            .filter_map(|g| {
-                let range = g.start..g.start + g.len;
-                if ROTOR_GROUPS.contains(&g.name) {
-                    Some((range, false))
-                } else if INTEGRATOR_GROUPS.contains(&g.name) {
-                    Some((range, true))
-                } else {
-                    None
-                }
-            })
-            .collect();
+        let telemetry = M::TELEMETRY_STATES;
+        let esc = telemetry.esc.iter().map(|s| (s.range(), false));
+        let groups = esc.chain(telemetry.rate_integrator.iter().map(|s| (s.range(), true))).collect();
         Self {
             groups,
             predicted: None,

@@ -25,6 +25,7 @@ mod run;
 mod scenario;
 mod trajectories;
 mod training;
+mod vehicle_layout;
 mod tune;
 mod tuning;
 
@@ -40,7 +41,8 @@ pub use run::{fly_model, fly_model_reporting};
 pub use scenario::Scenario;
 pub use robustness::{robustness_json, robustness_table, RobustnessRow};
 pub use feasible_reference::FeasibleReference;
-pub use estimator::{Estimator, INTEGRATOR_GROUPS, ROTOR_GROUPS};
+pub use estimator::Estimator;
+pub use vehicle_layout::{check_vehicle_layout, vehicle_command};
 pub use input_history::{InputHistory, MAX_PREDICTION_S};
 pub use invariants::check_command;
 pub use trajectories::{

@@ -2,8 +2,9 @@
 //! they leave on a set of recordings.
 
 use super::excitation::Recording;
-use super::prediction::{lol_param_index, LolPrediction};
-use crate::models::{lol::Lol, Model};
+use super::prediction::LolPrediction;
+use crate::models::lol::{self, Lol};
+use crate::models::Model;
 
 /// The lol parameters the identification fits. `f_max` is held: with
 /// `t_c = sqrt(T / (4 f_max))` the predicted rotor speeds scale as
@@ -30,16 +31,16 @@ pub const FITTED_NAMES: [&str; 5] = ["kp_xy", "kp_z", "ki_xy", "ki_z", "k_mot"];
 
 impl LowLevelParams {
     /// The lol model's defaults (the paper's NMPC values).
-    pub fn paper() -> Result<Self, String> {
-        let get = |name: &str| lol_param_index(name).map(|i| Lol::PARAM_DEFAULTS[i]);
-        Ok(Self {
-            kp_xy: get("kp_x")?,
-            kp_z: get("kp_z")?,
-            ki_xy: get("ki_x")?,
-            ki_z: get("ki_z")?,
-            k_mot: get("k_mot")?,
-            f_max: get("f_max")?,
-        })
+    pub fn paper() -> Self {
+        let get = |index: usize| Lol::PARAM_DEFAULTS[index];
+        Self {
+            kp_xy: get(lol::PARAM_KP_X),
+            kp_z: get(lol::PARAM_KP_Z),
+            ki_xy: get(lol::PARAM_KI_X),
+            ki_z: get(lol::PARAM_KI_Z),
+            k_mot: get(lol::PARAM_K_MOT),
+            f_max: get(lol::PARAM_F_MAX),
+        }
     }
 
     /// The fitted parameters as a vector (see [`FITTED_NAMES`]).
@@ -59,27 +60,33 @@ impl LowLevelParams {
         }
     }
 
-    /// Overrides as lol parameter names and values (kp_x and kp_y both set, ...).
-    pub fn overrides(&self) -> [(&'static str, f64); 8] {
+    /// The lol parameters these set, by index (kp_x and kp_y both, ...).
+    fn indexed(&self) -> [(usize, f64); 8] {
         [
-            ("kp_x", self.kp_xy),
-            ("kp_y", self.kp_xy),
-            ("kp_z", self.kp_z),
-            ("ki_x", self.ki_xy),
-            ("ki_y", self.ki_xy),
-            ("ki_z", self.ki_z),
-            ("k_mot", self.k_mot),
-            ("f_max", self.f_max),
+            (lol::PARAM_KP_X, self.kp_xy),
+            (lol::PARAM_KP_Y, self.kp_xy),
+            (lol::PARAM_KP_Z, self.kp_z),
+            (lol::PARAM_KI_X, self.ki_xy),
+            (lol::PARAM_KI_Y, self.ki_xy),
+            (lol::PARAM_KI_Z, self.ki_z),
+            (lol::PARAM_K_MOT, self.k_mot),
+            (lol::PARAM_F_MAX, self.f_max),
         ]
     }
 
+    /// Overrides as lol parameter names and values (kp_x and kp_y both set, ...),
+    /// for a tuning file.
+    pub fn overrides(&self) -> [(&'static str, f64); 8] {
+        self.indexed().map(|(index, value)| (Lol::PARAM_NAMES[index], value))
+    }
+
     /// The full lol parameter vector: defaults with these parameters applied.
-    pub fn model_params(&self) -> Result<Vec<f64>, String> {
+    pub fn model_params(&self) -> Vec<f64> {
         let mut params = Lol::PARAM_DEFAULTS.to_vec();
-        for (name, value) in self.overrides() {
-            params[lol_param_index(name)?] = value;
+        for (index, value) in self.indexed() {
+            params[index] = value;
         }
-        Ok(params)
+        params
     }
 }
 
@@ -108,7 +115,7 @@ pub fn predict(
 /// its mean rotor thrust, every component weighted equally. Infinite when the
 /// prediction is not finite (an unstable parameter set).
 pub fn fit_error(recordings: &[Recording], params: &LowLevelParams) -> Result<f64, String> {
-    prediction_error(recordings, &params.model_params()?)
+    prediction_error(recordings, &params.model_params())
 }
 
 /// [`fit_error`] of a full lol parameter vector (`Lol::PARAM_NAMES` order).

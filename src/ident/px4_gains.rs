@@ -18,7 +18,6 @@ use crate::models::lol::{self, Lol};
 use crate::models::Model;
 use crate::sim::VehicleConfig;
 
-use super::prediction::lol_param_index;
 
 /// The lol parameters (names of `Lol::PARAM_NAMES`) that put PX4's rate
 /// loop of `vehicle` into the model whose other parameters are `params`.
@@ -43,20 +42,21 @@ pub fn px4_mapped_overrides(vehicle: &VehicleConfig, params: &[f64]) -> Result<V
     }
     let px4 = &vehicle.px4;
     let mut overrides = Vec::with_capacity(13);
-    for (axis, gains, torque_gain) in [("x", &px4.roll, torque_gains[0]), ("y", &px4.pitch, torque_gains[1]), ("z", &px4.yaw, torque_gains[2])] {
+    let name = |index: usize| Lol::PARAM_NAMES[index];
+    for (axis, gains, torque_gain) in [(0, &px4.roll, torque_gains[0]), (1, &px4.pitch, torque_gains[1]), (2, &px4.yaw, torque_gains[2])] {
         overrides.extend([
-            (name("kp", axis)?, gains.k * gains.p),
-            (name("ki", axis)?, gains.k * gains.i),
-            (name("kd", axis)?, gains.k * gains.d),
-            (name("torque_gain", axis)?, torque_gain),
+            (name(RATE_P[axis]), gains.k * gains.p),
+            (name(RATE_I[axis]), gains.k * gains.i),
+            (name(RATE_D[axis]), gains.k * gains.d),
+            (name(TORQUE_GAIN[axis]), torque_gain),
         ]);
     }
-    overrides.push(("k_mot", 0.5 * (propulsion.motor_tau_up_s + propulsion.motor_tau_down_s)));
+    overrides.push((name(lol::PARAM_K_MOT), 0.5 * (propulsion.motor_tau_up_s + propulsion.motor_tau_down_s)));
     Ok(overrides)
 }
 
-/// `<prefix>_<axis>` as one of the model's parameter names.
-fn name(prefix: &str, axis: &str) -> Result<&'static str, String> {
-    let wanted = format!("{prefix}_{axis}");
-    lol_param_index(&wanted).map(|i| Lol::PARAM_NAMES[i])
-}
+/// lol's rate-loop P, I and D gains and torque gains, by axis (x, y, z).
+const RATE_P: [usize; 3] = [lol::PARAM_KP_X, lol::PARAM_KP_Y, lol::PARAM_KP_Z];
+const RATE_I: [usize; 3] = [lol::PARAM_KI_X, lol::PARAM_KI_Y, lol::PARAM_KI_Z];
+const RATE_D: [usize; 3] = [lol::PARAM_KD_X, lol::PARAM_KD_Y, lol::PARAM_KD_Z];
+const TORQUE_GAIN: [usize; 3] = [lol::PARAM_TORQUE_GAIN_X, lol::PARAM_TORQUE_GAIN_Y, lol::PARAM_TORQUE_GAIN_Z];

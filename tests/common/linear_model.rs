@@ -2,12 +2,21 @@
 //! 3-state system `xdot = Ac x + Bc u` with 2 inputs, integrated by RK4.
 //! Its RK4 map is linear, so finite-horizon LQR (a discrete Riccati
 //! recursion on the RK4 matrices) is the exact solution of its OCP.
+//!
+//! Its layout is not the paper models' quadrotor one: a 3-value reference
+//! (the target), a 3-value measurement (the state), a 3-value command and two
+//! "rotors", so every controller test that flies it checks that the core
+//! assumes no reference length, measurement, command or rotor count.
 
 #![allow(dead_code)]
 
 use lolnmpc::models::{
-    Bound, CommandLayout, DimensionError, MeasurementLayout, Model, ReferenceLayout, ShapeVisitor, Span, Sparsity, StageShape, StateGroup,
+    Bound, CommandLayout, DimensionError, HoverParams, MeasurementLayout, MissingParam, Model, RateIntegrator, ReferenceLayout, RigidBodyParams,
+    ShapeVisitor, Span, Sparsity, StageShape, StateGroup, TelemetryStates,
 };
+
+/// The linear models' flat reference length: the target state.
+pub const LINEAR_NREF: usize = 3;
 
 /// `start..start + len` as a [`Span`].
 const fn span(start: usize, len: usize) -> Span {
@@ -95,16 +104,22 @@ macro_rules! linear_model {
             // The step's sensitivities, dense.
             const STEP_SENS_A_SPARSITY: Sparsity = Sparsity { rows: 3, cols: 3, colind: &[0, 3, 6, 9], row: &[0, 1, 2, 0, 1, 2, 0, 1, 2] };
             const STEP_SENS_B_SPARSITY: Sparsity = Sparsity { rows: 3, cols: 2, colind: &[0, 3, 6], row: &[0, 1, 2, 0, 1, 2] };
-            // The paper models' layouts; `reference` and `state_from_measurement` read `p` only.
-            const REFERENCE: ReferenceLayout = ReferenceLayout { p: span(0, 3), q: span(3, 4), v: span(7, 3), w: span(10, 3), f: span(13, 4) };
+            const NREF: usize = LINEAR_NREF;
+            const NMEAS: usize = 3;
+            const NCMD: usize = 3;
+            const NROTORS: usize = 2;
+            type Command = [f64; 3];
+            // Not the quadrotor layout: the reference and the measurement are
+            // the 3 states (`p` only), the command `[collective, 2 rates]`.
+            const REFERENCE: ReferenceLayout = ReferenceLayout { p: span(0, 3), q: span(3, 0), v: span(3, 0), w: span(3, 0), f: span(3, 0) };
             const MEASUREMENT: MeasurementLayout =
-                MeasurementLayout { p: span(0, 3), q: span(3, 4), v: span(7, 3), w: span(10, 3), f_esc: span(13, 4), i_rate: span(17, 3) };
-            const COMMAND: CommandLayout = CommandLayout {
-                collective: span(0, 1),
-                w_c: span(1, 3),
-                bounds: [Bound { lower: f64::NEG_INFINITY, upper: f64::INFINITY }; 4],
-            };
+                MeasurementLayout { p: span(0, 3), q: span(3, 0), v: span(3, 0), w: span(3, 0), f_esc: span(3, 0), i_rate: span(3, 0) };
+            const COMMAND: CommandLayout = CommandLayout { collective: span(0, 1), w_c: span(1, 2), bounds: &[FREE; 3] };
             const DIST_TORQUE_PARAMS: Option<[usize; 3]> = None;
+            const HOVER_PARAMS: Result<HoverParams, MissingParam> = Ok(HoverParams { mass: 0, gravity: 1 });
+            const RIGID_BODY_PARAMS: Result<RigidBodyParams, MissingParam> = Err(MissingParam { model: $name, missing: "parameter `inertia_x`" });
+            const RATE_INTEGRATOR: Result<RateIntegrator, MissingParam> = Err(MissingParam { model: $name, missing: "parameter `ki_x`" });
+            const TELEMETRY_STATES: TelemetryStates = TelemetryStates { esc: &[], rate_integrator: &[] };
 
             fn dynamics(x: &[f64], u: &[f64], _p: &[f64], out: &mut [f64]) -> Result<(), DimensionError> {
                 check("dynamics", "x", x, 3)?;
@@ -191,27 +206,29 @@ macro_rules! linear_model {
                 }
                 Ok(())
             }
-            /// [mass * (gravity + u0), x1 at node 1, u1, 0].
+            /// [mass * (gravity + u0), x1 at node 1, u1].
             fn command(_x0: &[f64], u0: &[f64], x1: &[f64], p: &[f64], cmd: &mut [f64]) -> Result<(), DimensionError> {
+                check("command", "cmd", cmd, 3)?;
                 cmd[0] = p[0] * (p[1] + u0[0]);
                 cmd[1] = x1[1];
                 cmd[2] = u0[1];
-                cmd[3] = 0.0;
                 Ok(())
             }
             fn rotor_thrusts(_x: &[f64], u: &[f64], p: &[f64], f: &mut [f64]) -> Result<(), DimensionError> {
-                f.fill(p[0] * (p[1] + u[0]) / 4.0);
+                check("rotor_thrusts", "f", f, 2)?;
+                f.fill(p[0] * (p[1] + u[0]) / 2.0);
                 Ok(())
             }
             /// xref = r[0..3] (the reference position), uref = 0.
             fn reference(r: &[f64], _p: &[f64], xr: &mut [f64], ur: &mut [f64]) -> Result<(), DimensionError> {
-                check("reference", "r", r, lolnmpc::models::NREF)?;
-                xr.copy_from_slice(&r[0..3]);
+                check("reference", "r", r, LINEAR_NREF)?;
+                xr.copy_from_slice(r);
                 ur.fill(0.0);
                 Ok(())
             }
             fn state_from_measurement(meas: &[f64], _p: &[f64], x: &mut [f64]) -> Result<(), DimensionError> {
-                x.copy_from_slice(&meas[0..3]);
+                check("state_from_measurement", "meas", meas, 3)?;
+                x.copy_from_slice(meas);
                 Ok(())
             }
             /// The macro's constant bounds (they depend on no parameter).
@@ -245,11 +262,7 @@ linear_model!(
     max_substep = 0.05
 );
 
-/// A flat reference window with the position part of every node set to `target`.
+/// A flat reference window (the linear models' layout) with every node at `target`.
 pub fn reference_window(nodes: usize, target: [f64; 3]) -> Vec<f64> {
-    let mut r = vec![0.0; nodes * lolnmpc::models::NREF];
-    for k in 0..nodes {
-        r[k * lolnmpc::models::NREF..k * lolnmpc::models::NREF + 3].copy_from_slice(&target);
-    }
-    r
+    target.repeat(nodes)
 }

@@ -118,7 +118,8 @@ impl Config {
         if self.registry {
             shared_layouts(&entries)?;
             let shared = entries.first().map(|entry| entry.name.as_str());
-            let registry = render::ModelsTemplate { schema_version: ir::SCHEMA_VERSION, source: dir.display().to_string(), models: &entries, shared }
+            let function_names = ir::SIGNATURES.iter().map(|s| literal::string(s.name)).collect();
+            let registry = render::ModelsTemplate { schema_version: ir::SCHEMA_VERSION, source: dir.display().to_string(), models: &entries, shared, function_names }
                 .render()
                 .map_err(|e| Error::new(format!("rendering models.rs: {e}")))?;
             let target = out.join("models.rs");
@@ -175,7 +176,7 @@ fn shared_layouts(entries: &[render::ModelEntry]) -> Result<(), Error> {
         for ((layout, ours), theirs) in view_contract::LAYOUTS.iter().zip(&entry.layouts).zip(&first.layouts) {
             if ours != theirs {
                 return Err(Error::new(format!(
-                    "{}: {layout} is `{ours}`, but {} declares `{theirs}`: every model of one registry needs the same reference, measurement and command layout",
+                    "{}: {layout} is `{ours}`, but {} declares `{theirs}`: every model of one registry needs the same reference, measurement and command layout and lengths",
                     entry.file, first.file
                 )));
             }

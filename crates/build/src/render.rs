@@ -44,6 +44,8 @@ pub struct ModelsTemplate<'a> {
     pub shared: Option<&'a str>,
     /// Where the models' IR files were read from, for the header.
     pub source: String,
+    /// The functions every model provides (`lolnmpc-ir`'s `SIGNATURES`), as string literals.
+    pub function_names: Vec<String>,
 }
 
 /// Writes `contents` to `path` unless the file already holds exactly that

@@ -19,8 +19,6 @@ pub struct ModelView {
     pub stage_shape: (usize, usize),
     /// Every `pub const` of the module.
     pub consts: Vec<ConstView>,
-    /// Compile-time checks of sizes the runtime fixes (`NREF`, ...).
-    pub assertions: Vec<String>,
     /// The generated functions.
     pub functions: Vec<FunctionView>,
 }
@@ -114,23 +112,16 @@ pub struct ArgView {
 /// Builds the view of `ir`, read from `file` (errors name the file and field).
 pub fn model_view(ir: &ModelIr, file: &str) -> Result<ModelView, IrError> {
     let consts = crate::view_consts::consts(ir, file)?;
-    let mut assertions = Vec::new();
     let mut functions = Vec::new();
-    for (index, (function, signature)) in ir.functions.iter().zip(SIGNATURES).enumerate() {
+    for (function, signature) in ir.functions.iter().zip(SIGNATURES) {
         let mut args = Vec::new();
         let mut scalar = Vec::new();
         let function_path = format!("{}::{}", ir.model, function.name);
         for (input, (_, size)) in function.inputs.iter().zip(signature.inputs) {
             scalar.push(*size == Size::One);
-            if let Some(assertion) = runtime_size_assertion(file, index, &input.name, input.size, *size) {
-                assertions.push(assertion);
-            }
             args.push(arg(&input.name, &size_expr(*size, Size::One), *size == Size::One, false, &function_path));
         }
         for (output, (_, rows, cols)) in function.outputs.iter().zip(signature.outputs) {
-            if let Some(assertion) = runtime_size_assertion(file, index, &output.name, output.rows, *rows) {
-                assertions.push(assertion);
-            }
             args.push(arg(&output.name, &size_expr(*rows, *cols), false, true, &function_path));
         }
         let lanes = LANE_VARIANT
@@ -174,7 +165,6 @@ pub fn model_view(ir: &ModelIr, file: &str) -> Result<ModelView, IrError> {
         type_name: literal::upper_camel(&ir.model),
         description: literal::comment(&ir.description),
         consts,
-        assertions,
         functions,
     })
 }
@@ -230,10 +220,10 @@ fn size_const(size: Size) -> &'static str {
         Size::Nye => "NYE",
         Size::Nh => "NH",
         Size::One => "1",
-        Size::Reference => "super::NREF",
-        Size::Measurement => "super::NMEAS",
-        Size::Command => "super::NCMD",
-        Size::Rotors => "super::NROTORS",
+        Size::Reference => "NREF",
+        Size::Measurement => "NMEAS",
+        Size::Command => "NCMD",
+        Size::Rotors => "NROTORS",
     }
 }
 
@@ -244,18 +234,4 @@ fn size_expr(rows: Size, cols: Size) -> String {
     } else {
         format!("{} * {}", size_const(rows), size_const(cols))
     }
-}
-
-/// For a size the runtime fixes, a `const` assertion that the IR agrees.
-fn runtime_size_assertion(file: &str, function: usize, arg: &str, found: usize, size: Size) -> Option<String> {
-    if !matches!(size, Size::Reference | Size::Measurement | Size::Command | Size::Rotors) {
-        return None;
-    }
-    let constant = size_const(size);
-    let message = format!(
-        "{file}: field `functions[{function}]` argument `{arg}` has size {found}, but the runtime's {} is different; regenerate with `{}`",
-        constant.trim_start_matches("super::"),
-        crate::ir::REGENERATE_COMMAND
-    );
-    Some(format!("const _: () = assert!({constant} == {found}, {message:?});"))
 }

@@ -47,6 +47,10 @@ pub fn consts(ir: &ModelIr, file: &str) -> Result<Vec<ConstView>, IrError> {
         item("Stage residual dimension.", "NY", "usize", d.ny.to_string()),
         item("Terminal residual dimension.", "NYE", "usize", d.nye.to_string()),
         item("Number of path constraints.", "NH", "usize", d.nh.to_string()),
+        item("Length of the flat reference `reference` reads.", "NREF", "usize", d.nref.to_string()),
+        item("Length of the measurement `state_from_measurement` reads.", "NMEAS", "usize", d.nmeas.to_string()),
+        item("Length of the command `command` writes.", "NCMD", "usize", d.ncmd.to_string()),
+        item("Number of rotors (`rotor_thrusts`' output).", "NROTORS", "usize", d.nrotors.to_string()),
         item("State names, in state order.", "STATE_NAMES", "&[&str]", names(&ir.states)),
         item("State units.", "STATE_UNITS", "&[&str]", units(&ir.states)),
         item(

@@ -6,7 +6,7 @@
 //! thrust outside (a mass of 1e-9 kg) give the safe command at the range's
 //! edge and a fallback status, never an out-of-range command.
 
-use crate::model::{Bound, Model, NCMD};
+use crate::model::{Bound, CommandVector, Model};
 use crate::ocp::OcpConfig;
 
 use super::NmpcError;
@@ -22,9 +22,9 @@ pub(crate) fn collective_range<M: Model>(cfg: &OcpConfig) -> Result<Bound, NmpcE
     }
     let at = |pick: fn(&Bound) -> f64| -> f64 {
         let u: Vec<f64> = cfg.input_bounds.iter().map(pick).collect();
-        let mut command = [0.0; NCMD];
-        match M::command(&x, &u, &x, &cfg.params, &mut command) {
-            Ok(()) => command[0],
+        let mut command = M::Command::ZERO;
+        match M::command(&x, &u, &x, &cfg.params, command.as_mut()) {
+            Ok(()) => command.as_ref()[M::COMMAND.collective.start],
             Err(_) => f64::NAN,
         }
     };
@@ -45,15 +45,17 @@ pub(crate) fn collective_range<M: Model>(cfg: &OcpConfig) -> Result<Bound, NmpcE
     }
 }
 
-/// `command[0]` projected onto `range` when it lies within the tick's bound
-/// tolerance of it; false (command unchanged) when it is further out or not finite.
-pub(crate) fn project_collective(command: &mut [f64; NCMD], range: &Bound, tolerance: f64) -> bool {
-    let c = command[0];
+/// The collective component of `command` (`M::COMMAND.collective`) projected
+/// onto `range` when it lies within the tick's bound tolerance of it; false
+/// (command unchanged) when it is further out or not finite.
+pub(crate) fn project_collective<M: Model>(command: &mut [f64], range: &Bound, tolerance: f64) -> bool {
+    let at = M::COMMAND.collective.start;
+    let c = command[at];
     let tol_lo = tolerance * (1.0 + range.lower.abs());
     let tol_hi = tolerance * (1.0 + range.upper.abs());
     if !(c.is_finite() && c >= range.lower - tol_lo && c <= range.upper + tol_hi) {
         return false;
     }
-    command[0] = c.clamp(range.lower, range.upper);
+    command[at] = c.clamp(range.lower, range.upper);
     true
 }

@@ -23,7 +23,7 @@
 //! as it is; so does the first sample after a gap longer than
 //! [`MAX_SAMPLE_GAP_S`]; the next usable pair of samples resumes it.
 
-use crate::model::{DimensionError, MeasurementLayout, Model, NMEAS, NROTORS};
+use crate::model::{DimensionError, MeasurementLayout, Model};
 
 use super::NmpcError;
 
@@ -34,16 +34,22 @@ pub const DEFAULT_TORQUE_TIME_CONSTANT_S: f64 = 0.1;
 /// over a gap (an estimate dropout) says little about the torque at either end.
 pub const MAX_SAMPLE_GAP_S: f64 = 0.05;
 
+/// The rotors the observer's allocation `A(arm_x, arm_y, kappa)` knows: the
+/// quad-x geometry's four. A model with another rotor count is refused.
+const ROTORS: usize = 4;
+
 /// Rotor position signs (x forward, y left) and spin (+1 counter-clockwise
 /// seen from above) in the declared PX4 quad-x order, as
 /// `codegen/lolnmpc_codegen/geometry.py` declares them.
-const QUAD_X: [(f64, f64, f64); NROTORS] = [(1.0, -1.0, 1.0), (-1.0, 1.0, 1.0), (1.0, 1.0, -1.0), (-1.0, -1.0, -1.0)];
+const QUAD_X: [(f64, f64, f64); ROTORS] = [(1.0, -1.0, 1.0), (-1.0, 1.0, 1.0), (1.0, 1.0, -1.0), (-1.0, -1.0, -1.0)];
 
 /// The observer: the model's rigid-body parameters, the previous sample and the estimate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TorqueObserver {
     /// Where the body rates (`w`) and the ESC thrusts (`f_esc`) sit in the measurement.
     layout: MeasurementLayout,
+    /// The measurement's length (`M::NMEAS`).
+    measurement_len: usize,
     inertia: [f64; 3],
     arm_x: f64,
     arm_y: f64,
@@ -57,13 +63,15 @@ pub struct TorqueObserver {
 struct Sample {
     time_s: f64,
     rates: [f64; 3],
-    thrusts: [f64; NROTORS],
+    thrusts: [f64; ROTORS],
 }
 
 impl TorqueObserver {
     /// An observer for model `M` with parameters `params` (NP: its inertia,
-    /// arms and yaw torque constant are read by name) and low-pass time
-    /// constant `time_constant_s` (> 0, finite).
+    /// arms and yaw torque constant, `M::RIGID_BODY_PARAMS`) and low-pass time
+    /// constant `time_constant_s` (> 0, finite). A model without those
+    /// parameters, or whose rotors and ESC thrusts are not the quad-x
+    /// geometry's four, is refused naming the model.
     pub fn new<M: Model>(params: &[f64], time_constant_s: f64) -> Result<Self, NmpcError> {
         if params.len() != M::NP {
             return Err(NmpcError::setting("params", format!("{} values", params.len()), format!("{} (NP of `{}`)", M::NP, M::NAME)));
@@ -71,32 +79,37 @@ impl TorqueObserver {
         if !(time_constant_s.is_finite() && time_constant_s > 0.0) {
             return Err(NmpcError::setting("torque_observer.time_constant_s", time_constant_s.to_string(), "a finite time > 0 s"));
         }
-        let value = |name: &str| {
-            M::PARAM_NAMES.iter().position(|n| *n == name).map(|i| params[i]).ok_or_else(|| {
-                NmpcError::setting("torque_observer", format!("model `{}` without parameter `{name}`", M::NAME), "a model with the rigid-body parameters")
-            })
-        };
+        let body = M::RIGID_BODY_PARAMS
+            .map_err(|missing| NmpcError::setting("torque_observer", missing.to_string(), "a model with the rigid-body parameters"))?;
+        if M::NROTORS != ROTORS || M::MEASUREMENT.f_esc.len != ROTORS {
+            return Err(NmpcError::setting(
+                "torque_observer",
+                format!("model `{}` with {} rotors and {} ESC thrusts", M::NAME, M::NROTORS, M::MEASUREMENT.f_esc.len),
+                format!("the quad-x geometry's {ROTORS} (the observer's allocation)"),
+            ));
+        }
         Ok(Self {
             layout: M::MEASUREMENT,
-            inertia: [value("inertia_x")?, value("inertia_y")?, value("inertia_z")?],
-            arm_x: value("arm_x")?,
-            arm_y: value("arm_y")?,
-            kappa: value("kappa")?,
+            measurement_len: M::NMEAS,
+            inertia: body.inertia.map(|i| params[i]),
+            arm_x: params[body.arm_x],
+            arm_y: params[body.arm_y],
+            kappa: params[body.kappa],
             time_constant_s,
             previous: None,
             estimate: [0.0; 3],
         })
     }
 
-    /// Takes the measurement (NMEAS) sampled at `time_s` and returns the
+    /// Takes the measurement (`M::NMEAS`) sampled at `time_s` and returns the
     /// updated estimate (N m, body FLU); `Err` only for a measurement of the
     /// wrong length.
     pub fn update(&mut self, measurement: &[f64], time_s: f64) -> Result<[f64; 3], DimensionError> {
-        if measurement.len() != NMEAS {
+        if measurement.len() != self.measurement_len {
             return Err(DimensionError {
                 function: "TorqueObserver::update",
                 argument: "measurement",
-                expected: NMEAS,
+                expected: self.measurement_len,
                 found: measurement.len(),
             });
         }
@@ -146,12 +159,12 @@ impl TorqueObserver {
     }
 }
 
-/// The rates and thrusts of a measurement (NMEAS), if they and the time are all finite.
+/// The rates and thrusts of a measurement, if they and the time are all finite.
 fn sample_of(layout: &MeasurementLayout, measurement: &[f64], time_s: f64) -> Option<Sample> {
     if !time_s.is_finite() {
         return None;
     }
     let rates: [f64; 3] = measurement.get(layout.w.range())?.try_into().ok()?;
-    let thrusts: [f64; NROTORS] = measurement.get(layout.f_esc.range())?.try_into().ok()?;
+    let thrusts: [f64; ROTORS] = measurement.get(layout.f_esc.range())?.try_into().ok()?;
     (rates.iter().chain(&thrusts).all(|v| v.is_finite())).then_some(Sample { time_s, rates, thrusts })
 }

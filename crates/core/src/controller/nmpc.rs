@@ -2,7 +2,7 @@
 
 use std::marker::PhantomData;
 
-use crate::model::{Bound, Model, NCMD};
+use crate::model::{Bound, Model};
 use crate::ocp::{stage_qp, LineariseWork, OcpConfig, OcpData, QpAssembler, QpFormulation};
 use crate::qp::riccati::{OcpQp, RiccatiSolver};
 use crate::qp::{ClarabelBackend, QpBackend, QpProblem};
@@ -31,7 +31,7 @@ pub struct Nmpc<M: Model, B: QpBackend = ClarabelBackend> {
     pub(crate) uref: Vec<f64>,
     pub(crate) dx: Vec<f64>,
     pub(crate) du: Vec<f64>,
-    pub(crate) safe_command: [f64; NCMD],
+    pub(crate) safe_command: M::Command,
     /// The collective thrust range of the command (N), from the input bounds.
     pub(crate) collective: Bound,
     pub(crate) stats: TickStats,
@@ -44,8 +44,7 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
     pub fn new(settings: &NmpcSettings) -> Result<Self, NmpcError> {
         let cfg = resolve::<M>(settings)?;
         let collective = collective_range::<M>(&cfg)?;
-        let mut safe_command = hover_command::<M>(&cfg.params)?;
-        safe_command[0] = safe_command[0].clamp(collective.lower, collective.upper);
+        let safe_command = hover_command::<M>(&cfg.params, &collective)?;
         let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
         let assembler = QpAssembler::new(&cfg);
         let qp = assembler.problem();
@@ -104,9 +103,9 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
         &self.stats
     }
 
-    /// The command sent when no plan can be used: `[mass * gravity, 0, 0, 0]`,
-    /// the hover thrust held within [`Nmpc::collective_range`].
-    pub fn safe_command(&self) -> [f64; NCMD] {
+    /// The command sent when no plan can be used: collective `mass * gravity`
+    /// held within [`Nmpc::collective_range`], every other component zero.
+    pub fn safe_command(&self) -> M::Command {
         self.safe_command
     }
 

@@ -1,6 +1,6 @@
 //! Settings resolved against a model: every name looked up, every default filled.
 
-use crate::model::{Bound, Model};
+use crate::model::{Bound, CommandVector, Model};
 use crate::ocp::{OcpConfig, TimeGrid};
 
 use super::settings::{NmpcSettings, Substeps};
@@ -48,20 +48,15 @@ pub(crate) fn resolve<M: Model>(settings: &NmpcSettings) -> Result<OcpConfig, Nm
     node_state_bounds[0].clear();
     let mut stage_params = params.repeat(n + 1);
     if let Some(node) = settings.integral_relaxation {
-        let gains: Vec<usize> = M::PARAM_NAMES.iter().enumerate().filter(|(_, p)| p.starts_with("ki_")).map(|(i, _)| i).collect();
-        let z = M::STATE_GROUPS.iter().find(|g| g.name == "z");
-        let (Some(z), false) = (z, gains.is_empty()) else {
-            return Err(NmpcError::setting(
-                "integral_relaxation",
-                format!("model `{}`", M::NAME),
-                "a model with `ki_*` parameters and a state group `z`",
-            ));
-        };
+        let integrator = M::RATE_INTEGRATOR.map_err(|missing| {
+            NmpcError::setting("integral_relaxation", missing.to_string(), "a model with the rate integrator (`ki_x`, `ki_y`, `ki_z` and a state group `z`)")
+        })?;
+        let z = integrator.states.range();
         for k in node..=n {
-            for &g in &gains {
+            for &g in &integrator.gains {
                 stage_params[k * M::NP + g] = 0.0;
             }
-            node_state_bounds[k].retain(|(i, _)| !(z.start..z.start + z.len).contains(i));
+            node_state_bounds[k].retain(|(i, _)| !z.contains(i));
         }
     }
     let quaternion_starts = M::STATE_GROUPS.iter().filter(|g| g.name == "q" && g.len == 4).map(|g| g.start).collect();
@@ -111,12 +106,13 @@ fn bounds_at<M: Model>(params: &[f64]) -> Result<(Vec<Bound>, Vec<Bound>), NmpcE
     Ok((inputs, rows))
 }
 
-/// The hover command `[mass * gravity, 0, 0, 0]` from the parameters named
-/// `mass` and `gravity`.
-pub(crate) fn hover_command<M: Model>(params: &[f64]) -> Result<[f64; crate::model::NCMD], NmpcError> {
-    let mass = params[index_of("param", M::PARAM_NAMES, "mass")?];
-    let gravity = params[index_of("param", M::PARAM_NAMES, "gravity")?];
-    Ok([mass * gravity, 0.0, 0.0, 0.0])
+/// The hover command: collective `mass * gravity` (the model's rigid-body
+/// parameters) held within `collective`, every other component zero.
+pub(crate) fn hover_command<M: Model>(params: &[f64], collective: &Bound) -> Result<M::Command, NmpcError> {
+    let hover = M::HOVER_PARAMS.map_err(|missing| NmpcError::setting("param", missing.to_string(), "a model with `mass` and `gravity` (the safe command's hover thrust)"))?;
+    let mut command = M::Command::ZERO;
+    command.as_mut()[M::COMMAND.collective.start] = (params[hover.mass] * params[hover.gravity]).clamp(collective.lower, collective.upper);
+    Ok(command)
 }
 
 /// The parameters that are physical magnitudes, by name, and whether they

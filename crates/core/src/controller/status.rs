@@ -2,7 +2,6 @@
 
 use std::time::Duration;
 
-use crate::model::NCMD;
 use crate::qp::QpStatus;
 
 /// Why a tick could not use a fresh QP solution.
@@ -61,11 +60,12 @@ pub struct TickTiming {
     pub total: Duration,
 }
 
-/// The result of one tick.
+/// The result of one tick; `C` is the model's command (`Model::Command`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TickOutput {
-    /// The low-level command: collective thrust (N), body rates (3, rad/s).
-    pub command: [f64; NCMD],
+pub struct TickOutput<C> {
+    /// The low-level command, laid out as the model's `COMMAND` (collective
+    /// thrust (N), body rates (rad/s) for the paper's models).
+    pub command: C,
     /// What happened.
     pub status: TickStatus,
     /// Interior-point iterations of the QP solve (0 if it was not run).

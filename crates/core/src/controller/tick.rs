@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use crate::model::{Bound, DimensionError, Model, NCMD, NREF};
+use crate::model::{Bound, CommandVector, DimensionError, Model};
 use crate::linalg::dense::all_finite;
 use crate::ocp::{linearise, with_stage_qp, OcpConfig};
 use crate::qp::QpBackend;
@@ -21,16 +21,17 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
     /// Runs one tick.
     ///
     /// - `x_measured`: the measured state (NX), already mapped with `M::state_from_measurement`;
-    /// - `reference`: `N + 1` flat references ([`NREF`] each) at the grid's nodes;
+    /// - `reference`: `N + 1` flat references (`M::NREF` each) at the grid's nodes;
     /// - `elapsed`: seconds since the previous tick (the plan is shifted by it).
     ///
     /// `Err` only for slices of the wrong length; every other problem is a
     /// status with a finite, in-bounds command.
-    pub fn tick(&mut self, x_measured: &[f64], reference: &[f64], elapsed: f64) -> Result<TickOutput, DimensionError> {
+    pub fn tick(&mut self, x_measured: &[f64], reference: &[f64], elapsed: f64) -> Result<TickOutput<M::Command>, DimensionError> {
         let start = Instant::now();
         let (n, nx, nu) = (self.cfg.horizon(), self.cfg.nx, self.cfg.nu);
         check_len("x_measured", x_measured, nx)?;
-        check_len("reference", reference, (n + 1) * NREF)?;
+        let nref = M::NREF;
+        check_len("reference", reference, (n + 1) * nref)?;
         let mut timing = TickTiming::default();
 
         if self.plan.valid {
@@ -45,7 +46,7 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
         }
         let p = &self.cfg.params;
         for k in 0..=n {
-            let r = &reference[k * NREF..(k + 1) * NREF];
+            let r = &reference[k * nref..(k + 1) * nref];
             let (xr, ur) = (&mut self.xref[k * nx..(k + 1) * nx], &mut self.uref[k * nu..(k + 1) * nu]);
             if M::reference(r, p, xr, ur).is_err() {
                 return Ok(self.fall_back(Failure::ModelError, x_measured, start, timing, 0));
@@ -123,12 +124,12 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
         if !project_start(&self.cfg, &mut self.plan.xs, &mut self.plan.us) {
             return Ok(self.fall_back(Failure::OutOfBounds, x_measured, start, timing, iterations));
         }
-        let mut command = [0.0; NCMD];
-        let ok = M::command(x_measured, &self.plan.us[..nu], &self.plan.xs[nx..2 * nx], &self.cfg.params, &mut command).is_ok();
-        if !(ok && all_finite(&command)) {
+        let mut command = M::Command::ZERO;
+        let ok = M::command(x_measured, &self.plan.us[..nu], &self.plan.xs[nx..2 * nx], &self.cfg.params, command.as_mut()).is_ok();
+        if !(ok && all_finite(command.as_ref())) {
             return Ok(self.fall_back(Failure::NonFiniteCommand, x_measured, start, timing, iterations));
         }
-        if !project_collective(&mut command, &self.collective, BOUND_TOLERANCE) {
+        if !project_collective::<M>(command.as_mut(), &self.collective, BOUND_TOLERANCE) {
             return Ok(self.fall_back(Failure::OutOfBounds, x_measured, start, timing, iterations));
         }
         self.plan.valid = true;
@@ -140,19 +141,19 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
 
     /// Fallback 1 (the shifted previous plan) if it is usable, else fallback 2
     /// (the safe command, plan dropped).
-    fn fall_back(&mut self, failure: Failure, x_measured: &[f64], start: Instant, mut timing: TickTiming, iterations: u32) -> TickOutput {
+    fn fall_back(&mut self, failure: Failure, x_measured: &[f64], start: Instant, mut timing: TickTiming, iterations: u32) -> TickOutput<M::Command> {
         let nx = self.cfg.nx;
         let nu = self.cfg.nu;
-        let mut command = [0.0; NCMD];
+        let mut command = M::Command::ZERO;
         let mut status = TickStatus::SafeCommand(failure);
         if self.guess.valid {
             let in_bounds = project_start(&self.cfg, &mut self.guess.xs, &mut self.guess.us);
             let x0 = if all_finite(x_measured) { x_measured } else { &self.guess.xs[..nx] };
             let x1 = &self.guess.xs[nx..2 * nx];
             if in_bounds
-                && M::command(x0, &self.guess.us[..nu], x1, &self.cfg.params, &mut command).is_ok()
-                && all_finite(&command)
-                && project_collective(&mut command, &self.collective, BOUND_TOLERANCE)
+                && M::command(x0, &self.guess.us[..nu], x1, &self.cfg.params, command.as_mut()).is_ok()
+                && all_finite(command.as_ref())
+                && project_collective::<M>(command.as_mut(), &self.collective, BOUND_TOLERANCE)
             {
                 status = TickStatus::PreviousPlan(failure);
             }

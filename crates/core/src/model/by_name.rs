@@ -1,26 +1,12 @@
 //! Evaluating a model's functions by name, for tools that choose the function
 //! at run time (`lolnmpc model eval`, the golden tests, the benchmarks).
 //! Allocates its outputs; the controller calls the typed functions instead.
+//! The function list itself is the IR's (`lolnmpc-ir`'s `SIGNATURES`, which
+//! every loaded IR is checked against and a registry renders as
+//! `FUNCTION_NAMES`); `tests/models_golden.rs` checks
+//! that [`evaluate`] serves exactly those functions with their outputs.
 
-use super::{DimensionError, Model, NCMD, NROTORS};
-
-/// The fourteen functions every model provides, in the IR's order.
-pub const FUNCTION_NAMES: [&str; 14] = [
-    "dynamics",
-    "step",
-    "step_sens",
-    "residual",
-    "residual_jac",
-    "terminal_residual",
-    "terminal_residual_jac",
-    "constraints",
-    "constraints_jac",
-    "command",
-    "rotor_thrusts",
-    "reference",
-    "state_from_measurement",
-    "bounds",
-];
+use super::{DimensionError, Model};
 
 /// Every argument any function takes. `command` reads `x` as `x0`, `u` as
 /// `u0` and `x1` as the predicted state at node 1.
@@ -40,9 +26,9 @@ pub struct Arguments {
     pub xref: Vec<f64>,
     /// Input reference (NU).
     pub uref: Vec<f64>,
-    /// Flat full-state reference ([`super::NREF`]).
+    /// Flat full-state reference (`Model::NREF`).
     pub r: Vec<f64>,
-    /// Measurement ([`super::NMEAS`]).
+    /// Measurement (`Model::NMEAS`).
     pub meas: Vec<f64>,
 }
 
@@ -103,12 +89,12 @@ pub fn evaluate<M: Model>(name: &str, args: &Arguments) -> Result<Option<Vec<Out
             vec![("h", h), ("jx", jx), ("ju", ju)]
         }
         "command" => {
-            let mut cmd = zeros(NCMD);
+            let mut cmd = zeros(M::NCMD);
             M::command(x, u, x1, p, &mut cmd)?;
             vec![("cmd", cmd)]
         }
         "rotor_thrusts" => {
-            let mut f = zeros(NROTORS);
+            let mut f = zeros(M::NROTORS);
             M::rotor_thrusts(x, u, p, &mut f)?;
             vec![("f", f)]
         }

@@ -33,8 +33,8 @@ mod layout;
 mod param_ranges;
 mod registry;
 
-pub use by_name::{evaluate, Arguments, Output, FUNCTION_NAMES};
-pub use contract::{CommandLayout, MeasurementLayout, ReferenceLayout, Span};
+pub use by_name::{evaluate, Arguments, Output};
+pub use contract::{CommandLayout, CommandVector, HoverParams, MeasurementLayout, MissingParam, RateIntegrator, ReferenceLayout, RigidBodyParams, Span, TelemetryStates};
 pub use dimension_error::DimensionError;
 /// For the generated code.
 #[doc(hidden)]
@@ -43,22 +43,6 @@ pub use crate::linalg::{ShapeVisitor, StageShape};
 pub use layout::{Bound, Sparsity, StateGroup};
 pub use param_ranges::{check_param, check_weight, param_range, ParamRange, WEIGHT_RANGE};
 pub use registry::{ModelInfo, ModelVisitor};
-
-/// Length of the flat full-state reference consumed by [`Model::reference`]:
-/// `p(3), q(4, w first), v(3), w(3), f(4)` (rotor thrusts, N, declared rotor order).
-pub const NREF: usize = 17;
-
-/// Length of the measurement vector consumed by [`Model::state_from_measurement`]:
-/// `p(3), q(4), v(3), w(3), f_esc(4)` (rotor thrusts estimated from ESC RPM, N),
-/// `i_rate(3)` (the low-level rate controller's integrator, normalised torque).
-pub const NMEAS: usize = 20;
-
-/// Length of the low-level command produced by [`Model::command`]:
-/// `collective thrust (N), body rates w_c (3, rad/s)`.
-pub const NCMD: usize = 4;
-
-/// Number of rotors of every model (the declared quad-x geometry).
-pub const NROTORS: usize = 4;
 
 /// A model generated from its IR: dimensions, names, defaults and the
 /// allocation-free functions the controller evaluates each tick.
@@ -79,6 +63,19 @@ pub trait Model: StageShape + Send + Sync + 'static {
     const NYE: usize;
     /// Number of general path constraints `h(x, u)`.
     const NH: usize;
+    /// Length of the flat reference [`Model::reference`] reads (laid out as [`Model::REFERENCE`]).
+    const NREF: usize;
+    /// Length of the measurement [`Model::state_from_measurement`] reads
+    /// (laid out as [`Model::MEASUREMENT`]).
+    const NMEAS: usize;
+    /// Length of the command [`Model::command`] writes (laid out as [`Model::COMMAND`]).
+    const NCMD: usize;
+    /// Number of rotors, the length of [`Model::rotor_thrusts`]' output.
+    const NROTORS: usize;
+    /// The command as a value (`[f64; NCMD]`), which the controller returns
+    /// by copy each tick without allocating: stable Rust cannot size an
+    /// array by `Self::NCMD` in generic code, so the model names the type.
+    type Command: CommandVector;
     /// State names, in state order.
     const STATE_NAMES: &'static [&'static str];
     /// State units.
@@ -134,6 +131,17 @@ pub trait Model: StageShape + Send + Sync + 'static {
     /// `dist_torque_z` (the external body torque the controller's observer
     /// sets), if the model declares all three.
     const DIST_TORQUE_PARAMS: Option<[usize; 3]>;
+    /// Indices of `mass` and `gravity` (the safe command's hover thrust), or
+    /// the first of them the model lacks.
+    const HOVER_PARAMS: Result<HoverParams, MissingParam>;
+    /// Indices of the rigid-body parameters (inertia, drag, arms, yaw torque
+    /// constant), or the first of them the model lacks.
+    const RIGID_BODY_PARAMS: Result<RigidBodyParams, MissingParam>;
+    /// The low-level rate integrator the model carries (its `ki_x`, `ki_y`,
+    /// `ki_z` gains and its state group `z`), or the first part it lacks.
+    const RATE_INTEGRATOR: Result<RateIntegrator, MissingParam>;
+    /// The state groups the measurement's ESC thrusts and rate integrator set.
+    const TELEMETRY_STATES: TelemetryStates;
 
     /// Continuous dynamics `xdot = f(x, u, p)`.
     fn dynamics(x: &[f64], u: &[f64], p: &[f64], xdot: &mut [f64]) -> Result<(), DimensionError>;
@@ -225,14 +233,14 @@ pub trait Model: StageShape + Send + Sync + 'static {
         jx: &mut [f64],
         ju: &mut [f64],
     ) -> Result<(), DimensionError>;
-    /// The low-level command (see [`NCMD`]) from the first planned input `u0`,
+    /// The low-level command ([`Model::NCMD`], laid out as [`Model::COMMAND`]) from the first planned input `u0`,
     /// the current state `x0` and the predicted state at node 1, `x1`.
     fn command(x0: &[f64], u0: &[f64], x1: &[f64], p: &[f64], cmd: &mut [f64]) -> Result<(), DimensionError>;
-    /// Predicted rotor thrusts (N, [`NROTORS`]) at `(x, u)`.
+    /// Predicted rotor thrusts (N, [`Model::NROTORS`]) at `(x, u)`.
     fn rotor_thrusts(x: &[f64], u: &[f64], p: &[f64], f: &mut [f64]) -> Result<(), DimensionError>;
-    /// Stage reference `(xref, uref)` from a flat full-state reference (see [`NREF`]).
+    /// Stage reference `(xref, uref)` from a flat full-state reference ([`Model::NREF`]).
     fn reference(r: &[f64], p: &[f64], xref: &mut [f64], uref: &mut [f64]) -> Result<(), DimensionError>;
-    /// Model state from a measurement vector (see [`NMEAS`]).
+    /// Model state from a measurement vector ([`Model::NMEAS`]).
     fn state_from_measurement(meas: &[f64], p: &[f64], x: &mut [f64]) -> Result<(), DimensionError>;
     /// Input bounds `lbu <= u <= ubu` (NU) and path-constraint bounds
     /// `lbh <= h <= ubh` (NH) at the parameters `p`, infinite where unbounded:
