@@ -1,6 +1,7 @@
 //! The tick allocates nothing after warm-up, except inside Clarabel's solve: a
-//! counting global allocator watches whole ticks, and a wrapper backend counts
-//! what happens inside the solve on its own, so each part is asserted apart.
+//! counting global allocator watches whole ticks, and a wrapper solver counts
+//! what happens inside the solve on its own, so each part is asserted apart
+//! (the Riccati solver, all ours, is asserted to allocate nothing).
 //!
 //! Clarabel 0.11 makes exactly one allocation per `solve`: `DefaultInfo::reset`
 //! calls `timers.reset_timer("solve")`, which clears the map of sub-timers and
@@ -20,28 +21,29 @@ use lolnmpc::models::lol::Lol;
 use lolnmpc::models::standard::Standard;
 use lolnmpc::models::Model;
 use lolnmpc::ocp::QpFormulation;
-use lolnmpc::qp::{ClarabelBackend, QpBackend, QpOutcome, QpProblem, SolverSettings};
+use lolnmpc::linalg::StageShape;
+use lolnmpc::qp::{FormulationSolver, OcpQp, OcpQpSolver, QpOutcome, QpSize, SolverSettings, Start};
 
 static SOLVER_ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Clarabel, with the allocations made during its solve counted apart.
-struct Watched(ClarabelBackend);
+/// The controller's solver, with the allocations made during its solve counted apart.
+struct Watched(FormulationSolver);
 
-impl QpBackend for Watched {
-    fn new(problem: &QpProblem, settings: &SolverSettings) -> Result<Self, String> {
-        ClarabelBackend::new(problem, settings).map(Watched)
+impl OcpQpSolver for Watched {
+    fn new<S: StageShape>(qp: &OcpQp, formulation: QpFormulation, settings: &SolverSettings) -> Result<Self, String> {
+        FormulationSolver::new::<S>(qp, formulation, settings).map(Watched)
     }
-    fn solve(&mut self, problem: &QpProblem) -> QpOutcome {
+    fn solve(&mut self, qp: &OcpQp, start: Start) -> QpOutcome<'_> {
         let before = ALLOCATIONS.load(Ordering::Relaxed);
-        let out = self.0.solve(problem);
+        let out = self.0.solve(qp, start);
         SOLVER_ALLOCATIONS.fetch_add(ALLOCATIONS.load(Ordering::Relaxed) - before, Ordering::Relaxed);
         out
     }
-    fn solution(&self) -> &[f64] {
-        self.0.solution()
+    fn size(&self) -> QpSize {
+        self.0.size()
     }
 }
 
@@ -79,16 +81,17 @@ fn count<M: Model>(formulation: QpFormulation, ticks: usize) -> (usize, usize) {
     (outside, inside)
 }
 
-const FORMULATIONS: [QpFormulation; 3] =
-    [QpFormulation::FullCondensing, QpFormulation::PartialCondensing { block_size: 5 }, QpFormulation::Sparse];
+const FORMULATIONS: [QpFormulation; 4] =
+    [QpFormulation::FullCondensing, QpFormulation::PartialCondensing { block_size: 5 }, QpFormulation::Sparse, QpFormulation::Riccati];
 
 #[test]
 fn the_tick_allocates_nothing_outside_the_solver() {
     for f in FORMULATIONS {
         for (name, (outside, inside)) in [("lol", count::<Lol>(f, 20)), ("standard", count::<Standard>(f, 20))] {
-            println!("{name} {f:?}: {outside} allocations outside the solver, {inside} inside Clarabel's solve over 20 ticks");
+            println!("{name} {f:?}: {outside} allocations outside the solver, {inside} inside its solve over 20 ticks");
             assert_eq!(outside, 0, "{name} {f:?}");
-            assert!(inside <= 20, "{name} {f:?}: Clarabel allocated {inside} times in 20 solves (expected at most 1 per solve)");
+            let most = if f == QpFormulation::Riccati { 0 } else { 20 };
+            assert!(inside <= most, "{name} {f:?}: the solver allocated {inside} times in 20 solves (expected at most {most}: Clarabel's one per solve, none of ours)");
         }
     }
 }

@@ -201,6 +201,9 @@ fn the_checker_finds_what_it_must() {
     let upward = core_violations("qp/riccati/kkt.rs", "use crate::ocp::dense::axpy;\nuse crate::linalg::kernels::Kernels;\n");
     assert_eq!(upward.len(), 1, "{upward:?}");
     assert!(upward[0].starts_with("qp/riccati/kkt.rs:1:"), "{upward:?}");
+    // The condensing solver lives in `qp`: it may read the stage-wise QP, not the OCP's configuration.
+    let condensing = core_violations("qp/condensing/layout.rs", "use crate::{qp::OcpQp, ocp::OcpConfig};\n");
+    assert_eq!(condensing.len(), 1, "{condensing:?}");
     let peer = core_violations("model/mod.rs", "pub use super::qp::QpStatus; // a peer\n");
     assert_eq!(peer.len(), 1, "{peer:?}");
     let grouped = core_violations("linalg/dense.rs", "use crate::{linalg::kernels, controller::Nmpc};\n");

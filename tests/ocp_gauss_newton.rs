@@ -11,7 +11,7 @@ mod model_support;
 
 use lolnmpc::controller::{Nmpc, NmpcSettings};
 use lolnmpc::models::{visit_model, Model, ModelVisitor, MODEL_NAMES};
-use lolnmpc::ocp::{linearise, LineariseWork, OcpData};
+use lolnmpc::ocp::{linearise, stage_qp, LineariseWork};
 use model_support::golden;
 
 /// Allowed difference, relative to `1 + |entry|` (the sums' order differs).
@@ -33,18 +33,19 @@ impl ModelVisitor for Check {
         let cfg = Nmpc::<M>::new(&NmpcSettings::builder().build().expect("settings")).expect("controller").config().clone();
         let (n, nx, nu, ny, nye) = (cfg.horizon(), cfg.nx, cfg.nu, cfg.ny, cfg.nye);
         let points = golden(M::NAME).points;
-        let mut data = OcpData::new(&cfg);
+        let mut data = stage_qp(&cfg).expect("a stage-wise QP");
+        let (mut xbar, mut ubar) = (vec![0.0; (n + 1) * nx], vec![0.0; n * nu]);
         let (mut xref, mut uref) = (vec![0.0; (n + 1) * nx], vec![0.0; (n + 1) * nu]);
         for k in 0..=n {
             let (at, next) = (points[k % points.len()].arguments(), points[(k + 5) % points.len()].arguments());
-            data.xbar[k * nx..(k + 1) * nx].copy_from_slice(&at.x);
+            xbar[k * nx..(k + 1) * nx].copy_from_slice(&at.x);
             xref[k * nx..(k + 1) * nx].copy_from_slice(&next.x);
             uref[k * nu..(k + 1) * nu].copy_from_slice(&next.u);
             if k < n {
-                data.ubar[k * nu..(k + 1) * nu].copy_from_slice(&at.u);
+                ubar[k * nu..(k + 1) * nu].copy_from_slice(&at.u);
             }
         }
-        linearise::<M>(&cfg, &xref, &uref, &mut data, &mut LineariseWork::new(&cfg)).expect("sizes");
+        linearise::<M>(&cfg, (&xbar, &ubar), &xref, &uref, &mut data, &mut LineariseWork::new(&cfg)).expect("sizes");
         let mut failures = Vec::new();
         let mut compare = |what: String, found: &[f64], wanted: &[f64]| {
             for (i, (f, w)) in found.iter().zip(wanted).enumerate() {
@@ -55,7 +56,7 @@ impl ModelVisitor for Check {
         };
         let nz = nx + nu;
         for k in 0..n {
-            let (x, u, p) = (&data.xbar[k * nx..(k + 1) * nx], &data.ubar[k * nu..(k + 1) * nu], cfg.stage_params(k));
+            let (x, u, p) = (&xbar[k * nx..(k + 1) * nx], &ubar[k * nu..(k + 1) * nu], cfg.stage_params(k));
             let (mut y, mut jx, mut ju) = (vec![0.0; ny], vec![0.0; ny * nx], vec![0.0; ny * nu]);
             M::residual_jac(x, u, p, &xref[k * nx..(k + 1) * nx], &uref[k * nu..(k + 1) * nu], &mut y, &mut jx, &mut ju).expect("sizes");
             // [Jx Ju] is column-major: Ju's columns follow Jx's.
@@ -70,7 +71,7 @@ impl ModelVisitor for Check {
             compare(format!("qu_{k}"), data.qu_k(k), &g[nx..]);
         }
         let (mut y, mut jx) = (vec![0.0; nye], vec![0.0; nye * nx]);
-        M::terminal_residual_jac(&data.xbar[n * nx..], cfg.stage_params(n), &xref[n * nx..], &mut y, &mut jx).expect("sizes");
+        M::terminal_residual_jac(&xbar[n * nx..], cfg.stage_params(n), &xref[n * nx..], &mut y, &mut jx).expect("sizes");
         let (h, g) = dense(nye, nx, &jx, &cfg.terminal_weights, 1.0, &y);
         compare(format!("Q_{n}"), data.q_k(n), &h);
         compare(format!("qx_{n}"), data.qx_k(n), &g);

@@ -12,7 +12,8 @@ mod model_support;
 
 use lolnmpc::controller::{Nmpc, NmpcSettings};
 use lolnmpc::models::{visit_model, Model, ModelVisitor, MODEL_NAMES};
-use lolnmpc::ocp::{linearise, LineariseWork, OcpConfig, OcpData};
+use lolnmpc::ocp::{linearise, stage_qp, LineariseWork, OcpConfig};
+use lolnmpc::qp::OcpQp;
 use model_support::golden;
 
 /// Allowed difference of `A`, `B` entries, relative to `1 + |entry|`.
@@ -38,8 +39,14 @@ fn matmul(r: usize, k: usize, c: usize, m: &[f64], n: &[f64]) -> Vec<f64> {
     out
 }
 
+/// A plan: states `(N+1) x NX`, inputs `N x NU`.
+struct Plan {
+    xbar: Vec<f64>,
+    ubar: Vec<f64>,
+}
+
 /// The one-point recursion over every interval of `cfg` around `data`'s plan.
-fn reference<M: Model>(cfg: &OcpConfig, data: &OcpData) -> Dynamics {
+fn reference<M: Model>(cfg: &OcpConfig, data: &Plan) -> Dynamics {
     let (nx, nu) = (cfg.nx, cfg.nu);
     let mut dynamics = Dynamics { a: Vec::new(), b: Vec::new(), gap: Vec::new() };
     for k in 0..cfg.horizon() {
@@ -76,10 +83,10 @@ fn config<M: Model>(grid: Option<Vec<f64>>) -> OcpConfig {
 }
 
 /// A plan through the model's golden points (node `k` at point `k`, cycled).
-fn plan<M: Model>(cfg: &OcpConfig) -> OcpData {
+fn plan<M: Model>(cfg: &OcpConfig) -> Plan {
     let points = golden(M::NAME).points;
-    let (nx, nu) = (cfg.nx, cfg.nu);
-    let mut data = OcpData::new(cfg);
+    let (nx, nu, n) = (cfg.nx, cfg.nu, cfg.horizon());
+    let mut data = Plan { xbar: vec![0.0; (n + 1) * nx], ubar: vec![0.0; n * nu] };
     for k in 0..=cfg.horizon() {
         let args = points[k % points.len()].arguments();
         data.xbar[k * nx..(k + 1) * nx].copy_from_slice(&args.x);
@@ -97,18 +104,19 @@ impl ModelVisitor for Check {
     fn visit<M: Model>(self) -> usize {
         let cfg = config::<M>(self.0);
         let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
-        let mut data = plan::<M>(&cfg);
+        let data = plan::<M>(&cfg);
         let xref = data.xbar.clone();
         let uref = vec![0.0; (n + 1) * nu];
-        linearise::<M>(&cfg, &xref, &uref, &mut data, &mut LineariseWork::new(&cfg)).expect("sizes");
+        let mut qp: OcpQp = stage_qp(&cfg).expect("a stage-wise QP");
+        linearise::<M>(&cfg, (&data.xbar, &data.ubar), &xref, &uref, &mut qp, &mut LineariseWork::new(&cfg)).expect("sizes");
         let expected = reference::<M>(&cfg, &data);
         let label = format!("{} on {:?} (substeps {:?})", M::NAME, cfg.grid.intervals(), cfg.substeps);
         let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
         for k in 0..n {
             let gap = k * nx..(k + 1) * nx;
-            assert_eq!(bits(&data.gap[gap.clone()]), bits(&expected.gap[gap]), "{label}: gap {k}");
+            assert_eq!(bits(&qp.c[gap.clone()]), bits(&expected.gap[gap]), "{label}: gap {k}");
         }
-        for (what, found, wanted, block) in [("A", &data.a, &expected.a, nx * nx), ("B", &data.b, &expected.b, nx * nu)] {
+        for (what, found, wanted, block) in [("A", &qp.a, &expected.a, nx * nx), ("B", &qp.b, &expected.b, nx * nu)] {
             assert_eq!(found.len(), wanted.len());
             for (i, (f, w)) in found.iter().zip(wanted).enumerate() {
                 assert!((f - w).abs() <= TOL * (1.0 + w.abs()), "{label}: {what}_{} entry {}: {f} vs {w}", i / block, i % block);
@@ -135,12 +143,17 @@ fn work_built_for_another_horizon_or_model_is_an_error() {
     use lolnmpc::models::lol::Lol;
     let cfg = config::<Lol>(None);
     let other = config::<Lol>(Some(vec![0.02; 7]));
-    let mut data = plan::<Lol>(&cfg);
+    let data = plan::<Lol>(&cfg);
+    let mut qp = stage_qp(&cfg).expect("a stage-wise QP");
+    let point = (data.xbar.as_slice(), data.ubar.as_slice());
     let (xref, uref) = (data.xbar.clone(), vec![0.0; (cfg.horizon() + 1) * cfg.nu]);
-    let error = linearise::<Lol>(&cfg, &xref, &uref, &mut data, &mut LineariseWork::new(&other)).expect_err("a mismatch");
+    let error = linearise::<Lol>(&cfg, point, &xref, &uref, &mut qp, &mut LineariseWork::new(&other)).expect_err("a mismatch");
     assert_eq!((error.argument, error.expected, error.found), ("work", 7, 20), "{error}");
     // The same horizon, another model's dimensions.
     use lolnmpc::models::standard::Standard;
-    let error = linearise::<Lol>(&cfg, &xref, &uref, &mut data, &mut LineariseWork::new(&config::<Standard>(None))).expect_err("a mismatch");
+    let error = linearise::<Lol>(&cfg, point, &xref, &uref, &mut qp, &mut LineariseWork::new(&config::<Standard>(None))).expect_err("a mismatch");
     assert_eq!((error.argument, error.expected, error.found), ("work", 4 * Standard::NX, 4 * Lol::NX), "{error}");
+    // A plan of the wrong length.
+    let error = linearise::<Lol>(&cfg, (&data.xbar[1..], &data.ubar), &xref, &uref, &mut qp, &mut LineariseWork::new(&cfg)).expect_err("a mismatch");
+    assert_eq!((error.argument, error.expected, error.found), ("xbar", data.xbar.len(), data.xbar.len() - 1), "{error}");
 }

@@ -1,9 +1,11 @@
-//! `with_stage_qp` (the controller's fill: the linearisation's buffers lent
-//! to the stage-wise QP, no copy) hands the solver exactly the QP that
-//! `fill_stage_qp` (the copy) writes, and gives the linearisation back
-//! unchanged: on closed-loop data of lol (every mixer row active, so the
-//! rows are lent too), of lol with one mixer row switched off (the rows
-//! copied), and of the standard model (no rows).
+//! The linearisation fills the controller's stage-wise QP in place: its
+//! general rows and their constants are the model's `constraints_jac` at the
+//! linearisation point (evaluated here on its own), the active rows picked;
+//! its box constants are the plan's values of the bounded inputs and states;
+//! its bound ends are the configuration's. On closed-loop data of lol (every
+//! mixer row active, so the Jacobians are written in place), of lol with one
+//! mixer row switched off (written through the scratch rows) and of the
+//! standard model (no rows).
 
 mod common;
 
@@ -12,11 +14,9 @@ use lolnmpc::controller::{Nmpc, NmpcSettings};
 use lolnmpc::models::lol::Lol;
 use lolnmpc::models::standard::Standard;
 use lolnmpc::models::Model;
-use lolnmpc::ocp::{fill_stage_qp, stage_qp, with_stage_qp, OcpData};
-use lolnmpc::qp::riccati::OcpQp;
 
-/// The linearisation after 20 ticks flying `M` towards a point 1 m away.
-fn closed_loop_data<M: Model>(settings: &NmpcSettings) -> (lolnmpc::ocp::OcpConfig, OcpData) {
+/// Flies `M` 20 ticks towards a point 1 m away, then checks the last tick's QP.
+fn check<M: Model>(settings: &NmpcSettings) {
     let mut nmpc = Nmpc::<M>::new(settings).unwrap();
     let n = nmpc.config().horizon();
     let r = hover_reference::<M>([1.0, 0.0, 2.0]);
@@ -28,93 +28,57 @@ fn closed_loop_data<M: Model>(settings: &NmpcSettings) -> (lolnmpc::ocp::OcpConf
         M::step(&x, &u, &nmpc.config().params, PERIOD, &mut next).unwrap();
         x.copy_from_slice(&next);
     }
-    (nmpc.config().clone(), nmpc.last_linearisation().clone())
-}
-
-/// Every buffer of `qp`, named.
-fn qp_fields(qp: &OcpQp) -> Vec<(&'static str, &[f64])> {
-    vec![
-        ("a", &qp.a),
-        ("b", &qp.b),
-        ("c", &qp.c),
-        ("q", &qp.q),
-        ("s", &qp.s),
-        ("r", &qp.r),
-        ("qx", &qp.qx),
-        ("qu", &qp.qu),
-        ("x0", &qp.x0),
-        ("box_lower", &qp.box_lower),
-        ("box_upper", &qp.box_upper),
-        ("cx", &qp.cx),
-        ("cu", &qp.cu),
-        ("lower", &qp.lower),
-        ("upper", &qp.upper),
-    ]
-}
-
-/// Every buffer of `d`, named.
-fn data_fields(d: &OcpData) -> Vec<(&'static str, &[f64])> {
-    vec![
-        ("a", &d.a),
-        ("b", &d.b),
-        ("gap", &d.gap),
-        ("q", &d.q),
-        ("s", &d.s),
-        ("r", &d.r),
-        ("qx", &d.qx),
-        ("qu", &d.qu),
-        ("h", &d.h),
-        ("hx", &d.hx),
-        ("hu", &d.hu),
-        ("dx0", &d.dx0),
-        ("xbar", &d.xbar),
-        ("ubar", &d.ubar),
-    ]
-}
-
-fn assert_lent_equals_copied<M: Model>(settings: &NmpcSettings) {
-    let (cfg, data) = closed_loop_data::<M>(settings);
-    let mut copied = stage_qp(&cfg).unwrap();
-    fill_stage_qp(&cfg, &data, &mut copied);
-    // A QP used before (as the controller's is), then lent the data.
-    let mut lent = stage_qp(&cfg).unwrap();
-    fill_stage_qp(&cfg, &data, &mut lent);
-    for v in [
-        &mut lent.a, &mut lent.b, &mut lent.c, &mut lent.q, &mut lent.s, &mut lent.r, &mut lent.qx,
-        &mut lent.qu, &mut lent.x0, &mut lent.box_lower, &mut lent.box_upper, &mut lent.cx,
-        &mut lent.cu, &mut lent.lower, &mut lent.upper,
-    ] {
-        v.iter_mut().for_each(|v| *v += 1.0);
+    let (cfg, qp, (xbar, ubar)) = (nmpc.config(), nmpc.last_qp(), nmpc.linearisation_point());
+    let (nx, nu, nh) = (M::NX, M::NU, M::NH);
+    let active: Vec<usize> = (0..nh).filter(|&r| cfg.constraint_bounds[r].lower.is_finite() || cfg.constraint_bounds[r].upper.is_finite()).collect();
+    let (mut h, mut hx, mut hu) = (vec![0.0; nh], vec![0.0; nh * nx], vec![0.0; nh * nu]);
+    for k in 0..n {
+        let (x, u) = (&xbar[k * nx..(k + 1) * nx], &ubar[k * nu..(k + 1) * nu]);
+        M::constraints_jac(x, u, cfg.stage_params(k), &mut h, &mut hx, &mut hu).unwrap();
+        let (ng, o) = (qp.ng(k), qp.row_offset(k));
+        assert_eq!(ng, active.len(), "{}: rows at node {k}", M::NAME);
+        for (row, &r) in active.iter().enumerate() {
+            assert_eq!(qp.row_constant[o + row], h[r], "{}: node {k}, row {row}: constant", M::NAME);
+            assert_eq!((qp.lower[o + row], qp.upper[o + row]), (cfg.constraint_bounds[r].lower, cfg.constraint_bounds[r].upper));
+            for c in 0..nx {
+                assert_eq!(qp.cx_k(k)[c * ng + row], hx[c * nh + r], "{}: node {k}, row {row}: Cx column {c}", M::NAME);
+            }
+            for c in 0..nu {
+                assert_eq!(qp.cu_k(k)[c * ng + row], hu[c * nh + r], "{}: node {k}, row {row}: Cu column {c}", M::NAME);
+            }
+        }
     }
-    let mut given = data.clone();
-    let seen = with_stage_qp(&cfg, &mut given, &mut lent, |qp| qp.clone());
-    for ((name, want), (_, got)) in qp_fields(&copied).into_iter().zip(qp_fields(&seen)) {
-        assert_eq!(want, got, "{}: qp.{name} differs from fill_stage_qp's", M::NAME);
+    for k in 0..=n {
+        let o = qp.box_offset(k);
+        for (j, &i) in qp.box_index(k).iter().enumerate() {
+            let (value, bound) = match i < nu {
+                true => (ubar[k * nu + i], cfg.input_bounds[i]),
+                false => (xbar[k * nx + i - nu], cfg.node_state_bounds[k].iter().find(|(s, _)| *s == i - nu).expect("a state bound").1),
+            };
+            assert_eq!(qp.box_constant[o + j], value, "{}: node {k}, box {j}: constant", M::NAME);
+            assert_eq!((qp.box_lower[o + j], qp.box_upper[o + j]), (bound.lower, bound.upper), "{}: node {k}, box {j}", M::NAME);
+        }
     }
-    for ((name, want), (_, got)) in data_fields(&data).into_iter().zip(data_fields(&given)) {
-        assert_eq!(want, got, "{}: data.{name} changed", M::NAME);
-    }
-    // The data is not trivial: the comparison can tell the buffers apart.
-    assert!(data.a.iter().any(|v| *v != 0.0) && data.qx.iter().any(|v| *v != 0.0));
+    // The data is not trivial: the comparisons can tell the values apart.
+    assert!(qp.a.iter().any(|v| *v != 0.0) && qp.qx.iter().any(|v| *v != 0.0) && qp.boxes() > 0);
+    assert!(active.is_empty() || qp.row_constant.iter().any(|v| *v != 0.0));
 }
 
 #[test]
-fn lol_every_row_active_is_lent_exactly() {
-    let (cfg, _) = closed_loop_data::<Lol>(&NmpcSettings::default());
+fn lol_every_row_active_is_written_in_place() {
+    let settings = NmpcSettings::default();
+    let cfg = Nmpc::<Lol>::new(&settings).unwrap().config().clone();
     assert!(cfg.nh > 0 && cfg.constraint_bounds.iter().all(|b| b.lower.is_finite() || b.upper.is_finite()));
-    assert_lent_equals_copied::<Lol>(&NmpcSettings::default());
+    check::<Lol>(&settings);
 }
 
 #[test]
-fn lol_one_row_inactive_is_copied_exactly() {
-    let settings = NmpcSettings::builder()
-        .constraint_bound(1, f64::NEG_INFINITY, f64::INFINITY)
-        .build()
-        .unwrap();
-    assert_lent_equals_copied::<Lol>(&settings);
+fn lol_one_row_inactive_is_picked_out() {
+    let settings = NmpcSettings::builder().constraint_bound(1, f64::NEG_INFINITY, f64::INFINITY).build().unwrap();
+    check::<Lol>(&settings);
 }
 
 #[test]
-fn standard_without_rows_is_lent_exactly() {
-    assert_lent_equals_copied::<Standard>(&NmpcSettings::default());
+fn standard_without_rows() {
+    check::<Standard>(&NmpcSettings::default());
 }

@@ -2,8 +2,9 @@
 //! `python -m lolnmpc_codegen.qp_reference` (codegen/), holds the fully
 //! condensed Hessian, gradient and constraint rows for N = 3 at seeded
 //! linearisation points, built from the model declarations alone. The Rust
-//! side linearises with the generated functions and condenses with
-//! `QpAssembler`; everything must agree to 1e-9 (relative to the entry).
+//! side linearises with the generated functions into the stage-wise QP and
+//! condenses it with `QpAssembler`; everything must agree to 1e-9 (relative
+//! to the entry).
 
 use std::path::Path;
 
@@ -11,7 +12,8 @@ use lolnmpc::controller::{Nmpc, NmpcSettings};
 use lolnmpc::models::lol::Lol;
 use lolnmpc::models::standard::Standard;
 use lolnmpc::models::Model;
-use lolnmpc::ocp::{linearise, LineariseWork, OcpData, QpAssembler, QpFormulation};
+use lolnmpc::ocp::{linearise, stage_qp, LineariseWork, QpFormulation};
+use lolnmpc::qp::condensing::QpAssembler;
 use serde_json::Value;
 
 const TOL: f64 = 1e-9;
@@ -29,20 +31,19 @@ fn check<M: Model>(case: &Value, grid: Vec<f64>) {
     let (nx, nu) = (M::NX, M::NU);
     let settings = NmpcSettings::builder().intervals(grid).formulation(QpFormulation::FullCondensing).build().unwrap();
     let cfg = Nmpc::<M>::new(&settings).unwrap().config().clone();
-    let mut data = OcpData::new(&cfg);
-    data.xbar.copy_from_slice(&floats(&case["xbar"]));
-    data.ubar.copy_from_slice(&floats(&case["ubar"]));
+    let mut data = stage_qp(&cfg).unwrap();
+    let (xbar, ubar) = (floats(&case["xbar"]), floats(&case["ubar"]));
     let xm = floats(&case["x_measured"]);
     for i in 0..nx {
-        data.dx0[i] = xm[i] - data.xbar[i];
+        data.x0[i] = xm[i] - xbar[i];
     }
     let xref = floats(&case["xref"]);
     let mut uref = vec![0.0; (n + 1) * nu];
     uref[..n * nu].copy_from_slice(&floats(&case["uref"])[..n * nu]);
-    linearise::<M>(&cfg, &xref, &uref, &mut data, &mut LineariseWork::new(&cfg)).unwrap();
-    let mut assembler = QpAssembler::new(&cfg);
+    linearise::<M>(&cfg, (&xbar, &ubar[..n * nu]), &xref, &uref, &mut data, &mut LineariseWork::new(&cfg)).unwrap();
+    let mut assembler = QpAssembler::new(&data, QpFormulation::FullCondensing);
     let mut qp = assembler.problem();
-    assembler.assemble(&cfg, &data, &mut qp);
+    assembler.assemble(&data, &mut qp);
 
     let nv = n * nu;
     let label = format!("{} seed {}", M::NAME, case["seed"]);

@@ -20,9 +20,8 @@ use lolnmpc::controller::{Failure, Nmpc, NmpcSettings, TickStatus};
 use lolnmpc::models::lol::Lol;
 use lolnmpc::models::standard::Standard;
 use lolnmpc::models::Model;
-use lolnmpc::ocp::{fill_stage_qp, stage_qp, QpFormulation};
-use lolnmpc::qp::riccati::RiccatiSolver;
-use lolnmpc::qp::SolverSettings;
+use lolnmpc::ocp::QpFormulation;
+use lolnmpc::qp::{OcpQpSolver, RiccatiSolver, SolverSettings, Start};
 
 /// Counters of one comparison run.
 #[derive(Default)]
@@ -45,15 +44,14 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
     let mut nmpc = Nmpc::<M>::new(&settings).unwrap();
     let cfg = nmpc.config().clone();
     let (n, nu) = (cfg.horizon(), cfg.nu);
-    let mut sqp = stage_qp(&cfg).unwrap();
     let defaults = SolverSettings::default();
-    let mut solver = RiccatiSolver::new(&sqp, &defaults);
+    let mut solver = RiccatiSolver::new(nmpc.last_qp(), &defaults);
     assert!(defaults.warm_start, "the default settings warm start");
     let cold_settings = SolverSettings {
         warm_start: false,
         ..defaults
     };
-    let mut cold = RiccatiSolver::new(&sqp, &cold_settings);
+    let mut cold = RiccatiSolver::new(nmpc.last_qp(), &cold_settings);
     let r = hover_reference::<M>(target);
     let window: Vec<f64> = (0..=n).flat_map(|_| r.iter().copied()).collect();
     let q = group::<M>("q");
@@ -62,24 +60,25 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
         let out = nmpc
             .tick(&x, &window, if i == 0 { 0.0 } else { PERIOD })
             .unwrap();
-        let data = nmpc.last_linearisation();
-        fill_stage_qp(&cfg, data, &mut sqp);
+        let (sqp, ubar) = (nmpc.last_qp(), nmpc.linearisation_point().1);
         let t = Instant::now();
-        let ours = solver.solve(&sqp);
+        let ours = solver.solve(sqp, Start::Warm);
+        let ours = (ours.status, ours.iterations);
         tally.solve_us.push(t.elapsed().as_secs_f64() * 1e6);
-        tally.iterations.push(ours.iterations);
-        let cold_out = cold.solve(&sqp);
-        tally.cold_iterations.push(cold_out.iterations);
+        tally.iterations.push(ours.1);
+        let cold_out = cold.solve(sqp, Start::Warm);
+        let cold_out = (cold_out.status, cold_out.iterations);
+        tally.cold_iterations.push(cold_out.1);
         assert_eq!(
-            cold_out.status.is_usable(),
-            ours.status.is_usable(),
+            cold_out.0.is_usable(),
+            ours.0.is_usable(),
             "{}: tick {i}: warm {ours:?}, cold {cold_out:?}",
             M::NAME
         );
         match out.status {
             TickStatus::Solved | TickStatus::AlmostSolved => {
                 assert!(
-                    ours.status.is_usable(),
+                    ours.0.is_usable(),
                     "{}: tick {i}: Clarabel solved, Riccati {:?}",
                     M::NAME,
                     ours
@@ -92,7 +91,7 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
                         "{}: tick {i}, du[{k}]: warm {warm} vs cold {cold}",
                         M::NAME
                     );
-                    let clarabel = nmpc.planned_inputs()[k] - data.ubar[k];
+                    let clarabel = nmpc.planned_inputs()[k] - ubar[k];
                     let diff = (solver.inputs()[k] - clarabel).abs() / scale;
                     tally.worst = tally.worst.max(diff);
                     assert!(
@@ -110,7 +109,7 @@ fn compare<M: Model>(x0: &[f64], target: [f64; 3], seconds: f64, tally: &mut Tal
             TickStatus::PreviousPlan(Failure::Solver(s))
             | TickStatus::SafeCommand(Failure::Solver(s)) => {
                 assert!(
-                    !ours.status.is_usable(),
+                    !ours.0.is_usable(),
                     "{}: tick {i}: Clarabel {s:?}, Riccati {:?}",
                     M::NAME,
                     ours

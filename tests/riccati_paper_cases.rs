@@ -19,9 +19,8 @@ use lolnmpc::experiment::{case_trajectory, Case, TrajectorySource, Tuning};
 use lolnmpc::models::lol::Lol;
 use lolnmpc::models::standard::Standard;
 use lolnmpc::models::{Model, NREF};
-use lolnmpc::ocp::{fill_stage_qp, stage_qp, QpFormulation};
-use lolnmpc::qp::riccati::RiccatiSolver;
-use lolnmpc::qp::SolverSettings;
+use lolnmpc::ocp::QpFormulation;
+use lolnmpc::qp::{OcpQpSolver, RiccatiSolver, SolverSettings, Start};
 use lolnmpc::sim::VehicleConfig;
 use lolnmpc::traj::{full_state_reference, FlatnessParams};
 
@@ -56,8 +55,7 @@ fn fly_case<M: Model>(case: &str, tally: &mut Tally) {
     let mut nmpc = Nmpc::<M>::new(&settings).unwrap();
     let cfg = nmpc.config().clone();
     let (n, nu) = (cfg.horizon(), cfg.nu);
-    let mut sqp = stage_qp(&cfg).unwrap();
-    let mut solver = RiccatiSolver::new(&sqp, &SolverSettings::default());
+    let mut solver = RiccatiSolver::new(nmpc.last_qp(), &SolverSettings::default());
     let times = cfg.grid.node_times().to_vec();
     let start = trajectory.start_time() + 0.3 * trajectory.duration();
     let (mut x, mut u) = (vec![0.0; M::NX], vec![0.0; M::NU]);
@@ -71,21 +69,20 @@ fn fly_case<M: Model>(case: &str, tally: &mut Tally) {
             window[k * NREF..(k + 1) * NREF].copy_from_slice(&full_state_reference(&trajectory, t + tk, &flatness));
         }
         let out = nmpc.tick(&x, &window, if i == 0 { 0.0 } else { PERIOD }).unwrap();
-        let data = nmpc.last_linearisation();
-        fill_stage_qp(&cfg, data, &mut sqp);
-        let ours = solver.solve(&sqp);
+        let ubar = nmpc.linearisation_point().1;
+        let ours = solver.solve(nmpc.last_qp(), Start::Warm).status;
         let what = format!("{} on {case}, tick {i}", M::NAME);
         match out.status {
             // Clarabel stopped short of its tolerances: not an accurate reference.
             TickStatus::AlmostSolved => {
-                assert!(ours.status.is_usable(), "{what}: Clarabel almost solved, Riccati {ours:?}");
+                assert!(ours.is_usable(), "{what}: Clarabel almost solved, Riccati {ours:?}");
                 tally.almost += 1;
             }
             TickStatus::Solved => {
-                assert!(ours.status.is_usable(), "{what}: Clarabel solved, Riccati {ours:?}");
+                assert!(ours.is_usable(), "{what}: Clarabel solved, Riccati {ours:?}");
                 let scale = 1.0 + solver.inputs().iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 for k in 0..n * nu {
-                    let clarabel = nmpc.planned_inputs()[k] - data.ubar[k];
+                    let clarabel = nmpc.planned_inputs()[k] - ubar[k];
                     let diff = (solver.inputs()[k] - clarabel).abs() / scale;
                     tally.worst = tally.worst.max(diff);
                     assert!(diff < 1e-4, "{what}, du[{k}]: Riccati {} vs Clarabel {clarabel}", solver.inputs()[k]);
@@ -95,7 +92,7 @@ fn fly_case<M: Model>(case: &str, tally: &mut Tally) {
                 tally.active_rows += usize::from(l.iter().chain(h).any(|v| *v > ACTIVE));
                 tally.compared += 1;
             }
-            status => assert!(!ours.status.is_usable(), "{what}: Clarabel {status:?}, Riccati {ours:?}"),
+            status => assert!(!ours.is_usable(), "{what}: Clarabel {status:?}, Riccati {ours:?}"),
         }
         u.copy_from_slice(&nmpc.planned_inputs()[..nu]);
         for _ in 0..2 {

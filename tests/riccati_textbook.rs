@@ -3,8 +3,7 @@
 //! (computed here with nalgebra), and the KKT conditions of constrained
 //! problems evaluated here from the problem data and the returned multipliers.
 
-use lolnmpc::qp::riccati::{OcpQp, RiccatiSolver};
-use lolnmpc::qp::{QpStatus, SolverSettings};
+use lolnmpc::qp::{OcpQp, OcpQpSolver, QpStatus, RiccatiSolver, SolverSettings, Start};
 use nalgebra::{DMatrix, DVector};
 
 /// A small deterministic generator (64-bit LCG), values in `[-1, 1)`.
@@ -260,8 +259,8 @@ fn unconstrained_lqr_matches_the_discrete_riccati_solution() {
         let (n, nx, nu) = (15, 5, 2);
         let qp = random_qp(seed, n, nx, nu, &vec![0; n + 1]);
         let mut s = RiccatiSolver::new(&qp, &settings());
-        let out = s.solve(&qp);
-        assert_eq!(out.status, QpStatus::Solved, "seed {seed}");
+        let out = s.solve(&qp, Start::Warm).status;
+        assert_eq!(out, QpStatus::Solved, "seed {seed}");
         let u0 = lqr_first_input(&qp);
         for j in 0..nu {
             assert!(
@@ -282,8 +281,8 @@ fn random_boxed_qps_satisfy_the_kkt_conditions_with_active_bounds() {
         let (n, nx, nu) = (12, 6, 3);
         let qp = boxed(seed, n, nx, nu, 0.3, 0.8);
         let mut s = RiccatiSolver::new(&qp, &settings());
-        let out = s.solve(&qp);
-        assert_eq!(out.status, QpStatus::Solved, "seed {seed}");
+        let out = s.solve(&qp, Start::Warm).status;
+        assert_eq!(out, QpStatus::Solved, "seed {seed}");
         let r = kkt_residual(&qp, &s);
         assert!(r < 1e-6, "seed {seed}: KKT residual {r:e}");
         let (l, u) = s.row_multipliers();
@@ -313,7 +312,7 @@ fn general_rows_mixing_states_and_inputs_are_satisfied() {
         }
     }
     let mut s = RiccatiSolver::new(&qp, &settings());
-    assert_eq!(s.solve(&qp).status, QpStatus::Solved);
+    assert_eq!(s.solve(&qp, Start::Warm).status, QpStatus::Solved);
     let r = kkt_residual(&qp, &s);
     assert!(r < 1e-6, "KKT residual {r:e}");
 }
@@ -333,8 +332,8 @@ fn a_bound_at_the_unconstrained_optimum_has_zero_multiplier() {
         qp.upper[i] = u0;
     }
     let mut s = RiccatiSolver::new(&qp, &settings());
-    let out = s.solve(&qp);
-    assert!(out.status.is_usable(), "{out:?}");
+    let out = s.solve(&qp, Start::Warm).status;
+    assert!(out.is_usable(), "{out:?}");
     assert!(
         (s.inputs()[0] - u0).abs() < 1e-5,
         "{} vs {u0}",
@@ -353,9 +352,9 @@ fn contradictory_bounds_are_reported_infeasible() {
     qp.lower[o] = 50.0;
     qp.upper[o] = 60.0;
     let mut s = RiccatiSolver::new(&qp, &settings());
-    let out = s.solve(&qp);
-    assert_eq!(out.status, QpStatus::PrimalInfeasible, "{out:?}");
-    assert!(!out.status.is_usable());
+    let out = s.solve(&qp, Start::Warm).status;
+    assert_eq!(out, QpStatus::PrimalInfeasible, "{out:?}");
+    assert!(!out.is_usable());
 }
 
 /// The bounds of [`boxed`] given as box bounds instead of single-entry rows.
@@ -395,8 +394,8 @@ fn box_bounds_solve_like_the_same_bounds_as_rows() {
             RiccatiSolver::new(&rows, &settings()),
             RiccatiSolver::new(&boxes, &settings()),
         );
-        assert_eq!(a.solve(&rows).status, QpStatus::Solved, "seed {seed}");
-        assert_eq!(b.solve(&boxes).status, QpStatus::Solved, "seed {seed}");
+        assert_eq!(a.solve(&rows, Start::Warm).status, QpStatus::Solved, "seed {seed}");
+        assert_eq!(b.solve(&boxes, Start::Warm).status, QpStatus::Solved, "seed {seed}");
         let r = kkt_residual(&boxes, &b);
         assert!(r < 1e-6, "seed {seed}: KKT residual {r:e}");
         for (i, (ua, ub)) in a.inputs().iter().zip(b.inputs()).enumerate() {
@@ -423,4 +422,26 @@ fn misplaced_boxes_are_rejected_with_the_node_and_entry() {
         let err = OcpQp::with_boxes(3, 2, 2, &boxes, &[0; 4]).unwrap_err();
         assert!(err.contains(&format!("boxes[{k}][0] = {i}")), "{err}");
     }
+}
+
+/// The bounded quantities' constants: `lower <= constant + w <= upper` solves
+/// exactly (bit for bit) as the bounds shifted by hand, `lower - constant <= w`.
+#[test]
+fn bound_constants_solve_as_the_shifted_bounds() {
+    let (n, nx, nu) = (10, 4, 2);
+    let mut with_constants = boxed_as_boxes(21, n, nx, nu, 0.3, 0.8);
+    let mut g = Lcg(9);
+    with_constants.box_constant.iter_mut().for_each(|v| *v = 0.1 * g.next());
+    let mut shifted = with_constants.clone();
+    for ((lo, hi), c) in shifted.box_lower.iter_mut().zip(&mut shifted.box_upper).zip(&mut shifted.box_constant) {
+        (*lo, *hi, *c) = (*lo - *c, *hi - *c, 0.0);
+    }
+    let (mut a, mut b) = (RiccatiSolver::new(&with_constants, &settings()), RiccatiSolver::new(&shifted, &settings()));
+    let (sa, sb) = (a.solve(&with_constants, Start::Warm).status, b.solve(&shifted, Start::Warm).status);
+    assert_eq!((sa, sb), (QpStatus::Solved, QpStatus::Solved));
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(a.inputs()), bits(b.inputs()));
+    assert_eq!(bits(a.states()), bits(b.states()));
+    let (l, u) = a.box_multipliers();
+    assert!(l.iter().chain(u).any(|v| *v > 1e-4), "no box bound active: the test would not tell the forms apart");
 }

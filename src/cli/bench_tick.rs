@@ -282,8 +282,8 @@ fn summarise<M: Model>(
     let phase = |j: usize| summary(samples.iter().map(|s| s[j]).collect());
     json!({
         "formulation": formulation.label(),
-        "qp_variables": nmpc.last_qp().n(),
-        "qp_rows": nmpc.last_qp().b.len(),
+        "qp_variables": nmpc.solver_size().variables,
+        "qp_rows": nmpc.solver_size().rows,
         "total_us": phase(0),
         "linearise_us": phase(1),
         "assemble_us": phase(2),

@@ -2,9 +2,10 @@
 //!
 //! ```text
 //! linalg      dense stage kernels, CPU-feature dispatch, stage shapes
-//! qp          QP problems and solvers (Clarabel backend, Riccati IPM)
+//! qp          the stage-wise QP (OcpQp) and the solver trait (OcpQpSolver):
+//!             Riccati IPM, condensing + Clarabel
 //! model       the Model trait a generated model implements
-//! ocp         linearise a Model on the horizon, assemble the QP
+//! ocp         linearise a Model on the horizon into the OcpQp, in place
 //! controller  RTI tick, status, fallback; generic over Model and solver
 //! ```
 //!

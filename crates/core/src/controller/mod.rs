@@ -4,9 +4,10 @@
 //! ```text
 //! tick(x, reference window, elapsed)
 //!   shift the plan by `elapsed` (interpolated on the grid)   -> initial guess
-//!   map references, linearise every stage (generated sensitivities)
-//!   assemble the QP in deltas (gaps included, dx_0 = x - xbar_0)
-//!   solve (Clarabel, data update only), update the plan, renormalise `q`
+//!   map references, linearise every stage (generated sensitivities) into
+//!     the stage-wise QP in deltas, in place (gaps included, dx_0 = x - xbar_0)
+//!   solve (the solver `S`: Riccati IPM, or condensing + Clarabel),
+//!     update the plan, renormalise `q`
 //!   command = M::command(x_0, u_0, x_1, p)
 //! ```
 

@@ -3,26 +3,27 @@
 use std::marker::PhantomData;
 
 use crate::model::{Bound, Model, NCMD};
-use crate::ocp::{stage_qp, LineariseWork, OcpConfig, OcpData, QpAssembler, QpFormulation};
-use crate::qp::riccati::{OcpQp, RiccatiSolver};
-use crate::qp::{ClarabelBackend, QpBackend, QpProblem};
+use crate::ocp::{stage_qp, LineariseWork, OcpConfig};
+use crate::qp::{FormulationSolver, OcpQp, OcpQpSolver, QpSize};
 
 use super::command_bounds::collective_range;
 use super::plan::Plan;
 use super::resolve::{hover_command, resolve};
 use super::{NmpcError, NmpcSettings, TickStats};
 
-/// A real-time-iteration NMPC for model `M`, solving one QP per tick with backend `B`.
-pub struct Nmpc<M: Model, B: QpBackend = ClarabelBackend> {
+/// A real-time-iteration NMPC for model `M`, solving one stage-wise QP per
+/// tick with solver `S` (by default the one the settings' formulation names;
+/// [`crate::qp::RiccatiSolver`] or [`crate::qp::CondensingSolver`] to fix it
+/// at compile time).
+pub struct Nmpc<M: Model, S: OcpQpSolver = FormulationSolver> {
     pub(crate) cfg: OcpConfig,
-    pub(crate) data: OcpData,
+    /// The QP in deltas of the tick, filled in place by the linearisation.
+    pub(crate) qp: OcpQp,
     pub(crate) lin_work: LineariseWork<M>,
-    pub(crate) assembler: QpAssembler,
-    pub(crate) qp: QpProblem,
-    pub(crate) backend: B,
-    /// The stage-wise QP and its solver under [`QpFormulation::Riccati`] (then `backend` is unused);
-    /// the QP's stage blocks are the linearisation's, lent for each solve ([`crate::ocp::with_stage_qp`]).
-    pub(crate) structured: Option<(OcpQp, RiccatiSolver)>,
+    pub(crate) solver: S,
+    /// The linearisation point: states `(N+1) x NX`, inputs `N x NU`.
+    pub(crate) xbar: Vec<f64>,
+    pub(crate) ubar: Vec<f64>,
     /// The current plan.
     pub(crate) plan: Plan,
     /// The previous plan shifted to now (the initial guess and fallback 1).
@@ -38,7 +39,7 @@ pub struct Nmpc<M: Model, B: QpBackend = ClarabelBackend> {
     pub(crate) model: PhantomData<M>,
 }
 
-impl<M: Model, B: QpBackend> Nmpc<M, B> {
+impl<M: Model, S: OcpQpSolver> Nmpc<M, S> {
     /// A controller for `settings`; names are resolved against `M` here, and the
     /// QP structure and the solver are set up.
     pub fn new(settings: &NmpcSettings) -> Result<Self, NmpcError> {
@@ -47,23 +48,14 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
         let mut safe_command = hover_command::<M>(&cfg.params)?;
         safe_command[0] = safe_command[0].clamp(collective.lower, collective.upper);
         let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
-        let assembler = QpAssembler::new(&cfg);
-        let qp = assembler.problem();
-        let backend = B::new(&qp, &settings.solver).map_err(NmpcError::Solver)?;
-        let structured = if cfg.formulation == QpFormulation::Riccati {
-            let sqp = stage_qp(&cfg).map_err(NmpcError::Solver)?;
-            let solver = RiccatiSolver::for_shape::<M>(&sqp, &settings.solver);
-            Some((sqp, solver))
-        } else {
-            None
-        };
+        let qp = stage_qp(&cfg).map_err(NmpcError::Solver)?;
+        let solver = S::new::<M>(&qp, cfg.formulation, &settings.solver).map_err(NmpcError::Solver)?;
         Ok(Self {
-            data: OcpData::new(&cfg),
             lin_work: LineariseWork::new(&cfg),
-            assembler,
             qp,
-            backend,
-            structured,
+            solver,
+            xbar: vec![0.0; (n + 1) * nx],
+            ubar: vec![0.0; n * nu],
             plan: Plan::new(n, nx, nu),
             guess: Plan::new(n, nx, nu),
             xref: vec![0.0; (n + 1) * nx],
@@ -116,15 +108,20 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
         self.collective
     }
 
-    /// The QP handed to the solver at the last tick (for inspection and tests); under
-    /// [`QpFormulation::Riccati`] it is not filled (see [`Nmpc::last_linearisation`]).
-    pub fn last_qp(&self) -> &QpProblem {
+    /// The stage-wise QP of the last tick, in deltas from [`Nmpc::linearisation_point`]
+    /// (for inspection, tests and other QP solvers).
+    pub fn last_qp(&self) -> &OcpQp {
         &self.qp
     }
 
-    /// The linearisation of the last tick (for inspection, tests and other QP solvers).
-    pub fn last_linearisation(&self) -> &OcpData {
-        &self.data
+    /// The last tick's linearisation point: states `(N+1) x NX`, inputs `N x NU`.
+    pub fn linearisation_point(&self) -> (&[f64], &[f64]) {
+        (&self.xbar, &self.ubar)
+    }
+
+    /// The size of the problem the solver factorises.
+    pub fn solver_size(&self) -> QpSize {
+        self.solver.size()
     }
 
     /// Drops the plan: the next tick starts from the measurement and the reference inputs.

@@ -94,7 +94,9 @@ pub struct NmpcSettingsBuilder {
     /// interior-point solver: it matches Clarabel on closed-loop data,
     /// tests/riccati_closed_loop.rs, and `lolnmpc bench-tick` at N = 20 measures
     /// about 10x (lol) and 12x (standard) less CPU per tick than with the fastest
-    /// Clarabel formulation, partial condensing with blocks of 5).
+    /// Clarabel formulation, partial condensing with blocks of 5). The
+    /// controller's default solver, [`crate::qp::FormulationSolver`], builds
+    /// the one it names.
     formulation: QpFormulation,
     /// QP solver settings. Default [`SolverSettings::default`].
     solver: SolverSettings,

@@ -13,7 +13,8 @@ pub enum Failure {
     NonFiniteInput,
     /// A generated model function refused its arguments (a dimension mismatch).
     ModelError,
-    /// The linearisation or the assembled QP held a non-finite number.
+    /// The linearisation (the stage-wise QP) held a non-finite number (a
+    /// condensed QP that overflows is the solver's `NumericalError`).
     NonFiniteQp,
     /// The QP solver did not reach `Solved` / `AlmostSolved`.
     Solver(QpStatus),
@@ -53,9 +54,10 @@ impl TickStatus {
 pub struct TickTiming {
     /// Shift, reference mapping and linearisation of every stage.
     pub linearise: Duration,
-    /// Condensing and filling the QP values.
+    /// Forming the solver's own problem from the stage-wise QP (condensing
+    /// and filling Clarabel's values; zero for the Riccati solver, which reads it as it is).
     pub assemble: Duration,
-    /// The QP solve (data update included).
+    /// The QP solve (data update included), `assemble` excepted.
     pub solve: Duration,
     /// The whole tick.
     pub total: Duration,

@@ -1,12 +1,12 @@
-//! One real-time iteration: shift, linearise, assemble, solve, update, command.
+//! One real-time iteration: shift, linearise (into the QP), solve, update, command.
 //! Nothing here allocates; failures degrade to the fallbacks of [`TickStatus`].
 
 use std::time::Instant;
 
 use crate::model::{Bound, DimensionError, Model, NCMD, NREF};
 use crate::linalg::dense::all_finite;
-use crate::ocp::{linearise, with_stage_qp, OcpConfig};
-use crate::qp::QpBackend;
+use crate::ocp::{linearise, OcpConfig};
+use crate::qp::{OcpQpSolver, QpStatus, Start};
 
 use super::command_bounds::project_collective;
 use super::nmpc::Nmpc;
@@ -17,7 +17,7 @@ use super::{Failure, TickOutput, TickStatus, TickTiming};
 /// leave its bound and still be used; it is then projected onto the bound.
 pub const BOUND_TOLERANCE: f64 = 1e-6;
 
-impl<M: Model, B: QpBackend> Nmpc<M, B> {
+impl<M: Model, S: OcpQpSolver> Nmpc<M, S> {
     /// Runs one tick.
     ///
     /// - `x_measured`: the measured state (NX), already mapped with `M::state_from_measurement`;
@@ -52,71 +52,47 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
             }
         }
         if self.guess.valid {
-            self.data.xbar.copy_from_slice(&self.guess.xs);
-            self.data.ubar.copy_from_slice(&self.guess.us);
+            self.xbar.copy_from_slice(&self.guess.xs);
+            self.ubar.copy_from_slice(&self.guess.us);
         } else {
             for k in 0..=n {
-                self.data.xbar[k * nx..(k + 1) * nx].copy_from_slice(x_measured);
+                self.xbar[k * nx..(k + 1) * nx].copy_from_slice(x_measured);
             }
-            self.data.ubar.copy_from_slice(&self.uref[..n * nu]);
+            self.ubar.copy_from_slice(&self.uref[..n * nu]);
         }
-        for ((d, x), xb) in self.data.dx0.iter_mut().zip(x_measured).zip(&self.data.xbar[..nx]) {
+        for ((d, x), xb) in self.qp.x0.iter_mut().zip(x_measured).zip(&self.xbar[..nx]) {
             *d = x - xb;
         }
-        if linearise::<M>(&self.cfg, &self.xref, &self.uref, &mut self.data, &mut self.lin_work).is_err() {
+        let point = (self.xbar.as_slice(), self.ubar.as_slice());
+        if linearise::<M>(&self.cfg, point, &self.xref, &self.uref, &mut self.qp, &mut self.lin_work).is_err() {
             return Ok(self.fall_back(Failure::ModelError, x_measured, start, timing, 0));
         }
         let t_lin = Instant::now();
         timing.linearise = t_lin - start;
-        if !self.data.is_finite() {
+        if !self.qp.is_finite() {
             return Ok(self.fall_back(Failure::NonFiniteQp, x_measured, start, timing, 0));
         }
 
-        let t_asm;
-        let outcome;
-        if let Some((sqp, solver)) = &mut self.structured {
-            if !self.guess.valid {
-                // Linearised around the measurement, not the previous solution: nothing to warm start from.
-                solver.reset();
+        // Linearised around the measurement, not the previous solution: nothing to warm start from.
+        let from = if self.guess.valid { Start::Warm } else { Start::Cold };
+        let outcome = self.solver.solve(&self.qp, from);
+        let (status, iterations) = (outcome.status, outcome.iterations);
+        timing.assemble = outcome.assemble;
+        timing.solve = t_lin.elapsed().saturating_sub(outcome.assemble);
+        match outcome.solution {
+            Some(solution) => {
+                self.dx.copy_from_slice(solution.states);
+                self.du.copy_from_slice(solution.inputs);
             }
-            (t_asm, outcome) = with_stage_qp(&self.cfg, &mut self.data, sqp, |sqp| {
-                let t_asm = Instant::now();
-                (t_asm, solver.solve(sqp))
-            });
-            timing.assemble = t_asm - t_lin;
-            timing.solve = t_asm.elapsed();
-            if !outcome.status.is_usable() {
-                return Ok(self.fall_back(Failure::Solver(outcome.status), x_measured, start, timing, outcome.iterations));
-            }
-            let (dx, du) = (solver.states(), solver.inputs());
-            self.dx.copy_from_slice(dx);
-            self.du.copy_from_slice(du);
-        } else {
-            self.assembler.assemble(&self.cfg, &self.data, &mut self.qp);
-            t_asm = Instant::now();
-            timing.assemble = t_asm - t_lin;
-            if !self.qp.is_finite() {
-                return Ok(self.fall_back(Failure::NonFiniteQp, x_measured, start, timing, 0));
-            }
-            outcome = self.backend.solve(&self.qp);
-            timing.solve = t_asm.elapsed();
-            if !outcome.status.is_usable() {
-                return Ok(self.fall_back(Failure::Solver(outcome.status), x_measured, start, timing, outcome.iterations));
-            }
-            let z = self.backend.solution();
-            if z.len() != self.qp.n() || !all_finite(z) {
-                return Ok(self.fall_back(Failure::NonFiniteSolution, x_measured, start, timing, outcome.iterations));
-            }
-            self.assembler.recover(&self.cfg, &self.data, z, &mut self.dx, &mut self.du);
+            None => return Ok(self.fall_back(Failure::Solver(status), x_measured, start, timing, iterations)),
         }
-        let iterations = outcome.iterations;
         if !(all_finite(&self.dx) && all_finite(&self.du)) {
             return Ok(self.fall_back(Failure::NonFiniteSolution, x_measured, start, timing, iterations));
         }
-        for ((x, xb), d) in self.plan.xs.iter_mut().zip(&self.data.xbar).zip(&self.dx) {
+        for ((x, xb), d) in self.plan.xs.iter_mut().zip(&self.xbar).zip(&self.dx) {
             *x = xb + d;
         }
-        for ((u, ub), d) in self.plan.us.iter_mut().zip(&self.data.ubar).zip(&self.du) {
+        for ((u, ub), d) in self.plan.us.iter_mut().zip(&self.ubar).zip(&self.du) {
             *u = ub + d;
         }
         normalise_quaternions(&mut self.plan.xs, nx, &self.cfg.quaternion_starts);
@@ -132,7 +108,7 @@ impl<M: Model, B: QpBackend> Nmpc<M, B> {
             return Ok(self.fall_back(Failure::OutOfBounds, x_measured, start, timing, iterations));
         }
         self.plan.valid = true;
-        let status = if outcome.status == crate::qp::QpStatus::Solved { TickStatus::Solved } else { TickStatus::AlmostSolved };
+        let status = if status == QpStatus::Solved { TickStatus::Solved } else { TickStatus::AlmostSolved };
         self.stats.record(status);
         timing.total = start.elapsed();
         Ok(TickOutput { command, status, iterations, timing })

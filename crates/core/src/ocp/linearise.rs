@@ -1,9 +1,13 @@
-//! Linearisation of every stage around the plan with the model's generated
+//! Linearisation of every stage around the plan, written in place into the
+//! stage-wise QP in deltas ([`OcpQp`]), with the model's generated
 //! sensitivities (RK4 substeps chained: `A = A2 A1`, `B = A2 B1 + B2`, over
 //! their structural patterns, [`super::sens_chain`]),
 //! evaluated four points at a time ([`Model::step_sens_x4`], intervals on
 //! lanes by [`LaneSchedule`]), and the Gauss-Newton cost `J' W J`, `J' W y`
 //! over the residual Jacobians' structural nonzeros ([`super::gauss_newton`]).
+//! The path constraints' Jacobians are the QP's general rows (written there
+//! directly when every row is active), the plan and the constraints at the
+//! plan the constants of its box bounds and rows.
 
 use std::marker::PhantomData;
 
@@ -11,9 +15,10 @@ use super::config::OcpConfig;
 use super::gauss_newton::{gauss_newton, GaussNewtonPlan};
 use crate::linalg::kernels::Kernels;
 use super::lane_schedule::{LaneSchedule, LANES};
+use super::config::is_active;
 use super::sens_chain::ChainPlan;
-use super::stage_data::OcpData;
 use crate::model::{DimensionError, Model};
+use crate::qp::OcpQp;
 
 /// Scratch buffers of [`linearise`], allocated once. The residual
 /// Jacobians write only their structural nonzeros (`Signature::writes_zeros`),
@@ -42,6 +47,12 @@ pub struct LineariseWork<M: Model> {
     jxe: Vec<f64>,
     stage_plan: GaussNewtonPlan,
     terminal_plan: GaussNewtonPlan,
+    /// The active rows of `h` (the QP's general rows), and one stage's `h`,
+    /// `Hx`, `Hu` when some row is inactive (else they are written in place).
+    active_rows: Vec<usize>,
+    h: Vec<f64>,
+    hx: Vec<f64>,
+    hu: Vec<f64>,
     model: PhantomData<fn() -> M>,
 }
 
@@ -66,36 +77,55 @@ impl<M: Model> LineariseWork<M> {
             jxe: vec![0.0; cfg.nye * nx],
             stage_plan: GaussNewtonPlan::new((M::NY, M::NX, M::NU), M::RESIDUAL_JX_SPARSITY.nonzeros(), M::RESIDUAL_JU_SPARSITY.nonzeros()),
             terminal_plan: GaussNewtonPlan::new((M::NYE, M::NX, 0), M::TERMINAL_JX_SPARSITY.nonzeros(), []),
+            active_rows: (0..cfg.nh).filter(|&r| is_active(&cfg.constraint_bounds[r])).collect(),
+            h: vec![0.0; cfg.nh],
+            hx: vec![0.0; cfg.nh * nx],
+            hu: vec![0.0; cfg.nh * nu],
             model: PhantomData,
         }
     }
 }
 
-/// Fills `data` (dynamics, gaps, cost, path constraints) around the plan stored
-/// in `data.xbar` / `data.ubar`, with per-node references `xref` ((N+1) x NX)
-/// and `uref` ((N+1) x NU). `cfg` must be `M`'s and `w` built for a
-/// configuration of the same horizon and dimensions (else
-/// [`DimensionError`] on argument `work`).
+/// Fills `qp` (shaped by [`super::stage_qp()`] from `cfg`) around the plan
+/// `xbar` ((N+1) x NX), `ubar` (N x NU): dynamics `A_k`, `B_k` and gaps
+/// `c_k = F(xbar_k, ubar_k) - xbar_{k+1}`, the Gauss-Newton cost, the path
+/// constraints' Jacobians as general rows and their values as the rows'
+/// constants, the plan's values as the box constants; with per-node
+/// references `xref` ((N+1) x NX) and `uref` ((N+1) x NU). `qp.x0` is the
+/// caller's. `cfg` must be `M`'s and `w` built for a configuration of the
+/// same horizon and dimensions (else [`DimensionError`] on argument `work`).
 pub fn linearise<M: Model>(
     cfg: &OcpConfig,
+    (xbar, ubar): (&[f64], &[f64]),
     xref: &[f64],
     uref: &[f64],
-    data: &mut OcpData,
+    qp: &mut OcpQp,
     w: &mut LineariseWork<M>,
 ) -> Result<(), DimensionError> {
     let (n, nx, nu, ny, nye) = (cfg.horizon(), cfg.nx, cfg.nu, cfg.ny, cfg.nye);
-    integrate::<M>(cfg, data, w)?;
+    for (argument, expected, found) in [
+        ("xbar", (n + 1) * nx, xbar.len()),
+        ("ubar", n * nu, ubar.len()),
+        ("qp.a", n * nx * nx, qp.a.len()),
+        ("qp.b", n * nx * nu, qp.b.len()),
+    ] {
+        if expected != found {
+            return Err(DimensionError { function: "ocp::linearise", argument, expected, found });
+        }
+    }
+    integrate::<M>(cfg, (xbar, ubar), qp, w)?;
     // The plans are `M`'s: `cfg` must have its dimensions (else the plans' indices would not fit).
     let (plan, terminal) = (w.stage_plan.dims(), w.terminal_plan.dims());
-    for (expected, found) in [(ny, plan.0), (nx, plan.1), (nu, plan.2), (nye, terminal.0), (ny.max(nye), w.y.len())] {
+    let rows = (qp.rows(), n * w.active_rows.len());
+    for (expected, found) in [(ny, plan.0), (nx, plan.1), (nu, plan.2), (nye, terminal.0), (ny.max(nye), w.y.len()), rows] {
         if expected != found {
             return Err(DimensionError { function: "ocp::linearise", argument: "work", expected, found });
         }
     }
     for k in 0..n {
         let p = cfg.stage_params(k);
-        let u: &[f64] = &data.ubar[k * nu..(k + 1) * nu];
-        let x = &data.xbar[k * nx..(k + 1) * nx];
+        let u: &[f64] = &ubar[k * nu..(k + 1) * nu];
+        let x = &xbar[k * nx..(k + 1) * nx];
         let (xr, ur) = (&xref[k * nx..(k + 1) * nx], &uref[k * nu..(k + 1) * nu]);
         M::residual_jac(x, u, p, xr, ur, &mut w.y[..ny], &mut w.jx, &mut w.ju)?;
         gauss_newton(
@@ -106,25 +136,17 @@ pub fn linearise<M: Model>(
             &w.ju,
             &w.y,
             (
-                &mut data.q[k * nx * nx..(k + 1) * nx * nx],
-                &mut data.s[k * nx * nu..(k + 1) * nx * nu],
-                &mut data.r[k * nu * nu..(k + 1) * nu * nu],
+                &mut qp.q[k * nx * nx..(k + 1) * nx * nx],
+                &mut qp.s[k * nx * nu..(k + 1) * nx * nu],
+                &mut qp.r[k * nu * nu..(k + 1) * nu * nu],
             ),
-            &mut data.qx[k * nx..(k + 1) * nx],
-            &mut data.qu[k * nu..(k + 1) * nu],
+            &mut qp.qx[k * nx..(k + 1) * nx],
+            &mut qp.qu[k * nu..(k + 1) * nu],
         );
-
-        let nh = cfg.nh;
-        M::constraints_jac(
-            x,
-            u,
-            p,
-            &mut data.h[k * nh..(k + 1) * nh],
-            &mut data.hx[k * nh * nx..(k + 1) * nh * nx],
-            &mut data.hu[k * nh * nu..(k + 1) * nh * nu],
-        )?;
+        constraint_rows::<M>((x, u, p), k, qp, w)?;
     }
-    let x = &data.xbar[n * nx..(n + 1) * nx];
+    box_constants((xbar, ubar), qp);
+    let x = &xbar[n * nx..(n + 1) * nx];
     let xr = &xref[n * nx..(n + 1) * nx];
     M::terminal_residual_jac(x, cfg.stage_params(n), xr, &mut w.y[..nye], &mut w.jxe)?;
     gauss_newton(
@@ -134,11 +156,54 @@ pub fn linearise<M: Model>(
         &w.jxe,
         &[],
         &w.y,
-        (&mut data.q[n * nx * nx..(n + 1) * nx * nx], &mut [], &mut []),
-        &mut data.qx[n * nx..(n + 1) * nx],
+        (&mut qp.q[n * nx * nx..(n + 1) * nx * nx], &mut [], &mut []),
+        &mut qp.qx[n * nx..(n + 1) * nx],
         &mut [],
     );
     Ok(())
+}
+
+/// Stage `k`'s path constraints at the plan point `(x, u, p)` as `qp`'s
+/// general rows: `h` the rows' constants, `Hx`, `Hu` their `Cx_k`, `Cu_k`;
+/// written in place when every row of `h` is active (the blocks then have
+/// the same layout), else through `w`'s buffers, the active rows picked.
+fn constraint_rows<M: Model>((x, u, p): (&[f64], &[f64], &[f64]), k: usize, qp: &mut OcpQp, w: &mut LineariseWork<M>) -> Result<(), DimensionError> {
+    let (nx, nu, nh, ng) = (M::NX, M::NU, w.h.len(), qp.ng(k));
+    let o = qp.row_offset(k);
+    if ng == nh && w.active_rows.len() == nh {
+        return M::constraints_jac(
+            x,
+            u,
+            p,
+            &mut qp.row_constant[o..o + ng],
+            &mut qp.cx[o * nx..(o + ng) * nx],
+            &mut qp.cu[o * nu..(o + ng) * nu],
+        );
+    }
+    M::constraints_jac(x, u, p, &mut w.h, &mut w.hx, &mut w.hu)?;
+    let (cx, cu) = (&mut qp.cx[o * nx..(o + ng) * nx], &mut qp.cu[o * nu..(o + ng) * nu]);
+    for (row, &r) in w.active_rows.iter().enumerate().take(ng) {
+        qp.row_constant[o + row] = w.h[r];
+        for (c, hc) in cx.chunks_exact_mut(ng).zip(w.hx.chunks_exact(nh)) {
+            c[row] = hc[r];
+        }
+        for (c, hc) in cu.chunks_exact_mut(ng).zip(w.hu.chunks_exact(nh)) {
+            c[row] = hc[r];
+        }
+    }
+    Ok(())
+}
+
+/// Every box bound's constant: the plan's value of the bounded input or state.
+fn box_constants((xbar, ubar): (&[f64], &[f64]), qp: &mut OcpQp) {
+    let (nx, nu) = (qp.nx(), qp.nu());
+    for k in 0..=qp.horizon() {
+        let o = qp.box_offset(k);
+        for j in 0..qp.nb(k) {
+            let i = qp.box_index(k)[j];
+            qp.box_constant[o + j] = if i < nu { ubar[k * nu + i] } else { xbar[k * nx + i - nu] };
+        }
+    }
 }
 
 /// The dynamics of every interval: `A_k`, `B_k` and the gap `c_k`, the RK4
@@ -148,7 +213,7 @@ pub fn linearise<M: Model>(
 /// is chained into `A_k`, `B_k` as in a one-point loop. A lane whose queue
 /// is done repeats another lane's point (finite whenever the plan is) and
 /// its outputs are ignored.
-fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWork<M>) -> Result<(), DimensionError> {
+fn integrate<M: Model>(cfg: &OcpConfig, (xbar, ubar): (&[f64], &[f64]), data: &mut OcpQp, w: &mut LineariseWork<M>) -> Result<(), DimensionError> {
     let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
     // `w` must be built for this horizon and these dimensions (else the lanes' slices would not fit).
     let chain = w.chain.dims();
@@ -171,7 +236,7 @@ fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWor
         // The lane whose point each lane evaluates (itself, or the donor when idle).
         let source: [usize; LANES] = std::array::from_fn(|l| if current[l].is_some() { l } else { donor });
         let k: [usize; LANES] = std::array::from_fn(|l| current[l].unwrap_or(donor_k));
-        let (xbar, lane_x) = (&data.xbar, &w.lane_x);
+        let lane_x = &w.lane_x;
         let x = std::array::from_fn(|l| {
             let s = source[l];
             if substep[s] == 0 {
@@ -180,7 +245,7 @@ fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWor
                 &lane_x[s * nx..(s + 1) * nx]
             }
         });
-        let u = std::array::from_fn(|l| &data.ubar[k[l] * nu..(k[l] + 1) * nu]);
+        let u = std::array::from_fn(|l| &ubar[k[l] * nu..(k[l] + 1) * nu]);
         let p = std::array::from_fn(|l| cfg.stage_params(k[l]));
         let dt = std::array::from_fn(|l| intervals[k[l]] / cfg.substeps[k[l]] as f64);
         // A first substep's `A1` goes where the chain starts: `A_k` itself
@@ -217,8 +282,8 @@ fn integrate<M: Model>(cfg: &OcpConfig, data: &mut OcpData, w: &mut LineariseWor
             w.lane_x[l * nx..(l + 1) * nx].copy_from_slice(x_next);
             substep[l] += 1;
             if substep[l] >= substeps(k) {
-                let next = &data.xbar[(k + 1) * nx..(k + 2) * nx];
-                for ((c, f), xn) in data.gap[k * nx..(k + 1) * nx].iter_mut().zip(x_next).zip(next) {
+                let next = &xbar[(k + 1) * nx..(k + 2) * nx];
+                for ((c, f), xn) in data.c[k * nx..(k + 1) * nx].iter_mut().zip(x_next).zip(next) {
                     *c = f - xn;
                 }
                 substep[l] = 0;

@@ -40,10 +40,11 @@
 
 use std::time::Instant;
 
+use std::time::Duration;
+
 use super::kkt::{Kkt, Residuals};
-use super::OcpQp;
 use crate::linalg::{RuntimeShape, StageShape};
-use crate::qp::{QpOutcome, QpStatus, SolverSettings};
+use crate::qp::{OcpQp, OcpQpSolver, QpFormulation, QpOutcome, QpSize, QpStatus, Solution, SolverSettings, Start};
 
 /// Reduced feasibility tolerance (relative) accepted as `AlmostSolved`.
 pub const REDUCED_FEAS: f64 = 1e-4;
@@ -71,6 +72,46 @@ pub struct RiccatiSolver {
     kkt: Kkt,
     /// Whether the iterate holds a usable solution to warm start from.
     warm: bool,
+    size: QpSize,
+}
+
+/// How one interior-point run ended.
+#[derive(Debug, Clone, Copy)]
+struct Attempt {
+    status: QpStatus,
+    iterations: u32,
+}
+
+impl OcpQpSolver for RiccatiSolver {
+    /// [`RiccatiSolver::for_shape`], for [`QpFormulation::Riccati`] only.
+    fn new<S: StageShape>(qp: &OcpQp, formulation: QpFormulation, settings: &SolverSettings) -> Result<Self, String> {
+        match formulation {
+            QpFormulation::Riccati => Ok(Self::for_shape::<S>(qp, settings)),
+            other => Err(format!("RiccatiSolver: formulation `{}`, expected `riccati` (condensed formulations are CondensingSolver's)", other.label())),
+        }
+    }
+
+    /// Solves `qp` (same shape as at construction) from `u = 0` rolled out
+    /// through the dynamics: cold (slacks and multipliers at least 1), or warm
+    /// from the previous solution's multipliers (see [`SolverSettings::warm_start`]).
+    ///
+    /// A warm-started solve that ends unusable (iteration limit, numerical
+    /// error, infeasibility) is retried once cold within the same time limit;
+    /// the iterations of both attempts are counted.
+    fn solve(&mut self, qp: &OcpQp, start: Start) -> QpOutcome<'_> {
+        if start == Start::Cold {
+            self.warm = false;
+        }
+        let attempt = self.run(qp);
+        let solution = Solution { states: self.kkt.states(), inputs: self.kkt.inputs() };
+        QpOutcome::new(attempt.status, attempt.iterations, Duration::ZERO, solution)
+    }
+
+    /// `(N+1) NX + N NU` variables; `(N+1) NX` equalities (`x_0` and the
+    /// dynamics) and a row per finite bound end.
+    fn size(&self) -> QpSize {
+        self.size
+    }
 }
 
 impl RiccatiSolver {
@@ -84,21 +125,19 @@ impl RiccatiSolver {
     /// `S`'s stage shape (a model type) where it is `qp`'s: the same
     /// arithmetic, unrolled for the dimensions.
     pub fn for_shape<S: StageShape>(qp: &OcpQp, settings: &SolverSettings) -> Self {
+        let (n, nx, nu) = (qp.horizon(), qp.nx(), qp.nu());
+        let ends = |lower: &[f64], upper: &[f64]| lower.iter().chain(upper).filter(|v| v.is_finite()).count();
+        let rows = (n + 1) * nx + ends(&qp.box_lower, &qp.box_upper) + ends(&qp.lower, &qp.upper);
         Self {
             settings: settings.clone(),
             kkt: Kkt::new::<S>(qp),
             warm: false,
+            size: QpSize { variables: (n + 1) * nx + n * nu, rows },
         }
     }
 
-    /// Solves `qp` (same shape as at construction) from `u = 0` rolled out
-    /// through the dynamics: cold (slacks and multipliers at least 1), or warm
-    /// from the previous solution's multipliers (see [`SolverSettings::warm_start`]).
-    ///
-    /// A warm-started solve that ends unusable (iteration limit, numerical
-    /// error, infeasibility) is retried once cold within the same time limit;
-    /// the iterations of both attempts are counted.
-    pub fn solve(&mut self, qp: &OcpQp) -> QpOutcome {
+    /// The solve of [`OcpQpSolver::solve`], warm if the previous one allows it.
+    fn run(&mut self, qp: &OcpQp) -> Attempt {
         let start = Instant::now();
         let warm = self.warm;
         // Loaded once: an attempt changes nothing `load` wrote (the reduced
@@ -114,13 +153,8 @@ impl RiccatiSolver {
         outcome
     }
 
-    /// Forgets the previous solution: the next solve starts cold.
-    pub fn reset(&mut self) {
-        self.warm = false;
-    }
-
     /// One interior point run on the loaded `qp`, warm or cold, its time limit counted from `start`.
-    fn solve_from_start(&mut self, qp: &OcpQp, warm: bool, start: Instant) -> QpOutcome {
+    fn solve_from_start(&mut self, qp: &OcpQp, warm: bool, start: Instant) -> Attempt {
         let s = &self.settings;
         let k = &mut self.kkt;
         if warm {
@@ -163,7 +197,7 @@ impl RiccatiSolver {
             };
             if let Some(status) = status {
                 if exact {
-                    return QpOutcome {
+                    return Attempt {
                         status,
                         iterations: it,
                     };
@@ -183,7 +217,7 @@ impl RiccatiSolver {
                 let res = k.residuals(qp);
                 // (Non-finite residuals fail every comparison.)
                 let near = converged(&res, &scale, REDUCED_FEAS, REDUCED_GAP);
-                return QpOutcome {
+                return Attempt {
                     status: if near {
                         QpStatus::AlmostSolved
                     } else {
@@ -209,7 +243,7 @@ impl RiccatiSolver {
             let fraction = step_fraction(res.mu);
             let alpha = (fraction * k.max_step(1.0 / fraction)).min(1.0);
             if !k.take_step(alpha) {
-                return QpOutcome {
+                return Attempt {
                     status: QpStatus::NumericalError,
                     iterations: it + 1,
                 };

@@ -16,7 +16,7 @@ mod step;
 use super::ipm::Scales;
 use super::recursion::Riccati;
 use super::rows::PackedRows;
-use super::OcpQp;
+use crate::qp::OcpQp;
 use crate::linalg::dense::transpose;
 use crate::linalg::kernels::{mul_add, profile, Kernels};
 #[cfg(target_arch = "x86_64")]
@@ -226,11 +226,17 @@ impl Kkt {
         self.hq.copy_from_slice(&qp.q);
         self.hs.copy_from_slice(&qp.s);
         self.hr.copy_from_slice(&qp.r);
+        // The bounds of `w` itself: the ends less the bounded quantities' constants.
         let nb = self.nb;
-        self.lo[..nb].copy_from_slice(&qp.box_lower);
-        self.hi[..nb].copy_from_slice(&qp.box_upper);
-        self.lo[nb..].copy_from_slice(&qp.lower);
-        self.hi[nb..].copy_from_slice(&qp.upper);
+        let shifted = |out: &mut [f64], ends: &[f64], constant: &[f64]| {
+            for ((o, e), c) in out.iter_mut().zip(ends).zip(constant) {
+                *o = e - c;
+            }
+        };
+        shifted(&mut self.lo[..nb], &qp.box_lower, &qp.box_constant);
+        shifted(&mut self.hi[..nb], &qp.box_upper, &qp.box_constant);
+        shifted(&mut self.lo[nb..], &qp.lower, &qp.row_constant);
+        shifted(&mut self.hi[nb..], &qp.upper, &qp.row_constant);
         self.active = 0;
         let mut bound_max = 0.0f64;
         for i in 0..self.lo.len() {

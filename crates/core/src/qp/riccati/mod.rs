@@ -4,14 +4,12 @@
 //! Frison & Diehl 2020), so one iteration costs `O(N (NX^3 + NX^2 NU))`
 //! instead of a sparse factorisation of the whole KKT matrix.
 //!
-//! [`OcpQp`] holds the stage-wise data, [`RiccatiSolver`] every buffer; after
-//! [`RiccatiSolver::new`] a solve allocates nothing.
+//! It reads the [`OcpQp`](crate::qp::OcpQp) as it is; [`RiccatiSolver`] holds
+//! every buffer, and after [`RiccatiSolver::new`] a solve allocates nothing.
 
 mod ipm;
 mod kkt;
-mod problem;
 mod recursion;
 mod rows;
 
 pub use ipm::{RiccatiSolver, INFEASIBLE_DUAL, REDUCED_FEAS, REDUCED_GAP};
-pub use problem::OcpQp;

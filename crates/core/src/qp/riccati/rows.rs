@@ -10,7 +10,7 @@
 
 mod gram;
 
-use super::OcpQp;
+use crate::qp::OcpQp;
 use crate::linalg::dense::{axpy, dot};
 use crate::linalg::kernels::Kernels;
 use gram::Scatter;
@@ -379,7 +379,7 @@ fn node_transposed<const NG: usize>(
 pub(super) mod tests {
     use super::PackedRows;
     use crate::linalg::kernels::Kernels;
-    use crate::qp::riccati::OcpQp;
+    use crate::qp::OcpQp;
     use nalgebra::{DMatrix, DVector};
 
     /// N = 2, NX = 4, NU = 3; boxes on u_0 (node 0), u_1 and x_1 (node 1),

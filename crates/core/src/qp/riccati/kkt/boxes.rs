@@ -4,7 +4,7 @@
 //! entry of the Hessian. Every loop over the boxes is then a gather or a
 //! scatter without a branch on the kind of variable.
 
-use crate::qp::riccati::OcpQp;
+use crate::qp::OcpQp;
 
 /// One box bound: indices into the flat horizon arrays.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

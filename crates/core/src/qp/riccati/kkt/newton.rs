@@ -11,7 +11,7 @@
 
 use super::{ends, Kkt};
 use crate::qp::riccati::recursion::LqData;
-use crate::qp::riccati::OcpQp;
+use crate::qp::OcpQp;
 
 impl Kkt {
     /// Reduced Hessian `H + C' diag(lam/s) C` and its Riccati factorisation;

@@ -6,7 +6,7 @@ use crate::linalg::dense::{dot, gemv_n};
 use crate::linalg::kernels;
 #[cfg(target_arch = "x86_64")]
 use crate::linalg::ShapeFamily;
-use crate::qp::riccati::OcpQp;
+use crate::qp::OcpQp;
 
 impl Kkt {
     /// Every residual at the current iterate (stored for the directions).

@@ -228,7 +228,7 @@ fn node_gram<const NG: usize>(
 mod tests {
     use super::super::{tests::problem, PackedRows};
     use crate::linalg::kernels::Kernels;
-    use crate::qp::riccati::OcpQp;
+    use crate::qp::OcpQp;
     use nalgebra::DMatrix;
 
     #[test]

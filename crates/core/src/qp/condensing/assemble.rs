@@ -1,14 +1,13 @@
-//! From the linearised OCP to the values of the fixed-structure QP, and from
-//! the QP's solution back to the deltas of every state and input.
+//! From the stage-wise QP to the values of the fixed-structure condensed QP,
+//! and from the condensed QP's solution back to every state and input.
 
 use super::condense::{condense, CondenseWork, Condensed};
-use super::config::OcpConfig;
-use crate::linalg::dense::gemv_n;
 use super::layout::{QpLayout, RowKind};
-use super::stage_data::OcpData;
-use crate::qp::QpProblem;
+use super::problem::QpProblem;
+use crate::linalg::dense::gemv_n;
+use crate::qp::{OcpQp, QpFormulation};
 
-/// Owns the QP layout and the buffers that turn [`OcpData`] into [`QpProblem`] values.
+/// Owns the condensed QP's layout and the buffers that turn [`OcpQp`] into [`QpProblem`] values.
 #[derive(Debug, Clone)]
 pub struct QpAssembler {
     layout: QpLayout,
@@ -17,17 +16,12 @@ pub struct QpAssembler {
 }
 
 impl QpAssembler {
-    /// Layout and buffers for `cfg`.
-    pub fn new(cfg: &OcpConfig) -> Self {
-        let layout = QpLayout::new(cfg);
+    /// Layout and buffers for problems shaped like `qp`, condensed as `formulation` says.
+    pub fn new(qp: &OcpQp, formulation: QpFormulation) -> Self {
+        let layout = QpLayout::new(qp, formulation);
         let condensed = Condensed::new(&layout);
-        let work = CondenseWork::new(cfg, &layout);
+        let work = CondenseWork::new(qp.nx(), qp.nu(), &layout);
         Self { layout, condensed, work }
-    }
-
-    /// The layout.
-    pub fn layout(&self) -> &QpLayout {
-        &self.layout
     }
 
     /// An empty problem with this layout's structure.
@@ -36,10 +30,10 @@ impl QpAssembler {
     }
 
     /// Condenses `data` and writes every value of `qp`.
-    pub fn assemble(&mut self, cfg: &OcpConfig, data: &OcpData, qp: &mut QpProblem) {
+    pub fn assemble(&mut self, data: &OcpQp, qp: &mut QpProblem) {
         let l = &self.layout;
         let c = &mut self.condensed;
-        condense(cfg, l, data, c, &mut self.work);
+        condense(l, data, c, &mut self.work);
         for (v, &src) in qp.p_values.iter_mut().zip(&l.p_src) {
             *v = c.hess[src];
         }
@@ -50,31 +44,32 @@ impl QpAssembler {
         }
         for (b, &(lr, kind)) in qp.b.iter_mut().zip(&l.b_src) {
             let off = c.offset[lr];
+            let (lower, upper) = l.rows[lr].bound.ends(data);
             *b = match kind {
                 RowKind::Link => -off,
-                RowKind::Upper => l.rows[lr].upper - off,
-                RowKind::Lower => off - l.rows[lr].lower,
-                RowKind::SlackUpper => l.rows[lr].upper,
-                RowKind::SlackLower => -l.rows[lr].lower,
+                RowKind::Upper => upper - off,
+                RowKind::Lower => off - lower,
+                RowKind::SlackUpper => upper,
+                RowKind::SlackLower => -lower,
             };
         }
     }
 
-    /// The deltas of the QP solution `z`: `du` (N x NU) read from `z`, `dx`
-    /// ((N+1) x NX) by the linearised dynamics from `dx_0`.
-    pub fn recover(&self, cfg: &OcpConfig, data: &OcpData, z: &[f64], dx: &mut [f64], du: &mut [f64]) {
-        let (nx, nu) = (cfg.nx, cfg.nu);
+    /// The stage-wise solution of the condensed solution `z`: `du` (N x NU)
+    /// read from `z`, `dx` ((N+1) x NX) by `data`'s dynamics from `x0`.
+    pub fn recover(&self, data: &OcpQp, z: &[f64], dx: &mut [f64], du: &mut [f64]) {
+        let (nx, nu) = (data.nx(), data.nu());
         for b in &self.layout.blocks {
             for k in b.start..b.start + b.len {
                 let c = b.var_offset + b.input_col(k, nx, nu);
                 du[k * nu..(k + 1) * nu].copy_from_slice(&z[c..c + nu]);
             }
         }
-        dx[..nx].copy_from_slice(&data.dx0);
-        for k in 0..cfg.horizon() {
+        dx[..nx].copy_from_slice(&data.x0);
+        for k in 0..data.horizon() {
             let (prev, next) = dx.split_at_mut((k + 1) * nx);
             let next = &mut next[..nx];
-            next.copy_from_slice(data.gap_k(k));
+            next.copy_from_slice(data.c_k(k));
             gemv_n(nx, nx, 1.0, data.a_k(k), &prev[k * nx..], 1.0, next);
             gemv_n(nx, nu, 1.0, data.b_k(k), &du[k * nu..(k + 1) * nu], 1.0, next);
         }

@@ -11,10 +11,9 @@
 //! `g_(dx_s) = lam_s`. Rows `C dx_k + D du_k` become `C Phi dx_s + sum_j C Gamma_kj du_j
 //! + D du_k` by the same backward products (`O(N^2 NX^2 (NU + rows))` in all).
 
-use super::config::OcpConfig;
-use crate::linalg::dense::{gemm_nn, gemm_tn, gemv_n, gemv_t, set_identity};
 use super::layout::{Block, QpLayout};
-use super::stage_data::OcpData;
+use crate::linalg::dense::{gemm_nn, gemm_tn, gemv_n, gemv_t, set_identity};
+use crate::qp::OcpQp;
 
 /// Outputs of condensing, in the layout's buffers.
 #[derive(Debug, Clone)]
@@ -48,9 +47,8 @@ pub struct CondenseWork {
 }
 
 impl CondenseWork {
-    /// Buffers for `layout`.
-    pub fn new(cfg: &OcpConfig, layout: &QpLayout) -> Self {
-        let (nx, nu) = (cfg.nx, cfg.nu);
+    /// Buffers for `layout` of a problem with `nx` states and `nu` inputs.
+    pub fn new(nx: usize, nu: usize, layout: &QpLayout) -> Self {
         let max_len = layout.blocks.iter().map(|b| b.len).max().unwrap_or(0);
         let max_rows = layout.node_rows.iter().map(|g| g.states.len() + g.paths.len()).max().unwrap_or(0).max(nx);
         Self {
@@ -81,33 +79,29 @@ impl Condensed {
 }
 
 /// Condenses every block of `layout` from `data` into `out`.
-pub fn condense(cfg: &OcpConfig, layout: &QpLayout, data: &OcpData, out: &mut Condensed, w: &mut CondenseWork) {
+pub fn condense(layout: &QpLayout, data: &OcpQp, out: &mut Condensed, w: &mut CondenseWork) {
     for (bi, block) in layout.blocks.iter().enumerate() {
-        condense_block(cfg, layout, bi, block, data, out, w);
+        condense_block(layout, bi, block, data, out, w);
     }
-    for &(lr, k, i) in &layout.input_rows {
+    for &(lr, j) in layout.input_rows.iter().chain(&layout.start_state_rows) {
         out.coef[layout.rows[lr].coef_start] = 1.0;
-        out.offset[lr] = data.ubar_k(k)[i];
-    }
-    for &(lr, k, i) in &layout.start_state_rows {
-        out.coef[layout.rows[lr].coef_start] = 1.0;
-        out.offset[lr] = data.xbar_k(k)[i];
+        out.offset[lr] = data.box_constant[j];
     }
 }
 
-fn condense_block(cfg: &OcpConfig, layout: &QpLayout, bi: usize, b: &Block, data: &OcpData, out: &mut Condensed, w: &mut CondenseWork) {
-    let (n, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
+fn condense_block(layout: &QpLayout, bi: usize, b: &Block, data: &OcpQp, out: &mut Condensed, w: &mut CondenseWork) {
+    let (n, nx, nu) = (data.horizon(), data.nx(), data.nu());
     let (s, end) = (b.start, b.start + b.len);
     // Affine part of the state deltas inside the block.
     if b.free_start {
         w.e[..nx].fill(0.0);
     } else {
-        w.e[..nx].copy_from_slice(&data.dx0);
+        w.e[..nx].copy_from_slice(&data.x0);
     }
     for k in s..end {
         let (prev, next) = w.e.split_at_mut((k - s + 1) * nx);
         let ek = &prev[(k - s) * nx..];
-        next[..nx].copy_from_slice(data.gap_k(k));
+        next[..nx].copy_from_slice(data.c_k(k));
         gemv_n(nx, nx, 1.0, data.a_k(k), ek, 1.0, &mut next[..nx]);
     }
     let e = |k: usize| (k - s) * nx..(k - s + 1) * nx;
@@ -186,21 +180,21 @@ fn condense_block(cfg: &OcpConfig, layout: &QpLayout, bi: usize, b: &Block, data
         let nc = g.states.len() + g.paths.len();
         w.c[..nc * nx].fill(0.0);
         w.d[..nc * nu].fill(0.0);
-        for (r, &i) in g.states.iter().enumerate() {
+        for (r, &(i, j)) in g.states.iter().enumerate() {
             w.c[i * nc + r] = 1.0;
-            out.offset[g.first_row + r] = data.xbar_k(k)[i];
+            out.offset[g.first_row + r] = data.box_constant[j];
         }
-        let nh = cfg.nh;
+        let ng = data.ng(k);
         for (pr, &p) in g.paths.iter().enumerate() {
             let r = g.states.len() + pr;
-            let (hx, hu) = (data.hx_k(k), data.hu_k(k));
+            let (hx, hu) = (data.cx_k(k), data.cu_k(k));
             for jj in 0..nx {
-                w.c[jj * nc + r] = hx[jj * nh + p];
+                w.c[jj * nc + r] = hx[jj * ng + p];
             }
             for jj in 0..nu {
-                w.d[jj * nc + r] = hu[jj * nh + p];
+                w.d[jj * nc + r] = hu[jj * ng + p];
             }
-            out.offset[g.first_row + r] = data.h_k(k)[p];
+            out.offset[g.first_row + r] = data.row_constant_k(k)[p];
         }
         // offset += C e_k.
         for r in 0..nc {
@@ -227,7 +221,7 @@ fn condense_block(cfg: &OcpConfig, layout: &QpLayout, bi: usize, b: &Block, data
 /// With `w.v = C` (`nc x NX`) for rows at node `k`: writes `C Gamma_(k, j)` for
 /// every input `j < k` of the block and `C Phi_(k, s)` for a free start.
 #[allow(clippy::too_many_arguments)]
-fn propagate_rows(layout: &QpLayout, data: &OcpData, b: &Block, coef: &mut [f64], first_row: usize, nc: usize, k: usize, w: &mut CondenseWork, nx: usize, nu: usize) {
+fn propagate_rows(layout: &QpLayout, data: &OcpQp, b: &Block, coef: &mut [f64], first_row: usize, nc: usize, k: usize, w: &mut CondenseWork, nx: usize, nu: usize) {
     for j in (b.start..k).rev() {
         gemm_nn(nc, nu, nx, 1.0, &w.v, data.b_k(j), 0.0, &mut w.prod[..nc * nu]);
         write_rows(layout, coef, first_row, nc, b.input_col(j, nx, nu), nu, &w.prod);

@@ -1,14 +1,23 @@
-//! The OCP-structured QP in stage-wise form, the data the Riccati solver reads.
+//! The OCP-structured QP in stage-wise form: the one problem type the
+//! linearisation fills and every solver reads (acados' `ocp_qp_in`).
 
 /// `min sum_k 1/2 [x;u]' [Q S; S' R] [x;u] + qx' x + qu' u + 1/2 x_N' Q_N x_N + qx_N' x_N`
 /// subject to `x_0 = x0`, `x_{k+1} = A_k x_k + B_k u_k + c_k`, at every node
-/// `k = 0..=N` the box bounds `box_lower <= w_k[i] <= box_upper` on chosen
-/// entries `i` of `w_k = [u_k; x_k]` (inputs first, as in HPIPM's `idxb`) and
-/// the general rows `lower_k <= Cx_k x_k + Cu_k u_k <= upper_k` (`Cu_N` is empty).
+/// `k = 0..=N` the box bounds `box_lower <= box_constant + w_k[i] <= box_upper`
+/// on chosen entries `i` of `w_k = [u_k; x_k]` (inputs first, as in HPIPM's
+/// `idxb`) and the general rows
+/// `lower_k <= row_constant_k + Cx_k x_k + Cu_k u_k <= upper_k` (`Cu_N` is empty).
+///
+/// The constants are the bounded quantities at `w = 0`: for the QP in deltas
+/// of an RTI step, the plan's values and the path constraints at the plan, so
+/// the bound ends stay the problem's own and each tick writes only the
+/// constants (a solver shifts the ends itself, in one subtraction, as acados
+/// does when it forms `lbx - xbar`).
 ///
 /// Box bounds cost the solver a diagonal term, general rows a dense product:
 /// give every single-variable bound as a box. Matrices are flat column-major
-/// blocks. A bound end that is infinite is ignored.
+/// blocks. A bound end that is infinite is ignored; which ends are finite is
+/// part of the structure a solver is built for.
 #[derive(Debug, Clone)]
 pub struct OcpQp {
     n: usize,
@@ -40,6 +49,8 @@ pub struct OcpQp {
     pub box_lower: Vec<f64>,
     /// Upper ends of every box bound, node after node (`+inf` for none).
     pub box_upper: Vec<f64>,
+    /// The bounded entry's value at `w = 0`, every box bound, node after node.
+    pub box_constant: Vec<f64>,
     /// `Cx_k`, one `ng_k x NX` block per node, concatenated.
     pub cx: Vec<f64>,
     /// `Cu_k`, one `ng_k x NU` block per node `k < N`, concatenated.
@@ -48,6 +59,23 @@ pub struct OcpQp {
     pub lower: Vec<f64>,
     /// Upper ends of every general row, node after node (`+inf` for none).
     pub upper: Vec<f64>,
+    /// Every general row's value at `w = 0`, node after node.
+    pub row_constant: Vec<f64>,
+}
+
+macro_rules! block {
+    ($name:ident, $name_mut:ident, $field:ident, $len:expr) => {
+        #[doc = concat!("Block `k` of `", stringify!($field), "`.")]
+        pub fn $name(&self, k: usize) -> &[f64] {
+            let len = $len(self);
+            &self.$field[k * len..(k + 1) * len]
+        }
+        #[doc = concat!("Block `k` of `", stringify!($field), "`, mutable.")]
+        pub fn $name_mut(&mut self, k: usize) -> &mut [f64] {
+            let len = $len(self);
+            &mut self.$field[k * len..(k + 1) * len]
+        }
+    };
 }
 
 impl OcpQp {
@@ -122,13 +150,34 @@ impl OcpQp {
             x0: vec![0.0; nx],
             box_lower: vec![f64::NEG_INFINITY; nb],
             box_upper: vec![f64::INFINITY; nb],
+            box_constant: vec![0.0; nb],
             cx: vec![0.0; m * nx],
             cu: vec![0.0; m_u * nu],
             lower: vec![f64::NEG_INFINITY; m],
             upper: vec![f64::INFINITY; m],
+            row_constant: vec![0.0; m],
             row_offset,
             box_offset,
         })
+    }
+
+    block!(a_k, a_k_mut, a, |s: &Self| s.nx * s.nx);
+    block!(b_k, b_k_mut, b, |s: &Self| s.nx * s.nu);
+    block!(c_k, c_k_mut, c, |s: &Self| s.nx);
+    block!(q_k, q_k_mut, q, |s: &Self| s.nx * s.nx);
+    block!(s_k, s_k_mut, s, |s: &Self| s.nx * s.nu);
+    block!(r_k, r_k_mut, r, |s: &Self| s.nu * s.nu);
+    block!(qx_k, qx_k_mut, qx, |s: &Self| s.nx);
+    block!(qu_k, qu_k_mut, qu, |s: &Self| s.nu);
+
+    /// `row_constant` of node `k`'s general rows.
+    pub fn row_constant_k(&self, k: usize) -> &[f64] {
+        &self.row_constant[self.row_offset[k]..self.row_offset[k + 1]]
+    }
+
+    /// `box_constant` of node `k`'s box bounds.
+    pub fn box_constant_k(&self, k: usize) -> &[f64] {
+        &self.box_constant[self.box_offset[k]..self.box_offset[k + 1]]
     }
 
     /// Horizon `N`.
@@ -203,11 +252,12 @@ impl OcpQp {
 
     /// Whether every number (bounds excepted, which may be infinite but not NaN) is finite.
     pub fn is_finite(&self) -> bool {
+        use crate::linalg::dense::all_finite;
         let data = [
             &self.a, &self.b, &self.c, &self.q, &self.s, &self.r, &self.qx, &self.qu, &self.x0,
-            &self.cx, &self.cu,
+            &self.cx, &self.cu, &self.box_constant, &self.row_constant,
         ];
-        data.iter().all(|v| v.iter().all(|x| x.is_finite()))
+        data.iter().all(|v| all_finite(v))
             && self
                 .lower
                 .iter()

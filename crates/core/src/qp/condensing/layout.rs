@@ -1,5 +1,6 @@
-//! The fixed structure of the RTI QP: condensing blocks, variables, rows and
-//! the CSC sparsity patterns of `P` and `A` (built once, values refilled each tick).
+//! The fixed structure of the condensed QP: condensing blocks, variables, rows
+//! and the CSC sparsity patterns of `P` and `A` (built once from an
+//! [`OcpQp`]'s shape, values refilled each solve).
 //!
 //! Variables, block by block: `[dx_s (NX, only if the block's first state is
 //! free)] [du_s .. du_{s+m-1}]`. Rows (Clarabel form `A z + s = b`): first the
@@ -14,8 +15,8 @@
 //! enter the KKT matrix once rather than twice (about half the factorisation
 //! work of the condensed forms).
 
-use super::config::{is_active, OcpConfig};
-use crate::qp::CscPattern;
+use super::problem::CscPattern;
+use crate::qp::{OcpQp, QpFormulation};
 
 /// A run of consecutive shooting intervals condensed into one set of variables.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,9 +64,9 @@ pub struct NodeRows {
     pub node: usize,
     /// First logical row.
     pub first_row: usize,
-    /// Bounded state indices (one row each, first).
-    pub states: Vec<usize>,
-    /// Bounded rows of `h` (one row each, after the states).
+    /// Bounded states: `(state index, box bound)` (one row each, first).
+    pub states: Vec<(usize, usize)>,
+    /// The node's general rows, `0..ng_k` (one row each, after the states).
     pub paths: Vec<usize>,
     /// Number of block columns the rows depend on.
     pub width: usize,
@@ -83,10 +84,34 @@ pub struct LogicalRow {
     /// For a link row: the global column of the next block's state that gets
     /// `-1`; for a two-sided dense row: its slack's column.
     pub link_col: Option<usize>,
-    /// Lower end (`-inf` for links and one-sided rows).
+    /// The bound the row carries.
+    pub bound: RowBound,
+    /// Lower end at construction (`-inf` for links and one-sided rows): which ends are finite.
     pub lower: f64,
-    /// Upper end.
+    /// Upper end at construction.
     pub upper: f64,
+}
+
+/// Where a logical row's bound ends are in the [`OcpQp`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RowBound {
+    /// A dynamics link: an equality, no bounds.
+    Link,
+    /// Box bound `j` (`box_lower[j]`, `box_upper[j]`).
+    Box(usize),
+    /// General row `j` (`lower[j]`, `upper[j]`).
+    Row(usize),
+}
+
+impl RowBound {
+    /// The bound's `(lower, upper)` ends in `qp` (`(-inf, inf)` for a link).
+    pub fn ends(self, qp: &OcpQp) -> (f64, f64) {
+        match self {
+            RowBound::Link => (f64::NEG_INFINITY, f64::INFINITY),
+            RowBound::Box(j) => (qp.box_lower[j], qp.box_upper[j]),
+            RowBound::Row(j) => (qp.lower[j], qp.upper[j]),
+        }
+    }
 }
 
 /// The complete QP structure.
@@ -94,23 +119,19 @@ pub struct LogicalRow {
 pub struct QpLayout {
     /// Condensing blocks in horizon order.
     pub blocks: Vec<Block>,
-    /// Number of variables (block variables, then one slack per two-sided dense row).
-    pub n: usize,
     /// Number of block variables (the slacks follow them).
     pub n_blocks: usize,
     /// Size of the Hessian buffer (sum of `nv^2`).
     pub hess_len: usize,
-    /// Logical rows: links first (`n_links` of them), then bounded rows.
+    /// Logical rows: the links first, then the bounded rows.
     pub rows: Vec<LogicalRow>,
-    /// Number of link rows.
-    pub n_links: usize,
     /// Node row groups.
     pub node_rows: Vec<NodeRows>,
-    /// Input bound rows: `(logical row, stage, input index)`.
-    pub input_rows: Vec<(usize, usize, usize)>,
+    /// Input bound rows: `(logical row, box bound)`.
+    pub input_rows: Vec<(usize, usize)>,
     /// Bounds on a free block's first state, a variable itself (one coefficient
-    /// each): `(logical row, node, state index)`.
-    pub start_state_rows: Vec<(usize, usize, usize)>,
+    /// each): `(logical row, box bound)`.
+    pub start_state_rows: Vec<(usize, usize)>,
     /// Size of the coefficient buffer (its last slot holds the constant `1`).
     pub coef_len: usize,
     /// Pattern of the upper triangle of `P`.
@@ -143,66 +164,61 @@ pub enum RowKind {
 }
 
 impl QpLayout {
-    /// The structure for `cfg` (its formulation, grid and bounds).
-    pub fn new(cfg: &OcpConfig) -> Self {
-        let (n_int, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
-        let blocks = make_blocks(cfg);
+    /// The structure of `qp`'s problem condensed as `formulation` says (its
+    /// blocks; the bounds of each node in the order of the box bounds, inputs
+    /// after the states and general rows).
+    pub fn new(qp: &OcpQp, formulation: QpFormulation) -> Self {
+        let (n_int, nx, nu) = (qp.horizon(), qp.nx(), qp.nu());
+        let blocks = make_blocks(qp, formulation);
         let n = blocks.last().map_or(0, |b| b.var_offset + b.nv);
         let hess_len = blocks.iter().map(|b| b.nv * b.nv).sum();
         let mut rows = Vec::new();
         let mut coef_len = 0;
-        let mut push = |rows: &mut Vec<LogicalRow>, col, width, link_col, lower, upper| {
-            rows.push(LogicalRow { col, width, coef_start: coef_len, link_col, lower, upper });
+        let mut push = |rows: &mut Vec<LogicalRow>, col, width, link_col, bound: RowBound| {
+            let (lower, upper) = bound.ends(qp);
+            rows.push(LogicalRow { col, width, coef_start: coef_len, link_col, bound, lower, upper });
             coef_len += width;
         };
         for (bi, b) in blocks.iter().enumerate() {
             if let Some(next) = blocks.get(bi + 1) {
                 for i in 0..nx {
-                    push(&mut rows, b.var_offset, b.nv, Some(next.var_offset + i), f64::NEG_INFINITY, f64::INFINITY);
+                    push(&mut rows, b.var_offset, b.nv, Some(next.var_offset + i), RowBound::Link);
                 }
             }
         }
         let n_links = rows.len();
-        let active_paths: Vec<usize> = (0..cfg.nh).filter(|&i| is_active(&cfg.constraint_bounds[i])).collect();
         let mut node_rows = Vec::new();
         let mut input_rows = Vec::new();
         let mut start_state_rows = Vec::new();
         for (bi, b) in blocks.iter().enumerate() {
             for k in b.start..b.nodes_end() {
+                // Node `k`'s box bounds split into inputs and states, each `(index, box bound)`.
+                let boxes = qp.box_index(k).iter().enumerate().map(|(j, &i)| (i, qp.box_offset(k) + j));
+                let inputs: Vec<(usize, usize)> = boxes.clone().filter(|&(i, _)| i < nu).collect();
+                let bounded_states: Vec<(usize, usize)> = boxes.filter(|&(i, _)| i >= nu).map(|(i, j)| (i - nu, j)).collect();
                 let at_free_start = b.free_start && k == b.start;
                 if at_free_start {
-                    for &(i, bound) in &cfg.node_state_bounds[k] {
-                        start_state_rows.push((rows.len(), k, i));
-                        push(&mut rows, b.var_offset + i, 1, None, bound.lower, bound.upper);
+                    for &(i, j) in &bounded_states {
+                        start_state_rows.push((rows.len(), j));
+                        push(&mut rows, b.var_offset + i, 1, None, RowBound::Box(j));
                     }
                 }
-                let states: Vec<usize> = if k == 0 || at_free_start {
-                    Vec::new()
-                } else {
-                    cfg.node_state_bounds[k].iter().map(|&(i, _)| i).collect()
-                };
-                let paths = if k < n_int { active_paths.clone() } else { Vec::new() };
+                let states = if k == 0 || at_free_start { Vec::new() } else { bounded_states };
+                let paths: Vec<usize> = (0..qp.ng(k)).collect();
                 if !states.is_empty() || !paths.is_empty() {
                     let width = if k < n_int { b.input_col(k, nx, nu) + nu } else { b.input_col(k, nx, nu) };
                     let first_row = rows.len();
-                    if !states.is_empty() {
-                        for &(_, bound) in &cfg.node_state_bounds[k] {
-                            push(&mut rows, b.var_offset, width, None, bound.lower, bound.upper);
-                        }
+                    for &(_, j) in &states {
+                        push(&mut rows, b.var_offset, width, None, RowBound::Box(j));
                     }
-                    for &r in &paths {
-                        let bound = cfg.constraint_bounds[r];
-                        push(&mut rows, b.var_offset, width, None, bound.lower, bound.upper);
+                    for &p in &paths {
+                        push(&mut rows, b.var_offset, width, None, RowBound::Row(qp.row_offset(k) + p));
                     }
                     node_rows.push(NodeRows { block: bi, node: k, first_row, states, paths, width });
                 }
-                if k < n_int {
-                    for (i, bound) in cfg.input_bounds.iter().enumerate() {
-                        if is_active(bound) {
-                            input_rows.push((rows.len(), k, i));
-                            push(&mut rows, b.var_offset + b.input_col(k, nx, nu) + i, 1, None, bound.lower, bound.upper);
-                        }
-                    }
+                for &(i, j) in &inputs {
+                    input_rows.push((rows.len(), j));
+                    push(&mut rows, b.var_offset + b.input_col(k, nx, nu) + i, 1, None, RowBound::Box(j));
                 }
             }
         }
@@ -218,16 +234,16 @@ impl QpLayout {
         }
         let (p_pattern, p_src) = hessian_pattern(&blocks, n);
         let (a_pattern, a_src, b_src, n_eq) = constraint_pattern(&rows, n_links, n, one_slot);
-        Self { blocks, n, n_blocks, hess_len, rows, n_links, node_rows, input_rows, start_state_rows, coef_len, p_pattern, p_src, a_pattern, a_src, b_src, n_eq }
+        Self { blocks, n_blocks, hess_len, rows, node_rows, input_rows, start_state_rows, coef_len, p_pattern, p_src, a_pattern, a_src, b_src, n_eq }
     }
 }
 
 /// Blocks of the formulation's size; the terminal node is a block of its own
 /// unless the formulation folds it into the last block.
-fn make_blocks(cfg: &OcpConfig) -> Vec<Block> {
-    let (n_int, nx, nu) = (cfg.horizon(), cfg.nx, cfg.nu);
-    let size = cfg.formulation.block_size(n_int);
-    let fold = cfg.formulation.terminal_in_last_block();
+fn make_blocks(qp: &OcpQp, formulation: QpFormulation) -> Vec<Block> {
+    let (n_int, nx, nu) = (qp.horizon(), qp.nx(), qp.nu());
+    let size = formulation.block_size(n_int);
+    let fold = formulation.terminal_in_last_block();
     let mut blocks: Vec<Block> = Vec::new();
     let (mut var_offset, mut hess_offset, mut start) = (0, 0, 0);
     let mut add = |blocks: &mut Vec<Block>, start: usize, len: usize, terminal: bool| {

@@ -1,15 +1,4 @@
-//! How the OCP is handed to the QP solver: which state deltas are eliminated.
-
-/// How the stage cost of each interval is weighted on a non-uniform grid.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CostScaling {
-    /// Every stage carries the weights as given.
-    None,
-    /// Stage `k` carries the weights times its interval length `dt_k` (s), the
-    /// terminal cost is unscaled: acados' convention, so the cost approximates
-    /// an integral over the horizon whatever the grid.
-    IntervalLength,
-}
+//! How the stage-wise QP is handed to a solver: which state deltas are eliminated.
 
 /// The QP formulation of one RTI step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -28,7 +17,7 @@ pub enum QpFormulation {
     Sparse,
     /// No condensing and no sparse matrices: the stage-wise QP is solved by the
     /// structured interior-point method of [`crate::qp::riccati`] (a Riccati
-    /// recursion per Newton step) instead of the controller's backend.
+    /// recursion per Newton step).
     Riccati,
 }
 

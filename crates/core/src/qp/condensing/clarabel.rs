@@ -1,4 +1,4 @@
-//! The Clarabel backend: built once on the QP's fixed sparsity pattern
+//! Clarabel on the condensed QP: built once on its fixed sparsity pattern
 //! (presolve off, verbose off, data updates checked at setup), then only
 //! `update_P/q/A/b` and `solve` each tick.
 //!
@@ -9,9 +9,10 @@
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
-use super::{QpBackend, QpOutcome, QpProblem, QpStatus, SolverSettings};
+use super::problem::{CscPattern, QpProblem};
+use crate::qp::{QpStatus, SolverSettings};
 
-/// Clarabel behind [`QpBackend`].
+/// Clarabel with its settings and cones, the solver proper built at the first solve.
 pub struct ClarabelBackend {
     settings: DefaultSettings<f64>,
     cones: Vec<SupportedConeT<f64>>,
@@ -39,8 +40,9 @@ impl ClarabelBackend {
     }
 }
 
-impl QpBackend for ClarabelBackend {
-    fn new(problem: &QpProblem, settings: &SolverSettings) -> Result<Self, String> {
+impl ClarabelBackend {
+    /// A solver for problems with `problem`'s structure.
+    pub fn new(problem: &QpProblem, settings: &SolverSettings) -> Result<Self, String> {
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
             .presolve_enable(false)
@@ -70,8 +72,10 @@ impl QpBackend for ClarabelBackend {
         Ok(backend)
     }
 
-    fn solve(&mut self, problem: &QpProblem) -> QpOutcome {
-        let failed = QpOutcome { status: QpStatus::NumericalError, iterations: 0 };
+    /// Solves `problem` (same structure as at construction, new values): the
+    /// status and the interior-point iterations.
+    pub fn solve(&mut self, problem: &QpProblem) -> (QpStatus, u32) {
+        let failed = (QpStatus::NumericalError, 0);
         match self.solver.as_mut() {
             Some(solver) => {
                 if Self::update(solver, problem).is_err() {
@@ -94,14 +98,15 @@ impl QpBackend for ClarabelBackend {
             SolverStatus::MaxTime => QpStatus::MaxTime,
             _ => QpStatus::NumericalError,
         };
-        QpOutcome { status, iterations: solver.solution.iterations }
+        (status, solver.solution.iterations)
     }
 
-    fn solution(&self) -> &[f64] {
+    /// The primal solution of the last solve (`n` values).
+    pub fn solution(&self) -> &[f64] {
         self.solver.as_ref().map_or(&[], |s| &s.solution.x)
     }
 }
 
-fn csc(pattern: &super::CscPattern, values: &[f64]) -> CscMatrix<f64> {
+fn csc(pattern: &CscPattern, values: &[f64]) -> CscMatrix<f64> {
     CscMatrix::new(pattern.nrows, pattern.ncols, pattern.colptr.clone(), pattern.rowval.clone(), values.to_vec())
 }
