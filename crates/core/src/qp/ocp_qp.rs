@@ -64,16 +64,11 @@ pub struct OcpQp {
 }
 
 macro_rules! block {
-    ($name:ident, $name_mut:ident, $field:ident, $len:expr) => {
+    ($name:ident, $field:ident, $len:expr) => {
         #[doc = concat!("Block `k` of `", stringify!($field), "`.")]
         pub fn $name(&self, k: usize) -> &[f64] {
             let len = $len(self);
             &self.$field[k * len..(k + 1) * len]
-        }
-        #[doc = concat!("Block `k` of `", stringify!($field), "`, mutable.")]
-        pub fn $name_mut(&mut self, k: usize) -> &mut [f64] {
-            let len = $len(self);
-            &mut self.$field[k * len..(k + 1) * len]
         }
     };
 }
@@ -161,23 +156,18 @@ impl OcpQp {
         })
     }
 
-    block!(a_k, a_k_mut, a, |s: &Self| s.nx * s.nx);
-    block!(b_k, b_k_mut, b, |s: &Self| s.nx * s.nu);
-    block!(c_k, c_k_mut, c, |s: &Self| s.nx);
-    block!(q_k, q_k_mut, q, |s: &Self| s.nx * s.nx);
-    block!(s_k, s_k_mut, s, |s: &Self| s.nx * s.nu);
-    block!(r_k, r_k_mut, r, |s: &Self| s.nu * s.nu);
-    block!(qx_k, qx_k_mut, qx, |s: &Self| s.nx);
-    block!(qu_k, qu_k_mut, qu, |s: &Self| s.nu);
+    block!(a_k, a, |s: &Self| s.nx * s.nx);
+    block!(b_k, b, |s: &Self| s.nx * s.nu);
+    block!(c_k, c, |s: &Self| s.nx);
+    block!(q_k, q, |s: &Self| s.nx * s.nx);
+    block!(s_k, s, |s: &Self| s.nx * s.nu);
+    block!(r_k, r, |s: &Self| s.nu * s.nu);
+    block!(qx_k, qx, |s: &Self| s.nx);
+    block!(qu_k, qu, |s: &Self| s.nu);
 
     /// `row_constant` of node `k`'s general rows.
     pub fn row_constant_k(&self, k: usize) -> &[f64] {
         &self.row_constant[self.row_offset[k]..self.row_offset[k + 1]]
-    }
-
-    /// `box_constant` of node `k`'s box bounds.
-    pub fn box_constant_k(&self, k: usize) -> &[f64] {
-        &self.box_constant[self.box_offset[k]..self.box_offset[k + 1]]
     }
 
     /// Horizon `N`.
