@@ -50,6 +50,12 @@ pub fn airframe_script(vehicle: &VehicleConfig) -> Result<String, String> {
         set(&format!("MC_{limit}_INT_LIM"), format!("{}", gains.int_lim));
     }
     set("MC_AIRMODE", format!("{}", px4.mc_airmode as u8));
+    // PX4 v1.13's Commander rewrites MC_AIRMODE 2 to 1 at start-up while the
+    // stick arm gesture is on (its default; Commander.cpp, "Yaw Airmode
+    // requires disabling the stick arm gesture"): without this line PX4 SITL
+    // mixes yaw apart from roll and pitch, unlike the vehicle file and the
+    // plant. There is no RC stick to arm with here.
+    set("MAN_ARM_GESTURE", "0".into());
     set("THR_MDL_FAC", format!("{}", px4.thr_mdl_fac));
     set("IMU_GYRO_CUTOFF", format!("{}", px4.gyro_cutoff_hz));
     set("IMU_DGYRO_CUTOFF", format!("{}", px4.dgyro_cutoff_hz));
@@ -88,6 +94,15 @@ mod tests {
         assert!(script.contains(&format!("param set-default MC_ROLLRATE_P {}\n", vehicle.px4.roll.p)));
         assert!(script.contains(&format!("param set-default MC_YR_INT_LIM {}\n", vehicle.px4.yaw.int_lim)));
         assert!(script.contains(&format!("param set-default IMU_GYRO_CUTOFF {}\n", vehicle.px4.gyro_cutoff_hz)));
+    }
+
+    #[test]
+    fn yaw_airmode_survives_px4s_arm_gesture_rule() {
+        // The paper's MC_AIRMODE 2 stands only with the stick arm gesture off.
+        let vehicle = VehicleConfig::paper();
+        let script = airframe_script(&vehicle).unwrap();
+        assert!(script.contains("param set-default MC_AIRMODE 2\n"), "{script}");
+        assert!(script.contains("param set-default MAN_ARM_GESTURE 0\n"), "{script}");
     }
 
     #[test]
