@@ -240,6 +240,70 @@ fn a_settle_time_out_of_range_is_an_error_naming_it() {
 }
 
 #[test]
+fn predict_keeps_the_low_level_states_filled_in_open_loop_at_now() {
+    // No ESC RPM, no integrator (PX4 over MAVLink), and a sample 12 ms old.
+    let params = Lol::PARAM_DEFAULTS;
+    let mut measurement = [0.0; NMEAS];
+    measurement[3] = 1.0;
+    measurement[13..20].fill(f64::NAN);
+    let mut estimator = Estimator::<Lol>::default();
+    let mut x0 = vec![0.0; Lol::NX];
+    estimator.estimate(&measurement, params, &mut x0).unwrap();
+    let u = [0.5, 1.0, -0.5, 0.2];
+    estimator.applied(0.0, &x0, &u, params, 0.01).unwrap();
+    // The open-loop prediction of t = 0.01: x0 stepped over the tick.
+    let mut at_now = vec![0.0; Lol::NX];
+    Lol::step(&x0, &u, params, 0.01, &mut at_now).unwrap();
+    let mut x = vec![0.0; Lol::NX];
+    estimator.estimate(&measurement, params, &mut x).unwrap();
+    estimator.predict(&mut x, -0.002, 0.01, params).unwrap();
+    assert_eq!(estimator.predicted_ticks(), 1);
+    assert_eq!(&x[13..20], &at_now[13..20], "integrator and rotor speeds are the open-loop estimate of now, not carried again");
+    assert!(x[10] > 0.0, "the rigid body was carried: body rate {:?}", &x[10..13]);
+}
+
+/// RMS (N) of lol's node-1 rotor-thrust prediction against the plant's true
+/// rotor thrusts at node 1's time (a whole number of ticks ahead).
+fn node1_thrust_error(log: &FlightLog) -> f64 {
+    let ahead = (log.node_times[1] / (log.ticks[1].t - log.ticks[0].t)).round() as usize;
+    let errors: Vec<f64> = (0..log.ticks.len() - ahead)
+        .flat_map(|i| (0..4).map(move |r| log.prediction(i, 1)[r] - log.ticks[i + ahead].rotor_thrusts[r]))
+        .collect();
+    (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt()
+}
+
+#[test]
+fn open_loop_low_level_estimates_survive_a_state_latency() {
+    // PX4 over MAVLink: no RPM, no integrator, and the state 12 ms old at
+    // the tick (the median age of PX4's ODOMETRY). The plant's true rotor
+    // thrusts are the reference: lol's prediction must stay as close to them
+    // as with a state of now (the opening's hover-to-trajectory transient
+    // sets the floor).
+    let trajectory = opening("poly_fig8_2.5g", 4.0);
+    let errors = [0.0, 0.012].map(|latency_s| {
+        let mut vehicle = VehicleConfig::paper();
+        vehicle.sensing.latency_s = latency_s;
+        let (plant, faults) = Scenario::Px4Mavlink.plant(&vehicle, 7);
+        let spec = FlightSpec {
+            vehicle: &plant,
+            faults: &faults,
+            trajectory: &trajectory,
+            label: format!("px4_mavlink, latency {latency_s} s"),
+            seed: 7,
+            perturbation: Perturbation::default(),
+            protocol: FlightProtocol::default(),
+            crash: CrashLimits::default(),
+        };
+        let log = fly_model("lol", &spec, &Tuning::load("tuned", "lol").unwrap().settings().unwrap()).unwrap();
+        assert!(log.crash.is_none(), "{latency_s} s: {:?}", log.crash);
+        node1_thrust_error(&log)
+    });
+    // Measured: 0.32 N of now; 12 ms old 0.30 N, and 0.41 N while the carrying stepped them again.
+    assert!(errors[0] < 0.5, "with a state of now: {} N RMS", errors[0]);
+    assert!(errors[1] < errors[0] + 0.03, "with a state 12 ms old: {} N RMS (of now: {} N)", errors[1], errors[0]);
+}
+
+#[test]
 fn predict_carries_a_past_sample_to_now_with_the_inputs_applied_since() {
     let params = Lol::PARAM_DEFAULTS;
     let mut measurement = [0.0; NMEAS];
