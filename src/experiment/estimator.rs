@@ -10,10 +10,8 @@
 //! [`Estimator::predict`] then carries an estimate sampled in the past (a
 //! state latency, the last sample republished through a dropout) forward to
 //! now through the model with the inputs applied since (a standard delay
-//! compensation). Low-level groups filled in open loop are already at now
-//! (the previous estimate stepped over the tick), so the carrying leaves
-//! them as they are: stepping them again would advance them by the state's
-//! age on every tick (through PX4, 8-16 ms a tick of 10 ms).
+//! compensation); low-level groups filled in open loop are already at now
+//! and are propagated with the rest.
 
 use std::ops::Range;
 
@@ -35,11 +33,6 @@ pub struct Estimator<M: Model> {
     predicted: Option<Vec<f64>>,
     /// Ticks on which at least one group was estimated open loop.
     open_loop_ticks: u64,
-    /// The groups the last [`Estimator::estimate`] filled in open loop: of
-    /// now, so [`Estimator::predict`] keeps them.
-    filled: Vec<Range<usize>>,
-    /// Their values (NX long; only the ranges of `filled` are read).
-    filled_values: Vec<f64>,
     /// The inputs applied, for [`Estimator::predict`].
     history: InputHistory,
     /// Ticks whose estimate was carried forward in time.
@@ -66,8 +59,6 @@ impl<M: Model> Default for Estimator<M> {
             groups,
             predicted: None,
             open_loop_ticks: 0,
-            filled: Vec::new(),
-            filled_values: vec![0.0; M::NX],
             history: InputHistory::default(),
             predicted_ticks: 0,
             model: std::marker::PhantomData,
@@ -84,7 +75,7 @@ impl<M: Model> Estimator<M> {
         M::state_from_measurement(measurement, params, x)?;
         let available = |channels: Range<usize>| measurement.get(channels).is_some_and(|c| c.iter().all(|v| v.is_finite()));
         let (rpm, integrator) = (available(M::MEASUREMENT.f_esc.range()), available(M::MEASUREMENT.i_rate.range()));
-        self.filled.clear();
+        let mut filled = false;
         for (range, is_integrator) in &self.groups {
             if (*is_integrator && integrator) || (!is_integrator && rpm) {
                 continue;
@@ -92,28 +83,25 @@ impl<M: Model> Estimator<M> {
             match &self.predicted {
                 Some(p) if p[range.clone()].iter().all(|v| v.is_finite()) => {
                     x[range.clone()].copy_from_slice(&p[range.clone()]);
+                    filled = true;
                 }
-                _ if *is_integrator => x[range.clone()].fill(0.0),
-                _ => continue,
+                _ if *is_integrator => {
+                    x[range.clone()].fill(0.0);
+                    filled = true;
+                }
+                _ => {}
             }
-            self.filled_values[range.clone()].copy_from_slice(&x[range.clone()]);
-            self.filled.push(range.clone());
         }
-        self.open_loop_ticks += u64::from(!self.filled.is_empty());
+        self.open_loop_ticks += u64::from(filled);
         Ok(())
     }
 
     /// Carries `x`, the estimate of the state at `sample_time_s`, to `now_s`
     /// with the inputs applied in between (see [`InputHistory::predict`]);
-    /// nothing to do when the sample is of now. The groups the last
-    /// [`Estimator::estimate`] filled in open loop are of now already and
-    /// keep their values.
+    /// nothing to do when the sample is of now.
     pub fn predict(&mut self, x: &mut [f64], sample_time_s: f64, now_s: f64, params: &[f64]) -> Result<(), DimensionError> {
         if self.history.predict::<M>(x, sample_time_s, now_s, params)? > 0.0 {
             self.predicted_ticks += 1;
-            for range in &self.filled {
-                x[range.clone()].copy_from_slice(&self.filled_values[range.clone()]);
-            }
         }
         Ok(())
     }
