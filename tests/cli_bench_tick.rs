@@ -13,10 +13,15 @@ fn bench_tick(args: &[&str]) -> (bool, String, String) {
 }
 
 /// The phase medians of one formulation's result, checked to be ordered
-/// median <= p99 <= max and the parts not to exceed the total.
+/// median <= p99 <= max and the parts not to exceed the total. The Riccati
+/// solver reads the stage-wise QP as it is: no assemble phase at all.
 fn check_phases(f: &Value) {
     let get = |phase: &str, q: &str| f[phase][q].as_f64().unwrap_or_else(|| panic!("{phase}.{q} in {f}"));
     for phase in ["total_us", "linearise_us", "assemble_us", "solve_us"] {
+        if phase == "assemble_us" && f["formulation"] == "riccati" {
+            assert_eq!(get(phase, "max"), 0.0, "{phase}: {f}");
+            continue;
+        }
         assert!(0.0 < get(phase, "median") && get(phase, "median") <= get(phase, "p99"), "{phase}: {f}");
         assert!(get(phase, "p99") <= get(phase, "max"), "{phase}: {f}");
     }
