@@ -101,7 +101,11 @@ fn limited_flatness() -> FlatnessParams {
 fn the_window_follows_the_thrust_it_asks_for() {
     let trajectory = reference();
     let params = limited_flatness();
-    let windows = FeasibleReference::new(&trajectory, params);
+    window_follows_its_thrust(&FeasibleReference::new(&trajectory, params), &params);
+    window_follows_its_thrust(&FeasibleReference::anticipating(&trajectory, params), &params);
+}
+
+fn window_follows_its_thrust(windows: &FeasibleReference, params: &FlatnessParams) {
     assert!(windows.has_infeasible_stretch());
     let h = 0.005;
     let nodes: Vec<f64> = (0..400).map(|k| k as f64 * h).collect();
@@ -132,6 +136,39 @@ fn the_window_follows_the_thrust_it_asks_for() {
     assert!(a_z_min > -20.0, "the window still asks for a_z = {a_z_min} m/s^2");
 }
 
+/// The node-0 position of the windows against the trajectory's own, every 10 ms.
+fn lag(windows: &FeasibleReference, trajectory: &Trajectory) -> Vec<f64> {
+    let mut out = vec![0.0; NREF];
+    (0..800)
+        .map(|i| {
+            let t = i as f64 * 0.01;
+            windows.window(t, &[0.0], &mut out);
+            (Vector3::from_column_slice(&out[0..3]) - trajectory.sample(t).p).norm()
+        })
+        .collect()
+}
+
+/// The anticipating governor starts braking before the stretch (the
+/// causal one departs from the trajectory only once it begins) and leaves
+/// less lag: in the linear regime a deficit split evenly before and after
+/// the stretch carries half the squared lag of one taken after it; here the
+/// projection is nonlinear, so at most 70 % of the causal governor's squared
+/// lag is asked for.
+#[test]
+fn the_anticipating_governor_brakes_ahead_and_lags_less() {
+    let trajectory = reference();
+    let params = limited_flatness();
+    let causal = lag(&FeasibleReference::new(&trajectory, params), &trajectory);
+    let ahead = lag(&FeasibleReference::anticipating(&trajectory, params), &trajectory);
+    let before = |lag: &[f64]| lag[..(STRETCH.0 * 100.0) as usize].iter().fold(0.0, |m: f64, &e| m.max(e));
+    assert_eq!(before(&causal), 0.0);
+    assert!(before(&ahead) > 0.05, "{} m before the stretch", before(&ahead));
+    let squared = |lag: &[f64]| lag.iter().map(|e| e * e).sum::<f64>();
+    let ratio = squared(&ahead) / squared(&causal);
+    println!("squared lag, anticipating over causal: {ratio:.3}; peak {:.3} vs {:.3} m", before(&ahead).max(ahead.iter().fold(0.0, |m: f64, &e| m.max(e))), causal.iter().fold(0.0, |m: f64, &e| m.max(e)));
+    assert!(ratio < 0.7, "ratio {ratio}");
+}
+
 /// Without an infeasible stretch the windows are the flat references, bit for bit.
 #[test]
 fn a_feasible_trajectory_is_left_as_it_is() {
@@ -141,14 +178,15 @@ fn a_feasible_trajectory_is_left_as_it_is() {
     }
     let trajectory = Trajectory::new(gentle, false).unwrap();
     let params = limited_flatness();
-    let windows = FeasibleReference::new(&trajectory, params);
-    assert!(!windows.has_infeasible_stretch());
-    let nodes = [0.0, 0.013, 0.1, 0.5, 1.7];
-    let mut out = vec![0.0; nodes.len() * NREF];
-    for t in [-1.0, 0.0, 2.345, 4.8, 7.9] {
-        windows.window(t, &nodes, &mut out);
-        for (k, tk) in nodes.iter().enumerate() {
-            assert_eq!(out[k * NREF..(k + 1) * NREF], full_state_reference(&trajectory, t + tk, &params), "t = {t}, node {k}");
+    for windows in [FeasibleReference::new(&trajectory, params), FeasibleReference::anticipating(&trajectory, params)] {
+        assert!(!windows.has_infeasible_stretch());
+        let nodes = [0.0, 0.013, 0.1, 0.5, 1.7];
+        let mut out = vec![0.0; nodes.len() * NREF];
+        for t in [-1.0, 0.0, 2.345, 4.8, 7.9] {
+            windows.window(t, &nodes, &mut out);
+            for (k, tk) in nodes.iter().enumerate() {
+                assert_eq!(out[k * NREF..(k + 1) * NREF], full_state_reference(&trajectory, t + tk, &params), "t = {t}, node {k}");
+            }
         }
     }
 }

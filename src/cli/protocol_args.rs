@@ -27,6 +27,10 @@ pub struct ProtocolArgs {
     /// (the controller's model drag) or `vehicle` (the vehicle file's body drag).
     #[arg(long, default_value = "vehicle")]
     pub reference_drag: String,
+    /// Whether the reference governor takes half of each infeasible stretch's
+    /// lag ahead of it (`on`) or all of it after (`off`).
+    #[arg(long, default_value = "on")]
+    pub reference_anticipation: String,
 }
 
 impl ProtocolArgs {
@@ -62,6 +66,18 @@ impl ProtocolArgs {
             "vehicle" => ReferenceDrag::VehicleBody,
             other => return Err(format!("--reference-drag: found `{other}`, expected `model` or `vehicle`").into()),
         };
-        Ok(FlightProtocol { settle_s: self.settle, torque_observer_s, state_prediction, reference_max_tilt_rad, reference_drag })
+        let reference_anticipation = match self.reference_anticipation.as_str() {
+            "on" => true,
+            "off" => false,
+            other => return Err(format!("--reference-anticipation: found `{other}`, expected `on` or `off`").into()),
+        };
+        Ok(FlightProtocol {
+            settle_s: self.settle,
+            torque_observer_s,
+            state_prediction,
+            reference_max_tilt_rad,
+            reference_drag,
+            reference_anticipation,
+        })
     }
 }

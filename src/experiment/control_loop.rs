@@ -107,7 +107,11 @@ impl<'a, M: Model> ControlLoop<'a, M> {
             params,
             estimator: Estimator::<M>::default(),
             observer,
-            windows: FeasibleReference::new(spec.trajectory, flatness),
+            windows: if spec.protocol.reference_anticipation {
+                FeasibleReference::anticipating(spec.trajectory, flatness)
+            } else {
+                FeasibleReference::new(spec.trajectory, flatness)
+            },
             throttle_model: ThrottleModel::new(spec.vehicle),
             reference: vec![0.0; node_times.len() * NREF],
             node_times,

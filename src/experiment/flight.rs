@@ -85,6 +85,10 @@ pub struct FlightProtocol {
     /// training set it tracks better than [`ReferenceDrag::Model`] for both
     /// controllers, docs/tuning.md).
     pub reference_drag: ReferenceDrag,
+    /// Whether the reference governor absorbs half of each infeasible
+    /// stretch's deficit ahead of it instead of lagging it all after
+    /// ([`FeasibleReference::anticipating`]; default on).
+    pub reference_anticipation: bool,
 }
 
 /// The linear drag the flat reference is computed with.
@@ -118,6 +122,7 @@ impl Default for FlightProtocol {
             state_prediction: true,
             reference_max_tilt_rad: Some(DEFAULT_REFERENCE_MAX_TILT_DEG.to_radians()),
             reference_drag: ReferenceDrag::VehicleBody,
+            reference_anticipation: true,
         }
     }
 }
@@ -142,6 +147,13 @@ impl std::fmt::Display for FlightProtocol {
             ),
             None => write!(f, "; reference used as it is, feasible or not"),
         }?;
+        if self.reference_max_tilt_rad.is_some() {
+            if self.reference_anticipation {
+                write!(f, ", half of each infeasible stretch's lag taken ahead of it")?;
+            } else {
+                write!(f, ", lagging each infeasible stretch after it")?;
+            }
+        }
         match self.reference_drag {
             ReferenceDrag::Model => write!(f, "; reference attitude and thrust by flatness with the controller's model drag"),
             ReferenceDrag::VehicleBody => write!(f, "; reference attitude and thrust by flatness with the vehicle's body drag"),
