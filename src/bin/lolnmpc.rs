@@ -44,6 +44,8 @@ enum Command {
     Robustness(cli::robustness::RobustnessArgs),
     /// The fair tuning protocol for one controller; writes config/tuning/tuned/<model>.toml.
     Tune(cli::tune::TuneArgs),
+    /// The tilt look-ahead's calibration alone (tune's last step); rewrites the configuration file.
+    TuneLookahead(cli::tune_lookahead::TuneLookaheadArgs),
     /// The study's mean gain with each plant and pipeline element in its simplest form.
     Ablation(cli::ablation::AblationArgs),
     /// Our plant as PX4 v1.13 SITL's simulator (`--px4 tcpin:127.0.0.1:4560`); PX4 closes the loop.
@@ -75,6 +77,7 @@ fn main() -> ExitCode {
         Command::Paper(args) => cli::paper::run(args),
         Command::Robustness(args) => cli::robustness::run(args),
         Command::Tune(args) => cli::tune::run(args),
+        Command::TuneLookahead(args) => cli::tune_lookahead::run(args),
         Command::Ablation(args) => cli::ablation::run(args),
         #[cfg(feature = "px4")]
         Command::Sim(args) => cli::px4_sim::run(args),

@@ -26,6 +26,7 @@ pub mod step_response;
 pub mod study_inputs;
 pub mod traj;
 pub mod tune;
+pub mod tune_lookahead;
 
 /// An error a subcommand reports to the user (printed as one line, exit code 2).
 pub type CliError = Box<dyn std::error::Error + Send + Sync>;

@@ -1,13 +1,14 @@
 //! `lolnmpc tune`: the fair tuning protocol for one controller (docs/tuning.md):
 //! searches the controller's effort weights on a seeded training set disjoint
-//! from the study and writes `config/tuning/tuned/<model>.toml` with a
-//! provenance header, and the search trace beside the report.
+//! from the study, calibrates the tilt look-ahead of the result
+//! ([`super::tune_lookahead`]) and writes `config/tuning/tuned/<model>.toml`
+//! with a provenance header, and the search trace beside the report.
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use super::protocol_args::ProtocolArgs;
-use super::{output_paths, ranges, study_inputs, CliError};
+use super::{output_paths, ranges, study_inputs, tune_lookahead, CliError};
 use crate::controller::{Nmpc, NmpcSettings};
 use crate::experiment::{
     config_dir, render_config_file, training_set, tune, Evaluation, Tuning, TuneSpec, LOG10_RANGE, LOG10_STEP,
@@ -150,7 +151,7 @@ pub fn run(args: TuneArgs) -> Result<(), CliError> {
     trace.push_str(&format!("\n{summary}\n"));
 
     let command = std::iter::once("lolnmpc".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ");
-    let header = vec![
+    let mut header = vec![
         format!("{} as the fair tuning protocol leaves it (docs/tuning.md), written by `lolnmpc tune`.", args.model),
         format!("Command: {command}"),
         format!(
@@ -170,7 +171,11 @@ pub fn run(args: TuneArgs) -> Result<(), CliError> {
         ),
         format!("Result: {summary}."),
     ];
-    let file = outcome.tuned.to_file(header.clone());
+    let (tuned, lookahead_line, lookahead_table) =
+        tune_lookahead::calibrated(outcome.tuned, &vehicle, protocol, args.seed, &command)?;
+    header.push(lookahead_line);
+    trace.push_str(&format!("\n{lookahead_table}"));
+    let file = tuned.to_file(header.clone());
     std::fs::write(&out, render_config_file(&header, &args.model, &file))?;
     let stem = out.file_stem().map_or(args.model.clone(), |s| s.to_string_lossy().into_owned());
     let trace_path = args.trace_dir.join(format!("{stem}_trace.md"));

@@ -15,6 +15,7 @@ mod flight;
 mod input_history;
 mod invariants;
 mod log;
+mod lookahead_calibration;
 mod metrics;
 mod outcome;
 mod paper_table;
@@ -22,6 +23,7 @@ pub mod plots;
 mod report;
 mod robustness;
 mod run;
+mod safety_references;
 mod scenario;
 mod trajectories;
 mod training;
@@ -48,6 +50,11 @@ pub use trajectories::{
 };
 pub use tuning::{config_dir, Tuning, SHIPPED_CONFIGS};
 pub use config_file::{parse_config_file, render_config_file, ConfigFile, ModelNames};
+pub use lookahead_calibration::{
+    calibrate_tilt_lookahead, LookaheadCalibration, LookaheadFlight, HOLD_S, LOOKAHEAD_GRID_S, RECOVERED_ERROR_M, RECOVERY_S,
+    UPRIGHT_BOUND_DEG,
+};
+pub use safety_references::{infeasible_stop, safety_references, SafetyReference, SAFETY_DURATION_S, SAFETY_SPEEDS_M_S, SAFETY_STRETCH_S};
 pub use training::{training_set, TrainingTrajectory};
 pub use tune::{search_groups, tune, Evaluation, SearchGroup, TuneOutcome, TuneSpec, INELIGIBLE_RMSE_M, LOG10_RANGE, LOG10_STEP, TRACKED_GROUPS};
 pub use ablation::{ablation_table, ablation_variants, AblationRow, Variant};
