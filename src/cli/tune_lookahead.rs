@@ -9,8 +9,8 @@ use std::path::PathBuf;
 use super::protocol_args::ProtocolArgs;
 use super::{output_paths, study_inputs, CliError};
 use crate::experiment::{
-    calibrate_tilt_lookahead, config_dir, render_config_file, safety_references, FlightProtocol, LookaheadCalibration,
-    Tuning, LOOKAHEAD_GRID_S, RECOVERED_ERROR_M, RECOVERY_S, UPRIGHT_BOUND_DEG,
+    calibrate_tilt_lookahead, config_dir, render_config_file, FlightProtocol, LookaheadCalibration, Tuning,
+    LOOKAHEAD_GRID_S, RECOVERED_ERROR_M, RECOVERY_S,
 };
 use crate::sim::VehicleConfig;
 
@@ -73,20 +73,17 @@ pub fn calibrated(
     let table = calibration_table(&tuning.model, &calibration);
     let Some(chosen) = calibration.chosen_s else {
         return Err(format!(
-            "{}: no tilt look-ahead of the grid {LOOKAHEAD_GRID_S:?} s keeps every safety flight below {UPRIGHT_BOUND_DEG} deg and back on track; the configuration is left unchanged\n{table}",
+            "{}: no tilt look-ahead of the grid {LOOKAHEAD_GRID_S:?} s keeps every safety flight within its tilt bound and back on track; the configuration is left unchanged\n{table}",
             tuning.model
         )
         .into());
     };
-    let peak = calibration
-        .flights
-        .iter()
-        .filter(|f| f.lookahead_s == chosen)
-        .map(|f| f.peak_tilt_deg)
-        .fold(0.0, f64::max);
+    let chosen_flights: Vec<_> = calibration.flights.iter().filter(|f| f.lookahead_s == chosen).collect();
+    let peaks: Vec<String> = chosen_flights.iter().map(|f| format!("{} {:.1}", f.reference, f.peak_tilt_deg)).collect();
     let line = format!(
-        "{HEADER_PREFIX} {chosen} s, the smallest of {LOOKAHEAD_GRID_S:?} s keeping the {} safety references (infeasible stops) below {UPRIGHT_BOUND_DEG} deg (peak {peak:.1} deg) and within {RECOVERED_ERROR_M} m of the track {RECOVERY_S} s after the stretch; flight seed {seed} (`{command}`).",
-        safety_references().len()
+        "{HEADER_PREFIX} {chosen} s, the smallest of {LOOKAHEAD_GRID_S:?} s keeping the {} safety references (infeasible stops below 90 deg, an inverted push within 10 deg of its own tilt) within their bounds and within {RECOVERED_ERROR_M} m of the track {RECOVERY_S} s after the stretch (peak tilts, deg: {}); flight seed {seed} (`{command}`).",
+        chosen_flights.len(),
+        peaks.join(", ")
     );
     let tuned = tuning.with_overrides(&[format!("p.tilt_lookahead={chosen}")])?;
     Ok((tuned, line, table))
@@ -95,14 +92,15 @@ pub fn calibrated(
 /// The calibration's flights as a Markdown table.
 fn calibration_table(model: &str, calibration: &LookaheadCalibration) -> String {
     let mut text = format!(
-        "# Tilt look-ahead of {model}\n\n| look-ahead (s) | safety reference | peak tilt (deg) | error after the stretch (m) | result |\n|---:|---|---:|---:|---|\n"
+        "# Tilt look-ahead of {model}\n\n| look-ahead (s) | safety reference | peak tilt (deg) | margin to the tilt bound (deg) | error after the stretch (m) | result |\n|---:|---|---:|---:|---:|---|\n"
     );
     for f in &calibration.flights {
         text.push_str(&format!(
-            "| {} | {} | {:.1} | {:.3} | {} |\n",
+            "| {} | {} | {:.1} | {:.1} | {:.3} | {} |\n",
             f.lookahead_s,
             f.reference,
             f.peak_tilt_deg,
+            -f.excess_deg,
             f.recovered_error_m,
             f.failure.as_deref().unwrap_or("passes")
         ));

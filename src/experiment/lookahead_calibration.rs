@@ -7,7 +7,7 @@
 //! overshoot threatens. So each controller gets the smallest value on a fixed
 //! grid that, on every safety reference ([`super::safety_references`]: none
 //! an evaluation case, a paper file or a training trajectory), keeps the
-//! vehicle below [`UPRIGHT_BOUND_DEG`] of tilt and brings it back on track.
+//! vehicle within the reference's tilt bound and brings it back on track.
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
 use rayon::prelude::*;
@@ -18,14 +18,11 @@ use super::crash::CrashLimits;
 use super::flight::{FlightProtocol, FlightSpec, Perturbation};
 use super::log::FlightLog;
 use super::run::fly_model;
-use super::safety_references::{safety_references, SAFETY_DURATION_S, SAFETY_STRETCH_S};
+use super::safety_references::{safety_references, SafetyReference, TiltBound};
 use super::tuning::Tuning;
 
 /// The candidate look-aheads (s), tried smallest first.
 pub const LOOKAHEAD_GRID_S: [f64; 9] = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5];
-/// The peak tilt (deg) a candidate must stay below on every safety
-/// reference: past it no thrust holds the height.
-pub const UPRIGHT_BOUND_DEG: f64 = 90.0;
 /// Position error (m) the vehicle must be back under ...
 pub const RECOVERED_ERROR_M: f64 = 0.5;
 /// ... from this long (s) after the stretch ...
@@ -42,6 +39,8 @@ pub struct LookaheadFlight {
     pub lookahead_s: f64,
     /// Largest tilt of the flight (deg); NaN when the flight could not be set up.
     pub peak_tilt_deg: f64,
+    /// Largest tilt beyond the reference's bound (deg; negative within it).
+    pub excess_deg: f64,
     /// Largest position error over the recovery window (m).
     pub recovered_error_m: f64,
     /// Why the flight fails the criteria, or `None` when it passes.
@@ -68,7 +67,7 @@ pub fn calibrate_tilt_lookahead(
     seed: u64,
     progress: &dyn Fn(f64, &[LookaheadFlight]),
 ) -> Result<LookaheadCalibration, String> {
-    let references = safety_references();
+    let references = safety_references(vehicle)?;
     let faults = Faults::default();
     let mut flights = Vec::new();
     for lookahead in LOOKAHEAD_GRID_S {
@@ -87,7 +86,7 @@ pub fn calibrate_tilt_lookahead(
                     protocol,
                     crash: CrashLimits::default(),
                 };
-                judge(&r.name, lookahead, fly_model(&tuning.model, &spec, &settings))
+                judge(r, lookahead, fly_model(&tuning.model, &spec, &settings))
             })
             .collect();
         progress(lookahead, &results);
@@ -101,21 +100,37 @@ pub fn calibrate_tilt_lookahead(
 }
 
 /// The criteria on one flight.
-fn judge(reference: &str, lookahead_s: f64, log: Result<FlightLog, String>) -> LookaheadFlight {
+fn judge(r: &SafetyReference, lookahead_s: f64, log: Result<FlightLog, String>) -> LookaheadFlight {
+    let reference = r.name.clone();
     let log = match log {
         Ok(log) => log,
         Err(e) => {
             return LookaheadFlight {
-                reference: reference.to_string(),
+                reference,
                 lookahead_s,
                 peak_tilt_deg: f64::NAN,
+                excess_deg: f64::NAN,
                 recovered_error_m: f64::NAN,
                 failure: Some(format!("not flown: {e}")),
             }
         }
     };
     let peak_tilt_deg = log.ticks.iter().map(|t| tilt_deg(&t.attitude)).fold(0.0, f64::max);
-    let window = SAFETY_STRETCH_S.1 + RECOVERY_S..=SAFETY_STRETCH_S.1 + RECOVERY_S + HOLD_S;
+    let excess_deg = log
+        .ticks
+        .iter()
+        .map(|t| {
+            let tilt = tilt_deg(&t.attitude);
+            match r.bound {
+                TiltBound::BelowDeg(bound) => tilt - bound,
+                TiltBound::BeyondReference { floor_deg, beyond_deg } => {
+                    let own = r.trajectory.sample(t.t).q.map_or(0.0, |q| tilt_deg(&q));
+                    tilt - floor_deg.max(own) - beyond_deg
+                }
+            }
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    let window = r.stretch_s.1 + RECOVERY_S..=r.stretch_s.1 + RECOVERY_S + HOLD_S;
     let recovered_error_m = log
         .ticks
         .iter()
@@ -125,16 +140,22 @@ fn judge(reference: &str, lookahead_s: f64, log: Result<FlightLog, String>) -> L
     let end = log.ticks.last().map_or(f64::NEG_INFINITY, |t| t.t);
     let failure = if let Some(crash) = &log.crash {
         Some(format!("crashed: {crash}"))
-    } else if end < SAFETY_DURATION_S - 0.1 {
+    } else if end < r.trajectory.duration() - 0.1 {
         Some(format!("ended at t = {end:.2} s"))
-    } else if !peak_tilt_deg.is_finite() || peak_tilt_deg >= UPRIGHT_BOUND_DEG {
-        Some(format!("peak tilt {peak_tilt_deg:.1} deg, below {UPRIGHT_BOUND_DEG} deg needed"))
+    } else if !(excess_deg < 0.0) {
+        Some(match r.bound {
+            TiltBound::BelowDeg(bound) => format!("peak tilt {peak_tilt_deg:.1} deg, below {bound} deg needed"),
+            TiltBound::BeyondReference { floor_deg, beyond_deg } => format!(
+                "{:.1} deg beyond the larger of {floor_deg} deg and the reference's tilt, below {beyond_deg} deg needed",
+                excess_deg + beyond_deg
+            ),
+        })
     } else if !recovered_error_m.is_finite() || recovered_error_m >= RECOVERED_ERROR_M {
         Some(format!("error {recovered_error_m:.3} m after the stretch, below {RECOVERED_ERROR_M} m needed"))
     } else {
         None
     };
-    LookaheadFlight { reference: reference.to_string(), lookahead_s, peak_tilt_deg, recovered_error_m, failure }
+    LookaheadFlight { reference, lookahead_s, peak_tilt_deg, excess_deg, recovered_error_m, failure }
 }
 
 /// Angle (deg) between the body z axis of the attitude `q` (w, x, y, z) and world up.

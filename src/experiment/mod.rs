@@ -52,9 +52,11 @@ pub use tuning::{config_dir, Tuning, SHIPPED_CONFIGS};
 pub use config_file::{parse_config_file, render_config_file, ConfigFile, ModelNames};
 pub use lookahead_calibration::{
     calibrate_tilt_lookahead, LookaheadCalibration, LookaheadFlight, HOLD_S, LOOKAHEAD_GRID_S, RECOVERED_ERROR_M, RECOVERY_S,
-    UPRIGHT_BOUND_DEG,
 };
-pub use safety_references::{infeasible_stop, safety_references, SafetyReference, SAFETY_DURATION_S, SAFETY_SPEEDS_M_S, SAFETY_STRETCH_S};
+pub use safety_references::{
+    infeasible_stop, inverted_push, safety_references, SafetyReference, TiltBound, PUSH_DURATION_S, PUSH_STRETCH_S,
+    STOP_DURATION_S, STOP_SPEEDS_M_S, STOP_STRETCH_S,
+};
 pub use training::{training_set, TrainingTrajectory};
 pub use tune::{search_groups, tune, Evaluation, SearchGroup, TuneOutcome, TuneSpec, INELIGIBLE_RMSE_M, LOG10_RANGE, LOG10_STEP, TRACKED_GROUPS};
 pub use ablation::{ablation_table, ablation_variants, AblationRow, Variant};
