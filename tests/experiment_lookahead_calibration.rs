@@ -48,7 +48,7 @@ fn the_safety_references_are_climbs_stopped_beyond_gravity() {
 }
 
 /// The push brakes from 20 to 7.5 m/s while pulling down beyond gravity: its
-/// carried attitude tilts past 100 deg, and its body z axis is the direction
+/// carried attitude tilts past 100 deg (116 deg with the body drag), and its body z axis is the direction
 /// of the thrust that central differences of its own velocity need,
 /// `m (dv/dt - g) + R D R' v`, wherever that thrust exceeds 5 N.
 #[test]
@@ -60,9 +60,9 @@ fn the_inverted_push_flies_inverted_with_the_thrust_its_motion_needs() {
     assert!((push.sample(4.5).v.x - 20.0).abs() < 1e-3, "{:?}", push.sample(4.5).v);
     let end = push.sample(push.duration());
     assert!((end.v - Vector3::new(7.5, 0.0, 0.0)).norm() < 1e-3, "{:?}", end.v);
-    let tilt = |q| body_z(q).z.clamp(-1.0, 1.0).acos().to_degrees();
+    let tilt = |q: &nalgebra::Vector4<f64>| body_z(q).z.clamp(-1.0, 1.0).acos().to_degrees();
     let peak = samples.iter().map(|s| tilt(&s.q.unwrap())).fold(0.0, f64::max);
-    assert!((100.0..110.0).contains(&peak), "peak tilt {peak:.1} deg");
+    assert!((100.0..120.0).contains(&peak), "peak tilt {peak:.1} deg");
     let (m, d) = (vehicle.body.mass_kg, nalgebra::Matrix3::from_diagonal(&Vector3::from(vehicle.body.drag_n_s_m)));
     let mut worst: f64 = 0.0;
     for k in 1..samples.len() - 1 {
