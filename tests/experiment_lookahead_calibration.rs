@@ -47,8 +47,8 @@ fn the_safety_references_are_climbs_stopped_beyond_gravity() {
     }
 }
 
-/// The push brakes from 20 to 7.5 m/s while pulling down beyond gravity: its
-/// carried attitude tilts past 100 deg (116 deg with the body drag), and its body z axis is the direction
+/// The push brakes from 8 m/s to a stop while pulling down beyond gravity: its
+/// carried attitude tilts past 100 deg, and its body z axis is the direction
 /// of the thrust that central differences of its own velocity need,
 /// `m (dv/dt - g) + R D R' v`, wherever that thrust exceeds 5 N.
 #[test]
@@ -57,14 +57,15 @@ fn the_inverted_push_flies_inverted_with_the_thrust_its_motion_needs() {
     let push = inverted_push(&vehicle).unwrap();
     let samples = push.samples();
     assert!((samples[0].v.norm()) < 1e-12);
-    assert!((push.sample(4.5).v.x - 20.0).abs() < 1e-3, "{:?}", push.sample(4.5).v);
+    assert!((push.sample(4.5).v.x - 8.0).abs() < 1e-3, "{:?}", push.sample(4.5).v);
     let end = push.sample(push.duration());
-    assert!((end.v - Vector3::new(7.5, 0.0, 0.0)).norm() < 1e-3, "{:?}", end.v);
+    assert!(end.v.norm() < 1e-3, "{:?}", end.v);
     let tilt = |q: &nalgebra::Vector4<f64>| body_z(q).z.clamp(-1.0, 1.0).acos().to_degrees();
     let peak = samples.iter().map(|s| tilt(&s.q.unwrap())).fold(0.0, f64::max);
     assert!((100.0..120.0).contains(&peak), "peak tilt {peak:.1} deg");
     let (m, d) = (vehicle.body.mass_kg, nalgebra::Matrix3::from_diagonal(&Vector3::from(vehicle.body.drag_n_s_m)));
     let mut worst: f64 = 0.0;
+    let mut worst_at = (0.0, Vector3::zeros(), Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
     for k in 1..samples.len() - 1 {
         let (before, s, after) = (&samples[k - 1], &samples[k], &samples[k + 1]);
         let dv = (after.v - before.v) / (after.t - before.t);
@@ -73,12 +74,15 @@ fn the_inverted_push_flies_inverted_with_the_thrust_its_motion_needs() {
             .into_inner();
         let thrust = (dv - gravity()) * m + r * d * r.transpose() * s.v;
         if thrust.norm() > 5.0 {
-            worst = worst.max(thrust.normalize().dot(&body_z(&s.q.unwrap())).clamp(-1.0, 1.0).acos().to_degrees());
+            let gap = thrust.normalize().dot(&body_z(&s.q.unwrap())).clamp(-1.0, 1.0).acos().to_degrees();
+            if gap > worst {
+                (worst, worst_at) = (gap, (s.t, thrust, body_z(&s.q.unwrap()), s.a, s.v));
+            }
         }
         let in_stretch = (PUSH_STRETCH_S.0..=PUSH_STRETCH_S.1).contains(&s.t);
         assert!(in_stretch || tilt(&s.q.unwrap()) < 90.0, "t = {}: inverted outside the stretch", s.t);
     }
-    assert!(worst < 0.5, "body z {worst:.2} deg from the thrust direction");
+    assert!(worst < 0.5, "body z {worst:.2} deg from the thrust direction at (t, thrust, body z, a, v) = {worst_at:?}");
 }
 
 #[test]

@@ -8,7 +8,7 @@
 //!   upright: the vehicle must stay below 90 deg;
 //! - an inverted push, the pattern of CPC solutions (a braking turn that
 //!   pulls down harder than gravity, flown inverted with the attitude the
-//!   reference carries, up to 116 deg): the vehicle must not roll more than 10 deg beyond
+//!   reference carries, past 100 deg): the vehicle must not roll more than 10 deg beyond
 //!   the reference's own tilt (or 85 deg, the residual's limit).
 
 use nalgebra::Vector3;
@@ -112,14 +112,16 @@ pub fn infeasible_stop(forward: Vector3<f64>, speed: f64) -> Trajectory {
 /// Smooth acceleration bumps `sin^2(pi (t - start) / T) * peak` (start,
 /// duration T, peak acceleration) of the inverted push.
 const PUSH_BUMPS: [(f64, f64, [f64; 3]); 3] = [
-    // 0-4 s: from rest to 20 m/s along x.
-    (0.0, 4.0, [10.0, 0.0, 0.0]),
-    // 5-6 s: brake at up to 25 m/s^2 while pulling down at up to 16 m/s^2,
-    // beyond gravity: with the body drag the thrust points 116 deg from up
-    // at the peak (the paper's CPC files reach 136 deg).
-    (PUSH_STRETCH_S.0, 1.0, [-25.0, 0.0, -16.0]),
-    // 6-7 s: level off the 8 m/s descent; then cruise at 7.5 m/s.
-    (6.0, 1.0, [0.0, 0.0, 16.0]),
+    // 0-4 s: from rest to 8 m/s along x.
+    (0.0, 4.0, [4.0, 0.0, 0.0]),
+    // 5-6 s: brake to a stop at up to 16 m/s^2 while pulling down at up to
+    // 14 m/s^2, beyond gravity: the thrust points about 108 deg from up at
+    // the peak (the paper's CPC files reach 136 deg). Slow enough that the
+    // body drag stays small against the thrust, so the flat attitude's
+    // drag iteration converges.
+    (PUSH_STRETCH_S.0, 1.0, [-16.0, 0.0, -14.0]),
+    // 6-7 s: level off the 7 m/s descent; then hover.
+    (6.0, 1.0, [0.0, 0.0, 14.0]),
 ];
 
 /// The inverted push: the acceleration of [`PUSH_BUMPS`] (with its jerk)
