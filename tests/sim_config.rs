@@ -293,6 +293,15 @@ fn pwm_range_latency_and_rate_source_are_checked() {
         &paper_with("body_rate_source = \"true\"", "body_rate_source = \"gyro\""),
     );
     assert!(message.contains("body_rate_source") && message.contains("px4_filtered"), "{message}");
+    let (message, _) = load_error(
+        "correlation.toml",
+        &paper_with("estimate_error_correlation_s = [0.0, 0.0, 0.0]", "estimate_error_correlation_s = [1.2, -0.3, 0.0]"),
+    );
+    let line = PAPER.lines().position(|l| l.starts_with("estimate_error_correlation_s")).unwrap() + 1;
+    assert!(
+        message.contains(&format!("correlation.toml:{line}: sensing.estimate_error_correlation_s[1] = -0.3: expected a value in [0, 60]")),
+        "{message}"
+    );
 }
 
 #[test]

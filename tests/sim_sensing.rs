@@ -4,7 +4,7 @@
 
 use lolnmpc::models::NMEAS;
 use lolnmpc::sim::{BodyRateSource, Simulator, VehicleConfig, VehicleState};
-use nalgebra::Vector3;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 /// A manoeuvring flight of the given configuration (roll and yaw rates, more throttle).
 fn manoeuvring(config: &VehicleConfig) -> Simulator {
@@ -123,6 +123,58 @@ fn noise_has_the_configured_spread() {
         (std_v - 0.05).abs() < 0.1 * 0.05,
         "velocity noise std {std_v}"
     );
+}
+
+/// The position, attitude and velocity errors of a hover's samples, one row per sample.
+fn estimate_errors(config: &VehicleConfig, seconds: f64) -> Vec<[Vector3<f64>; 3]> {
+    let initial = VehicleState::hover(config, Vector3::zeros(), 0.0);
+    let mut sim = Simulator::new(config, 5, initial).unwrap();
+    let samples = (seconds * config.sensing.state_rate_hz).round() as usize;
+    (0..samples)
+        .map(|_| {
+            sim.advance(1.0 / config.sensing.state_rate_hz).unwrap();
+            let (m, truth) = (sim.measurement(), sim.true_state());
+            let q = UnitQuaternion::from_quaternion(Quaternion::new(m[3], m[4], m[5], m[6]));
+            [
+                Vector3::new(m[0], m[1], m[2]) - truth.position,
+                (truth.attitude.inverse() * q).scaled_axis(),
+                Vector3::new(m[7], m[8], m[9]) - truth.velocity,
+            ]
+        })
+        .collect()
+}
+
+/// RMS over samples and axes of channel `c`, and of its sample-to-sample increments.
+fn spread_and_increment(errors: &[[Vector3<f64>; 3]], c: usize) -> (f64, f64) {
+    let n = errors.len() as f64;
+    let spread = (errors.iter().map(|e| e[c].norm_squared()).sum::<f64>() / (3.0 * n)).sqrt();
+    let steps = errors.windows(2).map(|w| (w[1][c] - w[0][c]).norm_squared());
+    (spread, (steps.sum::<f64>() / (3.0 * (n - 1.0))).sqrt())
+}
+
+#[test]
+fn correlated_estimate_error_is_a_gauss_markov_process() {
+    // A first-order Gauss-Markov process e_k = a e_{k-1} + sigma sqrt(1 - a^2) n_k
+    // keeps the standard deviation sigma and has increments of RMS
+    // sigma sqrt(2 (1 - a)), a = exp(-dt / tau); white noise (tau = 0) sigma sqrt(2).
+    let mut config = VehicleConfig::paper();
+    let sigmas = [0.02, 0.005, 0.03];
+    config.sensing.position_noise_m = sigmas[0];
+    config.sensing.attitude_noise_rad = sigmas[1];
+    config.sensing.velocity_noise_m_s = sigmas[2];
+    config.sensing.estimate_error_correlation_s = [1.0, 0.25, 0.0];
+    let dt = 1.0 / config.sensing.state_rate_hz;
+    let errors = estimate_errors(&config, 200.0);
+    for (c, name) in ["position", "attitude", "velocity"].iter().enumerate() {
+        let tau = config.sensing.estimate_error_correlation_s[c];
+        let a = if tau > 0.0 { (-dt / tau).exp() } else { 0.0 };
+        let (spread, increment) = spread_and_increment(&errors, c);
+        // 200 s at tau <= 1 s: at least 300 independent stretches per axis, the spread within ~3 % (1 sigma).
+        assert!((spread / sigmas[c] - 1.0).abs() < 0.12, "{name}: spread {spread}, expected {}", sigmas[c]);
+        let expected = sigmas[c] * (2.0 * (1.0 - a)).sqrt();
+        // 20000 nearly independent increments per axis: within ~0.5 % (1 sigma).
+        assert!((increment / expected - 1.0).abs() < 0.03, "{name}: increment RMS {increment}, expected {expected}");
+    }
 }
 
 #[test]

@@ -171,6 +171,11 @@ pub struct SensingConfig {
     pub velocity_noise_m_s: f64,
     /// Body-rate noise standard deviation, per component (rad/s).
     pub rate_noise_rad_s: f64,
+    /// Correlation time of the position, attitude and velocity noise (s):
+    /// each is a first-order Gauss-Markov process of its standard deviation,
+    /// the error of a state estimator that filters its sensors; 0 = white
+    /// (independent from sample to sample).
+    pub estimate_error_correlation_s: [f64; 3],
     /// Which body rate the samples carry.
     pub body_rate_source: BodyRateSource,
     /// ESC RPM telemetry rate (Hz); values are held between samples.

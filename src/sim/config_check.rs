@@ -24,6 +24,10 @@ const MIN_RATE_LOOP_HZ: f64 = 50.0;
 /// snapshot per physics step of it.
 const MAX_LATENCY_S: f64 = 1.0;
 
+/// The longest correlation time of the estimate error (s): a state
+/// estimator whose error stays for longer than a minute is not tracking.
+const MAX_CORRELATION_S: f64 = 60.0;
+
 /// PX4's ranges of PWM_MAIN_MIN and PWM_MAIN_MAX (us).
 const PWM_MIN_RANGE_US: (u16, u16) = (800, 1400);
 const PWM_MAX_RANGE_US: (u16, u16) = (1600, 2200);
@@ -237,6 +241,9 @@ impl VehicleConfig {
         within("sensing.attitude_noise_rad", sensing.attitude_noise_rad, 0.0, 0.5)?;
         within("sensing.velocity_noise_m_s", sensing.velocity_noise_m_s, 0.0, 10.0)?;
         within("sensing.rate_noise_rad_s", sensing.rate_noise_rad_s, 0.0, 10.0)?;
+        for (i, &tau) in sensing.estimate_error_correlation_s.iter().enumerate() {
+            within(&format!("sensing.estimate_error_correlation_s[{i}]"), tau, 0.0, MAX_CORRELATION_S)?;
+        }
         within(
             "sensing.rpm_telemetry_rate_hz",
             sensing.rpm_telemetry_rate_hz,

@@ -1,6 +1,8 @@
 //! What a high-level controller measures: state samples at a fixed rate
 //! (body rates true or as PX4's low-passed gyro), aged by a latency and
-//! perturbed by Gaussian noise, rotor thrusts from
+//! perturbed by Gaussian noise (white, or for the position, attitude and
+//! velocity a first-order Gauss-Markov process: the slowly wandering error
+//! of a filtering estimator such as PX4's EKF2), rotor thrusts from
 //! sample-and-hold ESC RPM telemetry, and PX4's rate integrator. The result
 //! is the flat measurement vector of [`crate::models::NMEAS`], laid out as
 //! the models declare ([`crate::models::MEASUREMENT`]): `p`, `q` (w first),
@@ -47,6 +49,46 @@ pub(crate) struct Sensing {
     physics_dt_ns: u64,
     faults: Faults,
     next_nan_sample: usize,
+    estimate_error: EstimateError,
+}
+
+/// The current position, attitude and velocity errors of the published
+/// samples, each a first-order Gauss-Markov process
+/// `e_k = a e_{k-1} + sigma sqrt(1 - a^2) n_k`, `a = exp(-dt / tau)`, started
+/// from its stationary distribution; `tau = 0` gives white noise.
+#[derive(Debug, Clone)]
+struct EstimateError {
+    /// Per channel (position, attitude, velocity): the standard deviation and `a`.
+    channels: [(f64, f64); 3],
+    errors: [Vector3<f64>; 3],
+    started: bool,
+}
+
+impl EstimateError {
+    fn new(config: &SensingConfig) -> Self {
+        let dt = 1.0 / config.state_rate_hz;
+        let sigmas = [config.position_noise_m, config.attitude_noise_rad, config.velocity_noise_m_s];
+        let channels = std::array::from_fn(|i| {
+            let tau = config.estimate_error_correlation_s[i];
+            (sigmas[i], if tau > 0.0 { (-dt / tau).exp() } else { 0.0 })
+        });
+        Self { channels, errors: [Vector3::zeros(); 3], started: false }
+    }
+
+    /// Advances every channel by one sample period; returns the position,
+    /// attitude and velocity errors.
+    fn step(&mut self, rng: &mut ChaCha8Rng) -> [Vector3<f64>; 3] {
+        for ((sigma, a), error) in self.channels.iter().zip(&mut self.errors) {
+            let innovation = Vector3::from_fn(|_, _| gaussian(rng));
+            *error = if self.started {
+                *a * *error + (sigma * (1.0 - a * a).sqrt()) * innovation
+            } else {
+                *sigma * innovation
+            };
+        }
+        self.started = true;
+        self.errors
+    }
 }
 
 impl Sensing {
@@ -69,6 +111,7 @@ impl Sensing {
             physics_dt_ns,
             faults,
             next_nan_sample: 0,
+            estimate_error: EstimateError::new(&config.sensing),
         }
     }
 
@@ -109,15 +152,16 @@ impl Sensing {
     fn publish(&mut self, snapshot: &Snapshot, rng: &mut ChaCha8Rng) {
         let c = &self.config;
         let state = &snapshot.state;
-        let mut noise = |sigma: f64| Vector3::from_fn(|_, _| sigma * gaussian(rng));
-        let position = state.position + noise(c.position_noise_m);
-        let tilt = UnitQuaternion::from_scaled_axis(noise(c.attitude_noise_rad));
+        let [position_error, attitude_error, velocity_error] = self.estimate_error.step(rng);
+        let position = state.position + position_error;
+        let tilt = UnitQuaternion::from_scaled_axis(attitude_error);
         let attitude = (state.attitude * tilt).into_inner();
-        let velocity = state.velocity + noise(c.velocity_noise_m_s);
+        let velocity = state.velocity + velocity_error;
+        let rate_noise = Vector3::from_fn(|_, _| c.rate_noise_rad_s * gaussian(rng));
         let rate = match c.body_rate_source {
             BodyRateSource::True => state.body_rate,
             BodyRateSource::Px4Filtered => snapshot.px4_rate_flu,
-        } + noise(c.rate_noise_rad_s);
+        } + rate_noise;
         let thrust = self.held_speed.map(|w| self.propulsion.thrust(w));
         let (m, at) = (&mut self.measurement, MEASUREMENT);
         m[at.p.range()].copy_from_slice(position.as_slice());
