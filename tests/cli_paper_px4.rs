@@ -56,12 +56,12 @@ fn without_px4_bin_the_report_names_the_option() {
 fn the_legs_options_are_checked_before_any_flight() {
     let out = out_dir("options");
     let out = out.to_str().unwrap();
-    let (status, _, stderr) = lolnmpc(&["paper", "--px4-bin", "/nonexistent/bin/px4", "--config", "tuned", "--px4-config", "paper", "--out", out]);
+    let (status, _, stderr) = lolnmpc(&["paper", "--px4-bin", "/nonexistent/bin/px4", "--config", "tuned", "--px4-config", "nowhere", "--out", out]);
     assert_eq!(status, 2, "{stderr}");
-    assert!(
-        stderr.contains("--px4-config: `paper` is not one of the study's configurations (tuned); expected one of --config's"),
-        "{stderr}"
-    );
+    assert!(stderr.contains("configuration `nowhere`: no folder config/tuning/nowhere"), "{stderr}");
+    let (status, _, stderr) = lolnmpc(&["paper", "--config", ",", "--out", out]);
+    assert_eq!(status, 2, "{stderr}");
+    assert!(stderr.contains("--config: `,` names no configuration"), "{stderr}");
     let (status, _, stderr) = lolnmpc(&["paper", "--px4-bin", "/nonexistent/bin/px4", "--scenario", "mass_plus_20", "--out", out]);
     assert_eq!(status, 2, "{stderr}");
     assert!(
@@ -86,15 +86,17 @@ fn with_px4_the_leg_flies_beside_our_plant() {
         "--no-paper-trajectories", "--out", out.to_str().unwrap(),
     ]);
     assert_eq!(status, 0, "{stderr}");
-    let section = stdout.split("## Through PX4 v1.13 SITL, configuration `tuned`").nth(1).expect("the PX4 section");
+    // The leg flies its own configuration (`--px4-config`, default tuned_ekf2), added to the study's.
+    let section = stdout.split("## Through PX4 v1.13 SITL, configuration `tuned_ekf2`").nth(1).expect("the PX4 section");
     let rows: Vec<&str> = section.lines().filter(|l| l.starts_with("| PMM | fig 8 | 2.5g |")).collect();
     assert_eq!(rows.len(), 2, "PX4's row and our plant's: {section}");
     assert!(rows[0].matches(" ± ").count() >= 2, "both controllers tracked through PX4: {}", rows[0]);
     for model in ["standard", "lol"] {
-        let log = out.join(format!("flights/px4/pmm_fig8_2.5g_{model}_px4_seed0.csv"));
+        let log = out.join(format!("flights/tuned_ekf2/px4/pmm_fig8_2.5g_{model}_px4_seed0.csv"));
         assert!(log.is_file(), "{}", log.display());
     }
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(summary["px4"]["configuration"], "tuned");
+    assert_eq!(summary["px4"]["configuration"], "tuned_ekf2");
+    assert!(summary["tuned"]["table"].is_array() && summary["tuned_ekf2"]["table"].is_array(), "both studies on our plant");
     assert_eq!(summary["px4"]["table"][0]["cases"], 1);
 }

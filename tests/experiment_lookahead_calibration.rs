@@ -2,7 +2,8 @@
 //! are the infeasible stops and the inverted push they claim to be (analytic
 //! kinematics; the push's carried attitude against the thrust direction its
 //! own velocity needs), and the
-//! shipped `tuned` files carry the look-ahead the calibration chooses for them
+//! shipped `tuned` and `tuned_ekf2` files (each on the vehicle it was tuned
+//! on) carry the look-ahead the calibration chooses for them
 //! under today's protocol: the file's value passes on every safety reference
 //! and every smaller value of the grid fails on at least one (so a change of
 //! the plant, the protocol or the weights that moves it fails here, with the
@@ -87,28 +88,31 @@ fn the_inverted_push_flies_inverted_with_the_thrust_its_motion_needs() {
 
 #[test]
 fn the_tuned_files_carry_the_calibrated_lookahead() {
-    let vehicle = VehicleConfig::paper();
-    for model in ["standard", "lol"] {
-        let tuning = Tuning::load("tuned", model).unwrap();
-        let shipped = tuning.params.iter().rev().find(|(name, _)| name == "tilt_lookahead").map(|&(_, v)| v);
-        let shipped = shipped.unwrap_or_else(|| panic!("config/tuning/tuned/{model}.toml sets no tilt_lookahead"));
-        let calibration = calibrate_tilt_lookahead(&tuning, &vehicle, FlightProtocol::default(), 0, &|_, _| {}).unwrap();
-        for f in &calibration.flights {
-            println!(
-                "{model}: {} s on {}: peak {:.1} deg ({:.1} deg beyond its bound), {:.3} m after: {:?}",
-                f.lookahead_s, f.reference, f.peak_tilt_deg, f.excess_deg, f.recovered_error_m, f.failure
+    // Each tuned configuration on the vehicle it was tuned on.
+    let ekf2 = VehicleConfig::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/config/vehicle/paper_ekf2.toml")).unwrap();
+    for (config, vehicle) in [("tuned", VehicleConfig::paper()), ("tuned_ekf2", ekf2)] {
+        for model in ["standard", "lol"] {
+            let tuning = Tuning::load(config, model).unwrap();
+            let shipped = tuning.params.iter().rev().find(|(name, _)| name == "tilt_lookahead").map(|&(_, v)| v);
+            let shipped = shipped.unwrap_or_else(|| panic!("config/tuning/{config}/{model}.toml sets no tilt_lookahead"));
+            let calibration = calibrate_tilt_lookahead(&tuning, &vehicle, FlightProtocol::default(), 0, &|_, _| {}).unwrap();
+            for f in &calibration.flights {
+                println!(
+                    "{config}/{model}: {} s on {}: peak {:.1} deg ({:.1} deg beyond its bound), {:.3} m after: {:?}",
+                    f.lookahead_s, f.reference, f.peak_tilt_deg, f.excess_deg, f.recovered_error_m, f.failure
+                );
+            }
+            assert_eq!(
+                calibration.chosen_s,
+                Some(shipped),
+                "{config}/{model}: the file says {shipped} s; rewrite it with `lolnmpc tune-lookahead --model {model} --config {config}`"
             );
-        }
-        assert_eq!(
-            calibration.chosen_s,
-            Some(shipped),
-            "{model}: the file says {shipped} s; rewrite it with `lolnmpc tune-lookahead --model {model}`"
-        );
-        for &smaller in LOOKAHEAD_GRID_S.iter().filter(|&&l| l < shipped) {
-            assert!(
-                calibration.flights.iter().any(|f| f.lookahead_s == smaller && f.failure.is_some()),
-                "{model}: {smaller} s passes every safety reference"
-            );
+            for &smaller in LOOKAHEAD_GRID_S.iter().filter(|&&l| l < shipped) {
+                assert!(
+                    calibration.flights.iter().any(|f| f.lookahead_s == smaller && f.failure.is_some()),
+                    "{config}/{model}: {smaller} s passes every safety reference"
+                );
+            }
         }
     }
 }

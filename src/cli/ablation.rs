@@ -29,8 +29,9 @@ pub struct AblationArgs {
     /// Only these variants (comma-separated names); default all.
     #[arg(long, value_delimiter = ',')]
     pub variants: Vec<String>,
-    /// Controller configuration: `tuned`, `paper`, `both` (one table each, the
-    /// default, like `paper`'s) or a folder.
+    /// Controller configurations, one table each: `paper`, `tuned`,
+    /// `tuned_ekf2`, a folder, `both` (`paper` and `tuned`, the default, like
+    /// `paper`'s), `all`, or a comma-separated list.
     #[arg(long, default_value = "both")]
     pub config: String,
     /// Vehicle file the variants start from (default: the paper's vehicle).
@@ -63,7 +64,7 @@ pub fn run(args: AblationArgs) -> Result<(), CliError> {
             .collect::<Result<_, _>>()?
     };
     let protocol = args.protocol.protocol()?;
-    let configs = config_names(&args.config);
+    let configs = config_names(&args.config).map_err(|e| format!("--config: {e}"))?;
     let flown: Vec<(&str, &str, VehicleConfig)> = variants
         .iter()
         .map(|v| (v.name, v.description, v.vehicle(&vehicle)))

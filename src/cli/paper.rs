@@ -45,9 +45,10 @@ pub struct PaperArgs {
     /// Fault scenario every flight suffers (see `lolnmpc robustness --list`).
     #[arg(long, default_value = "nominal")]
     pub scenario: String,
-    /// Controller configuration (`config/tuning/<config>/<model>.toml`):
-    /// `paper`, `tuned`, `both` (one table each, side by side in the report)
-    /// or a folder of configuration files.
+    /// Controller configurations (`config/tuning/<config>/<model>.toml`), one
+    /// table each, side by side in the report: `paper`, `tuned`,
+    /// `tuned_ekf2`, a folder of configuration files, `both` (`paper` and
+    /// `tuned`), `all` (the three), or a comma-separated list.
     #[arg(long, default_value = "both")]
     pub config: String,
     /// Output folder: flight logs, summary.json, report.md, plots/ (one
@@ -66,9 +67,10 @@ pub struct PaperArgs {
     #[cfg(feature = "px4")]
     #[arg(long, default_value_t = 1, value_parser = ranges::seeds)]
     pub px4_seeds: u64,
-    /// The configuration the PX4 leg flies, one of `--config`'s.
+    /// The configuration the PX4 leg flies (added to `--config`'s when not
+    /// among them): by default the one tuned on the state PX4's EKF2 gives.
     #[cfg(feature = "px4")]
-    #[arg(long, default_value = "tuned")]
+    #[arg(long, default_value = "tuned_ekf2")]
     pub px4_config: String,
     /// The hover before the trajectory and the torque observer.
     #[command(flatten)]
@@ -84,7 +86,13 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
         models.extend(["motor_speed".to_string(), "motor_force".to_string()]);
     }
     let scenario = Scenario::from_name(&args.scenario).map_err(|e| format!("--scenario: {e}"))?;
-    let configs = config_names(&args.config);
+    #[allow(unused_mut)]
+    let mut configs = config_names(&args.config).map_err(|e| format!("--config: {e}"))?;
+    // The PX4 leg's table sits beside our plant's for its configuration.
+    #[cfg(feature = "px4")]
+    if args.px4_bin.is_some() && !configs.contains(&args.px4_config) {
+        configs.push(args.px4_config.clone());
+    }
     let several = configs.len() > 1;
     let sub = |dir: &str, config: &str| if several { args.out.join(dir).join(config) } else { args.out.join(dir) };
     let protocol = args.protocol.protocol()?;

@@ -36,9 +36,10 @@ pub struct RobustnessArgs {
     /// Controllers (comma-separated model names, each at most once).
     #[arg(long, value_delimiter = ',', default_value = "standard,lol")]
     pub models: Vec<String>,
-    /// Controller configuration (`config/tuning/<config>/<model>.toml`):
-    /// `tuned`, `paper`, `both` (every controller once per configuration,
-    /// its rows labelled `<model> (<config>)`) or a folder.
+    /// Controller configurations (`config/tuning/<config>/<model>.toml`),
+    /// every controller once per configuration, its rows labelled `<model>
+    /// (<config>)`: `tuned`, `paper`, `tuned_ekf2`, a folder, `both` (`paper`
+    /// and `tuned`), `all`, or a comma-separated list.
     #[arg(long, default_value = "tuned")]
     pub config: String,
     /// Vehicle file (default: the paper's vehicle).
@@ -68,7 +69,7 @@ pub fn run(args: RobustnessArgs) -> Result<(), CliError> {
         let parse = |name: &String| Scenario::from_name(name).map_err(|e| format!("--scenarios: {e}"));
         ranges::unique("--scenarios", &args.scenarios)?.iter().map(parse).collect::<Result<_, _>>()?
     };
-    let configs = config_names(&args.config);
+    let configs = config_names(&args.config).map_err(|e| format!("--config: {e}"))?;
     let several = configs.len() > 1;
     let mut tunings: Vec<(String, Vec<Tuning>)> = Vec::new();
     for config in &configs {

@@ -4,7 +4,10 @@
 //! itself in reports.
 //!
 //! The shipped configurations: `paper` (both controllers as the paper's code
-//! configures them) and `tuned` (written by `lolnmpc tune`, docs/tuning.md).
+//! configures them), `tuned` (written by `lolnmpc tune` on the paper's
+//! vehicle, a noise-free state) and `tuned_ekf2` (the same protocol on
+//! `config/vehicle/paper_ekf2.toml`, the state PX4's EKF2 hands the NMPC;
+//! docs/tuning.md).
 
 use std::path::{Path, PathBuf};
 
@@ -14,7 +17,7 @@ use crate::models::{check_param, check_weight, Model};
 use super::config_file::{parse_config_file, ConfigFile, ModelNames};
 
 /// The shipped configurations, in the order reports print them.
-pub const SHIPPED_CONFIGS: [&str; 2] = ["paper", "tuned"];
+pub const SHIPPED_CONFIGS: [&str; 3] = ["paper", "tuned", "tuned_ekf2"];
 
 /// The folder of configuration `config`: `config/tuning/<config>` of this
 /// repository for a plain name (`paper`, `tuned`), else `config` as a path.
