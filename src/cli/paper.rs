@@ -90,7 +90,9 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
     let mut configs = config_names(&args.config).map_err(|e| format!("--config: {e}"))?;
     // The PX4 leg's table sits beside our plant's for its configuration.
     #[cfg(feature = "px4")]
-    if args.px4_bin.is_some() && !configs.contains(&args.px4_config) {
+    if args.px4_bin.as_ref().is_some_and(|bin| super::paper_px4::unavailable(bin).is_none())
+        && !configs.contains(&args.px4_config)
+    {
         configs.push(args.px4_config.clone());
     }
     let several = configs.len() > 1;
@@ -205,16 +207,7 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
     print!("{report}");
     std::fs::create_dir_all(&args.out)?;
     std::fs::write(args.out.join("report.md"), &report)?;
-    let summary = if several {
-        serde_json::Value::Object(summaries)
-    } else {
-        let mut summaries = summaries.into_iter();
-        let mut summary = summaries.next().map(|(_, s)| s).unwrap_or_default();
-        if let Some((px4, leg)) = summaries.next() {
-            summary[px4] = leg;
-        }
-        summary
-    };
+    let summary = if several { serde_json::Value::Object(summaries) } else { single_summary(summaries, &configs[0]) };
     std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&summary)?)?;
     let started = std::time::Instant::now();
     for ((config, ours, paper), (results, paper_results)) in studies.iter().zip(&flown) {
@@ -243,6 +236,16 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
     } else {
         Err(broken.join("\n").into())
     }
+}
+
+/// summary.json of a one-configuration study: that configuration's object,
+/// with the PX4 leg's (if flown) under `px4`.
+fn single_summary(mut summaries: serde_json::Map<String, serde_json::Value>, config: &str) -> serde_json::Value {
+    let mut summary = summaries.remove(config).unwrap_or_default();
+    if let Some(leg) = summaries.remove("px4") {
+        summary["px4"] = leg;
+    }
+    summary
 }
 
 /// The PX4 leg `args` ask for, with the index of its configuration among the
@@ -421,3 +424,21 @@ const MISMATCHES: &str = "
   lol models a PI loop without D or filters; the other models assume the body rates follow the command.
 - Sensing: noise as configured in the vehicle file, rotor speeds from 65 Hz RPM telemetry.
 ";
+
+#[cfg(test)]
+mod tests {
+    use super::single_summary;
+
+    #[test]
+    fn a_single_configuration_keeps_its_summary_at_the_top_with_the_px4_leg_inside() {
+        // The map sorts its keys: "px4" comes before "tuned", which must not decide the nesting.
+        let mut summaries = serde_json::Map::new();
+        summaries.insert("tuned".into(), serde_json::json!({ "table": [1] }));
+        summaries.insert("px4".into(), serde_json::json!({ "configuration": "tuned" }));
+        let summary = single_summary(summaries, "tuned");
+        assert_eq!(summary["table"], serde_json::json!([1]));
+        assert_eq!(summary["px4"]["configuration"], "tuned");
+        let alone = single_summary(serde_json::Map::from_iter([("paper".to_string(), serde_json::json!({ "table": [] }))]), "paper");
+        assert!(alone.get("px4").is_none() && alone["table"].is_array());
+    }
+}
