@@ -38,6 +38,8 @@ fn without_a_sitl_build_the_leg_is_skipped_and_the_study_runs() {
     assert_eq!(row.matches(" ± ").count(), 4, "standard, lol and the paper's two cells: {row}");
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert!(summary.get("px4").is_none(), "no PX4 results without a PX4 leg");
+    // The leg's configuration (default tuned_ekf2) joins the study's, so its table on our plant is there.
+    assert!(summary["tuned"]["table"].is_array() && summary["tuned_ekf2"]["table"].is_array(), "{summary}");
     let _ = std::fs::remove_dir_all(&out);
 }
 

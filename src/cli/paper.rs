@@ -90,9 +90,7 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
     let mut configs = config_names(&args.config).map_err(|e| format!("--config: {e}"))?;
     // The PX4 leg's table sits beside our plant's for its configuration.
     #[cfg(feature = "px4")]
-    if args.px4_bin.as_ref().is_some_and(|bin| super::paper_px4::unavailable(bin).is_none())
-        && !configs.contains(&args.px4_config)
-    {
+    if args.px4_bin.is_some() && !configs.contains(&args.px4_config) {
         configs.push(args.px4_config.clone());
     }
     let several = configs.len() > 1;
