@@ -86,13 +86,9 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
         models.extend(["motor_speed".to_string(), "motor_force".to_string()]);
     }
     let scenario = Scenario::from_name(&args.scenario).map_err(|e| format!("--scenario: {e}"))?;
-    #[allow(unused_mut)]
-    let mut configs = config_names(&args.config).map_err(|e| format!("--config: {e}"))?;
-    // The PX4 leg's table sits beside our plant's for its configuration.
+    let configs = config_names(&args.config).map_err(|e| format!("--config: {e}"))?;
     #[cfg(feature = "px4")]
-    if args.px4_bin.is_some() && !configs.contains(&args.px4_config) {
-        configs.push(args.px4_config.clone());
-    }
+    let configs = with_px4_config(configs, &args);
     let several = configs.len() > 1;
     let sub = |dir: &str, config: &str| if several { args.out.join(dir).join(config) } else { args.out.join(dir) };
     let protocol = args.protocol.protocol()?;
@@ -236,6 +232,16 @@ pub fn run(args: PaperArgs) -> Result<(), CliError> {
     }
 }
 
+/// The study's configurations with the PX4 leg's joined (when the leg is
+/// asked for), so that its table sits beside our plant's for the same one.
+#[cfg(feature = "px4")]
+fn with_px4_config(mut configs: Vec<String>, args: &PaperArgs) -> Vec<String> {
+    if args.px4_bin.is_some() && !configs.contains(&args.px4_config) {
+        configs.push(args.px4_config.clone());
+    }
+    configs
+}
+
 /// summary.json of a one-configuration study: that configuration's object,
 /// with the PX4 leg's (if flown) under `px4`.
 fn single_summary(mut summaries: serde_json::Map<String, serde_json::Value>, config: &str) -> serde_json::Value {
@@ -262,8 +268,7 @@ fn px4_leg(
         return Ok(Err("`--px4-bin PATH` (a PX4 v1.13 SITL build's bin/px4) flies it".into()));
     };
     let Some(index) = studies.iter().position(|(config, _, _)| config == &args.px4_config) else {
-        let configs: Vec<&str> = studies.iter().map(|(c, _, _)| c.as_str()).collect();
-        return Err(format!("--px4-config: `{}` is not one of the study's configurations ({}); expected one of --config's", args.px4_config, configs.join(", ")).into());
+        return Err(format!("--px4-config: `{}` has no study on our plant (with_px4_config joins it)", args.px4_config).into());
     };
     if scenario != Scenario::Nominal {
         return Err(format!("--px4-bin: the PX4 leg flies the nominal plant only; found --scenario {scenario}, expected nominal (or no --px4-bin)").into());
